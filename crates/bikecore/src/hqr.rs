@@ -346,15 +346,36 @@ fn balanced_model<const N: usize>(ss: &StateSpace) -> [[[f64; N]; N]; 3] {
 /// `[2^-100, 2^100]` in magnitude (the range where [`eigen_core`] does not prescale).
 #[inline(always)]
 fn plain<const N: usize>(h: &[[f64; N]; N]) -> bool {
-    let mut amax = 0.0f64;
-    let mut finite = true;
+    // All |x| <= 2^100 (false for NaN and infinities) and some |x| >= 2^-100: the same
+    // as "finite and max |x| in [2^-100, 2^100]", as two boolean reductions without a
+    // serial max chain (they vectorise).
+    let (top, bottom) = (2f64.powi(100), 2f64.powi(-100));
+    let mut within = true;
+    let mut some = false;
     for row in h {
         for &x in row {
-            finite &= x.is_finite();
-            amax = amax.max(x.abs());
+            within &= x.abs() <= top;
+            some |= x.abs() >= bottom;
         }
     }
-    finite && (2f64.powi(-100)..=2f64.powi(100)).contains(&amax)
+    within && some
+}
+
+/// [`plain`] for every lane of `h`.
+#[inline(always)]
+fn plain_lanes<const N: usize, const W: usize>(h: &[[F<W>; N]; N]) -> bool {
+    // Non-negative floats order as their bits, and NaN's bits lie above infinity's: the
+    // largest |x| bits of a lane within the bits of [2^-100, 2^100] is `plain`.
+    let mut top = [[0u64; W]; N];
+    for row in h {
+        for (t, x) in top.iter_mut().zip(row) {
+            for q in 0..W {
+                t[q] = t[q].max(x.0[q].to_bits() & !(1 << 63));
+            }
+        }
+    }
+    let range = 2f64.powi(-100).to_bits()..=2f64.powi(100).to_bits();
+    (0..W).all(|q| range.contains(&top.iter().map(|t| t[q]).max().unwrap_or(0)))
 }
 
 fn batch_fixed<const N: usize>(
@@ -363,38 +384,102 @@ fn batch_fixed<const N: usize>(
     out: &mut [Complex64],
 ) -> Result<()> {
     let a = balanced_model::<N>(ss);
-    let assemble = |v: f64| {
-        let mut h = [[0.0; N]; N];
-        for i in 0..N {
-            for j in 0..N {
-                h[i][j] = a[0][i][j] + v * (a[1][i][j] + v * a[2][i][j]);
-            }
+    let (mut speeds, mut out) = (speeds, out);
+    let quads = speeds.len() / 4 * 4;
+    if quads > 0 {
+        if let Some(r) = batch_quads_detected(&a, &speeds[..quads], &mut out[..quads * N]) {
+            r?;
+            (speeds, out) = (&speeds[quads..], &mut out[quads * N..]);
         }
-        h
-    };
-    let zero = Complex64::new(0.0, 0.0);
-    for (vs, slots) in speeds.chunks(2).zip(out.chunks_mut(2 * N)) {
-        let mut ha = assemble(vs[0]);
-        let mut ea = [zero; N];
-        if let [_, vb] = *vs {
-            let mut hb = assemble(vb);
-            let mut eb = [zero; N];
-            if plain(&ha) && plain(&hb) {
-                let h2 = hessenberg_pair(&ha, &hb);
-                let (ra, rb) = francis_qr_pair(h2, &mut ha, &mut hb, &mut ea, &mut eb);
-                ra?;
-                rb?;
-            } else {
-                solve_one(&mut ha, &mut ea)?;
-                solve_one(&mut hb, &mut eb)?;
+    }
+    let pairs = speeds.len() / 2 * 2;
+    batch_lanes::<N, 2>(&a, &speeds[..pairs], &mut out[..pairs * N])?;
+    if let (Some(&v), Some(slot)) = (speeds.get(pairs), out.get_mut(pairs * N..)) {
+        let mut h = assemble(&a, v);
+        let mut e = [Complex64::new(0.0, 0.0); N];
+        solve_one(&mut h, &mut e)?;
+        crate::eig::sort_roots(&mut e);
+        slot.copy_from_slice(&e);
+    }
+    Ok(())
+}
+
+/// `A0 + v (A1 + v A2)` of the balanced model `a`.
+#[inline(always)]
+fn assemble<const N: usize>(a: &[[[f64; N]; N]; 3], v: f64) -> [[f64; N]; N] {
+    std::array::from_fn(|i| std::array::from_fn(|j| a[0][i][j] + v * (a[1][i][j] + v * a[2][i][j])))
+}
+
+/// [`batch_lanes`] with four lanes, compiled for AVX2 when this CPU has it (`None` when
+/// it has not, or on other architectures: the caller then uses pairs). Four `f64` lanes
+/// fill a 256-bit register, so one instruction does the work of four matrices; the
+/// results are bit-identical to the pair and single paths (Rust never contracts
+/// `a * b + c` into a fused multiply-add).
+#[allow(unsafe_code)]
+fn batch_quads_detected<const N: usize>(
+    a: &[[[f64; N]; N]; 3],
+    speeds: &[f64],
+    out: &mut [Complex64],
+) -> Option<Result<()>> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2, checked on the line above.
+        return Some(unsafe { batch_quads_avx2(a, speeds, out) });
+    }
+    let _ = (a, speeds, out);
+    None
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn batch_quads_avx2<const N: usize>(
+    a: &[[[f64; N]; N]; 3],
+    speeds: &[f64],
+    out: &mut [Complex64],
+) -> Result<()> {
+    batch_lanes::<N, 4>(a, speeds, out)
+}
+
+/// The speeds of [`batch_fixed`] (a multiple of `W` of them) in lockstep groups of `W`:
+/// `A(v)` assembled lane by lane (the speeds of a group in the lanes of one [`F`]), the
+/// Hessenberg reduction ([`hessenberg_lanes`]) and the QR iteration
+/// ([`francis_qr_lanes`]) of the group at once. A group with a matrix that is not
+/// [`plain`] is solved matrix by matrix ([`solve_one`]).
+#[inline(always)]
+fn batch_lanes<const N: usize, const W: usize>(
+    a: &[[[f64; N]; N]; 3],
+    speeds: &[f64],
+    out: &mut [Complex64],
+) -> Result<()>
+where
+    F<W>: Regroup<N, W>,
+{
+    // Scratch, reused by every group: the lanes' matrices once a group splits, and the
+    // eigenvalues (every slot is written before it is read).
+    let mut hs = [[[0.0; N]; N]; W];
+    let mut es = [[Complex64::new(0.0, 0.0); N]; W];
+    for (vs, slots) in speeds.chunks_exact(W).zip(out.chunks_exact_mut(W * N)) {
+        let v = F::<W>(std::array::from_fn(|q| vs[q]));
+        let splat = |x: f64| F::<W>([x; W]);
+        let mut h: [[F<W>; N]; N] = std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                splat(a[0][i][j]) + v * (splat(a[1][i][j]) + v * splat(a[2][i][j]))
+            })
+        });
+        if plain_lanes(&h) {
+            hessenberg_lanes(&mut h);
+            for r in francis_qr_lanes(h, Qr::new(0, N - 1, 0), &mut hs, &mut es) {
+                r?;
             }
-            crate::eig::sort_roots(&mut eb);
-            slots[N..].copy_from_slice(&eb);
         } else {
-            solve_one(&mut ha, &mut ea)?;
+            for (q, e) in es.iter_mut().enumerate() {
+                solve_one(&mut lane(&h, q), e)?;
+            }
         }
-        crate::eig::sort_roots(&mut ea);
-        slots[..N].copy_from_slice(&ea);
+        for (e, slot) in es.iter_mut().zip(slots.chunks_exact_mut(N)) {
+            crate::eig::sort_roots(e);
+            slot.copy_from_slice(e);
+        }
     }
     Ok(())
 }
@@ -403,7 +488,9 @@ fn batch_fixed<const N: usize>(
 /// whole pipeline of [`eigen_core`].
 fn solve_one<const N: usize>(h: &mut [[f64; N]; N], out: &mut [Complex64; N]) -> Result<()> {
     if plain(h) {
-        hessenberg(h, 0, N - 1);
+        for k in 0..(N - 1).saturating_sub(1) {
+            hessenberg_column::<f64, N, true>(h, k, 0, N - 1);
+        }
         francis_qr(h, 0, N - 1, &mut [], out)
     } else {
         eigen_core(h, &[], None, out)
@@ -626,32 +713,35 @@ fn hessenberg<const N: usize>(h: &mut [[f64; N]; N], lo: usize, hi: usize) {
 #[inline(always)]
 fn hessenberg_window<const N: usize>(h: &mut [[f64; N]; N], lo: usize, hi: usize) {
     for k in lo..hi.saturating_sub(1) {
-        hessenberg_column(h, k, lo, hi);
+        hessenberg_column::<f64, N, false>(h, k, lo, hi);
     }
 }
 
-/// [`hessenberg`] of two independent matrices (full windows) in lockstep on the
-/// lane-interleaved pair ([`F2`]); a column where only one lane's reflector is the
+/// The Hessenberg reduction of `W` independent matrices (full windows) in lockstep,
+/// lane-interleaved ([`F`]); a column where some but not all lanes' reflectors are the
 /// identity is done on each matrix alone. Each lane gets exactly the operations of
-/// [`hessenberg`] on its matrix.
+/// [`hessenberg_column`] with exact column bounds on its matrix (as [`solve_one`]).
 #[inline(always)]
-fn hessenberg_pair<const N: usize>(ha: &[[f64; N]; N], hb: &[[f64; N]; N]) -> [[F2; N]; N] {
-    let mut h2 = merge(ha, hb);
+fn hessenberg_lanes<const N: usize, const W: usize>(h: &mut [[F<W>; N]; N]) {
     for k in 0..(N - 1).saturating_sub(1) {
-        if !hessenberg_column(&mut h2, k, 0, N - 1) {
-            let (mut a, mut b) = split(&h2);
-            hessenberg_column(&mut a, k, 0, N - 1);
-            hessenberg_column(&mut b, k, 0, N - 1);
-            h2 = merge(&a, &b);
+        if !hessenberg_column::<F<W>, N, true>(h, k, 0, N - 1) {
+            let mut alone: [[[f64; N]; N]; W] = std::array::from_fn(|q| lane(h, q));
+            for a in alone.iter_mut() {
+                hessenberg_column::<f64, N, true>(a, k, 0, N - 1);
+            }
+            *h = merge(std::array::from_fn(|q| &alone[q]));
         }
     }
-    h2
 }
 
 /// Step `k` of [`hessenberg_window`]: the reflector that zeroes column `k` below the
-/// subdiagonal, applied from both sides.
+/// subdiagonal, applied from both sides. The row operations start at column `k + 1`
+/// with `EXACT` (where the reflector is not zero: for lanes, where every element is
+/// already a vector), else at the 4-aligned column below it (so that `f64` rows
+/// vectorise); the two differ in the order of the partial sums, so each path is used
+/// consistently (`EXACT` by the batch path, lanes and single).
 #[inline(always)]
-fn hessenberg_column<T: Real, const N: usize>(
+fn hessenberg_column<T: Real, const N: usize, const EXACT: bool>(
     h: &mut [[T; N]; N],
     k: usize,
     lo: usize,
@@ -682,7 +772,7 @@ fn hessenberg_column<T: Real, const N: usize>(
     }
     // Left: H <- H - v (tau v^T H) on rows k+1..=hi, columns from the 4-aligned
     // chunk holding k+1 on (to its left the rows are zero or column k, set below).
-    let c0 = (k + 1) / 4 * 4;
+    let c0 = if EXACT { k + 1 } else { (k + 1) / 4 * 4 };
     let mut w = [T::ZERO; N];
     for (&vi, row) in v[k + 1..=hi].iter().zip(&h[k + 1..=hi]) {
         axpy_from(&mut w, -vi, row, c0);
@@ -705,7 +795,7 @@ fn hessenberg_column<T: Real, const N: usize>(
     true
 }
 
-/// `y[j] -= a x[j]` for `j >= c0` (`c0` a multiple of 4), in chunks of four.
+/// `y[j] -= a x[j]` for `j >= c0`, in chunks of four.
 #[inline(always)]
 fn axpy_from<T: Real, const N: usize>(y: &mut [T; N], a: T, x: &[T; N], c0: usize) {
     let mut yc = y[c0..].chunks_exact_mut(4);
@@ -720,7 +810,7 @@ fn axpy_from<T: Real, const N: usize>(y: &mut [T; N], a: T, x: &[T; N], c0: usiz
     }
 }
 
-/// `sum_{j >= c0} a[j] b[j]` (`c0` a multiple of 4) with four partial sums.
+/// `sum_{j >= c0} a[j] b[j]` with four partial sums (column `c0 + 4 r + q` in sum `q`).
 #[inline(always)]
 fn dot_from<T: Real, const N: usize>(a: &[T; N], b: &[T; N], c0: usize) -> T {
     let mut acc = [T::ZERO; 4];
@@ -888,74 +978,76 @@ impl Real for f64 {
     }
 }
 
-/// Two `f64`, one per matrix of a lockstep pair; every operation is lane-wise (the
-/// compiler maps them to packed SSE2/AVX instructions, IEEE-identical to the scalar ones).
+/// `W` independent `f64`, one per matrix of a lockstep group (`W` = 2: a pair in SSE2
+/// registers; `W` = 4: a quad in AVX2 registers); every operation is lane-wise, and the
+/// compiler maps it to one packed instruction, IEEE-identical lane by lane to the scalar
+/// one (Rust never contracts `a * b + c` into a fused multiply-add, so enabling AVX2/FMA
+/// does not change a single bit).
 #[derive(Clone, Copy, Debug, PartialEq)]
-struct F2([f64; 2]);
+struct F<const W: usize>([f64; W]);
 
-macro_rules! f2_op {
+macro_rules! lanes_op {
     ($tr:ident, $f:ident, $op:tt, $tra:ident, $fa:ident) => {
-        impl std::ops::$tr for F2 {
-            type Output = F2;
+        impl<const W: usize> std::ops::$tr for F<W> {
+            type Output = F<W>;
             #[inline(always)]
-            fn $f(self, o: F2) -> F2 {
-                F2([self.0[0] $op o.0[0], self.0[1] $op o.0[1]])
+            fn $f(self, o: F<W>) -> F<W> {
+                F(std::array::from_fn(|q| self.0[q] $op o.0[q]))
             }
         }
-        impl std::ops::$tra for F2 {
+        impl<const W: usize> std::ops::$tra for F<W> {
             #[inline(always)]
-            fn $fa(&mut self, o: F2) {
+            fn $fa(&mut self, o: F<W>) {
                 *self = *self $op o;
             }
         }
     };
 }
-f2_op!(Add, add, +, AddAssign, add_assign);
-f2_op!(Sub, sub, -, SubAssign, sub_assign);
-f2_op!(Mul, mul, *, MulAssign, mul_assign);
-f2_op!(Div, div, /, DivAssign, div_assign);
+lanes_op!(Add, add, +, AddAssign, add_assign);
+lanes_op!(Sub, sub, -, SubAssign, sub_assign);
+lanes_op!(Mul, mul, *, MulAssign, mul_assign);
+lanes_op!(Div, div, /, DivAssign, div_assign);
 
-impl std::ops::Neg for F2 {
-    type Output = F2;
+impl<const W: usize> std::ops::Neg for F<W> {
+    type Output = F<W>;
     #[inline(always)]
-    fn neg(self) -> F2 {
-        F2([-self.0[0], -self.0[1]])
+    fn neg(self) -> F<W> {
+        F(self.0.map(|x| -x))
     }
 }
 
-impl Real for F2 {
-    const ZERO: Self = F2([0.0; 2]);
-    const ONE: Self = F2([1.0; 2]);
+impl<const W: usize> Real for F<W> {
+    const ZERO: Self = F([0.0; W]);
+    const ONE: Self = F([1.0; W]);
     #[inline(always)]
     fn sqrt(self) -> Self {
-        F2([self.0[0].sqrt(), self.0[1].sqrt()])
+        F(self.0.map(f64::sqrt))
     }
     #[inline(always)]
     fn copysign(self, sign: Self) -> Self {
-        F2([self.0[0].copysign(sign.0[0]), self.0[1].copysign(sign.0[1])])
+        F(std::array::from_fn(|q| self.0[q].copysign(sign.0[q])))
     }
     #[inline(always)]
     fn is_zero(self) -> std::result::Result<bool, Mixed> {
-        match (self.0[0] == 0.0, self.0[1] == 0.0) {
-            (a, b) if a == b => Ok(a),
-            _ => Err(Mixed),
+        let first = self.0[0] == 0.0;
+        if self.0.iter().all(|&x| (x == 0.0) == first) {
+            Ok(first)
+        } else {
+            Err(Mixed)
         }
     }
 }
 
-/// Interleave two matrices lane-wise.
+/// Interleave `W` matrices lane-wise.
 #[inline(always)]
-fn merge<const N: usize>(a: &[[f64; N]; N], b: &[[f64; N]; N]) -> [[F2; N]; N] {
-    std::array::from_fn(|r| std::array::from_fn(|c| F2([a[r][c], b[r][c]])))
+fn merge<const N: usize, const W: usize>(m: [&[[f64; N]; N]; W]) -> [[F<W>; N]; N] {
+    std::array::from_fn(|r| std::array::from_fn(|c| F(std::array::from_fn(|q| m[q][r][c]))))
 }
 
-/// The two matrices of a lockstep pair.
+/// Lane `q` of a lockstep group's matrix.
 #[inline(always)]
-fn split<const N: usize>(h: &[[F2; N]; N]) -> ([[f64; N]; N], [[f64; N]; N]) {
-    (
-        std::array::from_fn(|r| std::array::from_fn(|c| h[r][c].0[0])),
-        std::array::from_fn(|r| std::array::from_fn(|c| h[r][c].0[1])),
-    )
+fn lane<const N: usize, const W: usize>(h: &[[F<W>; N]; N], q: usize) -> [[f64; N]; N] {
+    std::array::from_fn(|r| std::array::from_fn(|c| h[r][c].0[q]))
 }
 
 /// Entry access for the scalar parts of the QR iteration (deflation tests, shifts, start
@@ -977,19 +1069,20 @@ impl<const N: usize> MatView<N> for [[f64; N]; N] {
     }
 }
 
-/// Lane `L` (0 or 1) of a matrix of [`F2`] pairs.
-struct Lane<'a, const N: usize, const L: usize> {
-    h: &'a mut [[F2; N]; N],
+/// Lane `q` of a matrix of [`F`] lanes.
+struct LaneAt<'a, const N: usize, const W: usize> {
+    h: &'a mut [[F<W>; N]; N],
+    q: usize,
 }
 
-impl<const N: usize, const L: usize> MatView<N> for Lane<'_, N, L> {
+impl<const N: usize, const W: usize> MatView<N> for LaneAt<'_, N, W> {
     #[inline(always)]
     fn at(&self, r: usize, c: usize) -> f64 {
-        self.h[r][c].0[L]
+        self.h[r][c].0[self.q]
     }
     #[inline(always)]
     fn put(&mut self, r: usize, c: usize, x: f64) {
-        self.h[r][c].0[L] = x;
+        self.h[r][c].0[self.q] = x;
     }
 }
 
@@ -1048,85 +1141,449 @@ fn francis_qr<const N: usize>(
     Ok(())
 }
 
-/// Francis double-shift QR on two independent Hessenberg matrices at once (full windows,
-/// no warm shifts), with the same result for each as [`francis_qr`] alone.
+/// Francis double-shift QR on `W` (2 or 4) independent Hessenberg matrices at once, all
+/// in the iteration state `q` (full windows, no warm shifts, `Qr::new(0, N - 1, 0)` at
+/// the start), with the same result for each as [`francis_qr`] alone. `hs` is scratch
+/// space for the lanes once they split; eigenvalues go to `outs`.
 ///
-/// As long as both matrices need a sweep on the same block `l..=i` from the same start
-/// row (the usual case for two nearby speeds of one model), the sweep runs in lockstep
-/// on the lane-interleaved pair ([`F2`]: one packed instruction does the work of two);
-/// from the first difference (or a step where only one lane's reflector is the
-/// identity) the two are split and continue with their sweeps interleaved step by step
-/// ([`francis_sweep_pair`]), which still overlaps the two dependency chains.
-fn francis_qr_pair<const N: usize>(
-    mut h2: [[F2; N]; N],
-    ha: &mut [[f64; N]; N],
-    hb: &mut [[f64; N]; N],
-    outa: &mut [Complex64; N],
-    outb: &mut [Complex64; N],
-) -> (Result<()>, Result<()>) {
-    let (mut qa, mut qb) = (Qr::new(0, N - 1, 0), Qr::new(0, N - 1, 0));
+/// While the `W` agree (the same block, deflations and start row), one [`Qr`] state
+/// serves all of them and everything runs on the lane-interleaved matrix ([`F`], one
+/// packed instruction per operation): the bulge chase, and the deflation scan and the
+/// start-row search too ([`Qr::next_lanes`], [`start_row_lanes`]), which on one lane at
+/// a time cost as much as the chase itself. Each lane decides exactly what it would
+/// decide alone (the same scalar operations, lane by lane). Where the lanes' decisions
+/// differ, that step is redone lane by lane; if they then need different sweeps, the
+/// group splits ([`Regroup`]): a quad into two pairs that go on in lockstep, a pair
+/// into its two matrices with their sweeps interleaved ([`pair_loop`]).
+#[inline(always)]
+fn francis_qr_lanes<const N: usize, const W: usize>(
+    mut h: [[F<W>; N]; N],
+    mut q: Qr,
+    hs: &mut [[[f64; N]; N]; W],
+    outs: &mut [[Complex64; N]; W],
+) -> [Result<()>; W]
+where
+    F<W>: Regroup<N, W>,
+{
     loop {
-        let sa = qa.next(&mut Lane::<N, 0> { h: &mut h2 }, &mut [], outa);
-        let sb = qb.next(&mut Lane::<N, 1> { h: &mut h2 }, &mut [], outb);
-        if let (Ok(Some(a)), Ok(Some(b))) = (&sa, &sb) {
-            let (la, ia, rta) = *a;
-            let (lb, ib, rtb) = *b;
-            let ma = start_row(&Lane::<N, 0> { h: &mut h2 }, la, ia, rta);
-            let mb = start_row(&Lane::<N, 1> { h: &mut h2 }, lb, ib, rtb);
-            if (la, ia, ma) == (lb, ib, mb) {
-                let (l, i, m) = (la, ia, ma);
-                let va = start_vector(&Lane::<N, 0> { h: &mut h2 }, m, rta);
-                let vb = start_vector(&Lane::<N, 1> { h: &mut h2 }, m, rtb);
-                let mut carry = Some([0, 1, 2].map(|q| F2([va[q], vb[q]])));
-                let mut k = m;
-                while k < i {
-                    let vin = carry.unwrap_or_else(|| column_vector(&h2, k, i));
-                    match chase_step(&mut h2, l, m, k, i, vin) {
-                        Step::Next(v) => carry = Some(v),
-                        Step::Last => carry = None,
-                        Step::Mixed => break,
+        let sweep = match q.next_lanes(&mut h, outs) {
+            Lanes::Done => return std::array::from_fn(|_| Ok(())),
+            Lanes::Sweep(l, i, rt) => match start_row_lanes(&h, l, i, rt) {
+                Some(m) => Some((l, i, m, rt)),
+                None => {
+                    // The start rows differ: these sweeps alone, then split.
+                    for (lq, hq) in hs.iter_mut().enumerate() {
+                        *hq = lane(&h, lq);
+                        francis_sweep(hq, l, i, rt.map(|x| x.0[lq]));
                     }
-                    k += 1;
+                    return split_group(hs, [q; W], outs, std::array::from_fn(|_| Ok(())));
                 }
-                if k == i {
-                    continue; // lockstep sweep done
+            },
+            Lanes::Mixed => None,
+        };
+        let (l, i, m, rt) = match sweep {
+            Some(s) => s,
+            None => {
+                // Redo this step lane by lane (`next_lanes` changed nothing).
+                let mut qs = [q; W];
+                let s: [Result<Option<SweepPlan>>; W] = std::array::from_fn(|lq| {
+                    qs[lq].next(&mut LaneAt { h: &mut h, q: lq }, &mut [], &mut outs[lq])
+                });
+                let agree = qs.iter().all(|x| *x == qs[0]);
+                let common = match &s[0] {
+                    Ok(Some((l, i, _))) if agree => Some((*l, *i)),
+                    _ => None,
                 }
-                // Split at step k; finish both sweeps alone, then interleaved.
-                (*ha, *hb) = split(&h2);
-                let vin = carry.unwrap_or_else(|| column_vector(&h2, k, i));
-                for (h, lane) in [(&mut *ha, 0), (&mut *hb, 1)] {
-                    let mut c = Some(vin.map(|x| x.0[lane]));
-                    for kk in k..i {
-                        let v = c.unwrap_or_else(|| column_vector(h, kk, i));
-                        c = chase_step(h, l, m, kk, i, v).carry();
+                .filter(|&li| {
+                    s.iter()
+                        .all(|x| matches!(x, Ok(Some((l, i, _))) if (*l, *i) == li))
+                });
+                let step = common.and_then(|(l, i)| {
+                    let rt: [F<W>; 4] = std::array::from_fn(|r| {
+                        F(std::array::from_fn(|lq| match &s[lq] {
+                            Ok(Some((_, _, rt))) => rt[r],
+                            _ => 0.0,
+                        }))
+                    });
+                    start_row_lanes(&h, l, i, rt).map(|m| (l, i, m, rt))
+                });
+                match step {
+                    Some(st) => {
+                        q = qs[0];
+                        st
+                    }
+                    None => {
+                        // Different blocks or start rows, some finished or failed.
+                        let mut rs: [Result<()>; W] = std::array::from_fn(|_| Ok(()));
+                        for (lq, (sq, hq)) in s.into_iter().zip(hs.iter_mut()).enumerate() {
+                            *hq = lane(&h, lq);
+                            match sq {
+                                Ok(Some((l, i, rt))) => francis_sweep(hq, l, i, rt),
+                                Ok(None) => {}
+                                Err(e) => rs[lq] = Err(e),
+                            }
+                        }
+                        return split_group(hs, qs, outs, rs);
                     }
                 }
-                return pair_loop(ha, hb, qa, qb, outa, outb, Ok(()), Ok(()));
+            }
+        };
+        let mut carry = Some(start_vector_lanes(&h, m, rt));
+        let mut k = m;
+        while k < i {
+            let vin = carry.unwrap_or_else(|| column_vector(&h, k, i));
+            match chase_step(&mut h, l, m, k, i, vin) {
+                Step::Next(v) => carry = Some(v),
+                Step::Last => carry = None,
+                Step::Mixed => break,
+            }
+            k += 1;
+        }
+        if k == i {
+            continue; // lockstep sweep done
+        }
+        // Split at step k: finish the sweeps alone, then go on split.
+        let vin = carry.unwrap_or_else(|| column_vector(&h, k, i));
+        for (lq, hq) in hs.iter_mut().enumerate() {
+            *hq = lane(&h, lq);
+            let mut c = Some(vin.map(|x| x.0[lq]));
+            for kk in k..i {
+                let v = c.unwrap_or_else(|| column_vector(hq, kk, i));
+                c = chase_step(hq, l, m, kk, i, v).carry();
             }
         }
-        // Different blocks or start rows, one finished or failed: split for good.
-        (*ha, *hb) = split(&h2);
-        let ra = match sa {
-            Ok(Some((l, i, rt))) => {
-                francis_sweep(ha, l, i, rt);
-                Ok(())
-            }
-            Ok(None) => Ok(()),
-            Err(e) => Err(e),
-        };
-        let rb = match sb {
-            Ok(Some((l, i, rt))) => {
-                francis_sweep(hb, l, i, rt);
-                Ok(())
-            }
-            Ok(None) => Ok(()),
-            Err(e) => Err(e),
-        };
-        return pair_loop(ha, hb, qa, qb, outa, outb, ra, rb);
+        return split_group(hs, [q; W], outs, std::array::from_fn(|_| Ok(())));
     }
 }
 
-/// The rest of [`francis_qr_pair`] after the split: the sweeps of the two matrices
+/// The rest of [`francis_qr_lanes`] once its `W` lanes need different sweeps: each half
+/// of the group goes on in lockstep when its lanes agree, else splits further; a pair
+/// that disagrees goes on as its two matrices with their sweeps interleaved
+/// ([`pair_loop`]). One impl per width, so that nothing is recursive and everything
+/// inlines into the caller (and its target features).
+trait Regroup<const N: usize, const W: usize> {
+    /// `hs`: the lanes' matrices; `qs`, `rs`: their iteration states and results so far.
+    fn regroup(
+        hs: &mut [[[f64; N]; N]; W],
+        qs: [Qr; W],
+        outs: &mut [[Complex64; N]; W],
+        rs: [Result<()>; W],
+    ) -> [Result<()>; W];
+}
+
+/// A lockstep group of `W` splits: [`Regroup::regroup`] (counted in tests).
+#[inline(always)]
+fn split_group<const N: usize, const W: usize>(
+    hs: &mut [[[f64; N]; N]; W],
+    qs: [Qr; W],
+    outs: &mut [[Complex64; N]; W],
+    rs: [Result<()>; W],
+) -> [Result<()>; W]
+where
+    F<W>: Regroup<N, W>,
+{
+    #[cfg(test)]
+    tests::SPLITS.with(|c| {
+        let mut v = c.get();
+        v[W.min(4)] += 1;
+        c.set(v);
+    });
+    <F<W> as Regroup<N, W>>::regroup(hs, qs, outs, rs)
+}
+
+/// Do these lanes agree (the same iteration state, no error), so that they can go on
+/// in lockstep?
+#[inline(always)]
+fn agree(qs: &[Qr], rs: &[&Result<()>]) -> bool {
+    qs.iter().all(|q| *q == qs[0]) && rs.iter().all(|r| r.is_ok())
+}
+
+impl<const N: usize> Regroup<N, 2> for F<2> {
+    #[inline(always)]
+    fn regroup(
+        hs: &mut [[[f64; N]; N]; 2],
+        qs: [Qr; 2],
+        outs: &mut [[Complex64; N]; 2],
+        rs: [Result<()>; 2],
+    ) -> [Result<()>; 2] {
+        let [ha, hb] = hs;
+        let [oa, ob] = outs;
+        let [ra, rb] = rs;
+        let (ra, rb) = pair_loop(ha, hb, qs[0], qs[1], oa, ob, ra, rb);
+        [ra, rb]
+    }
+}
+
+impl<const N: usize> Regroup<N, 4> for F<4> {
+    #[inline(always)]
+    fn regroup(
+        hs: &mut [[[f64; N]; N]; 4],
+        qs: [Qr; 4],
+        outs: &mut [[Complex64; N]; 4],
+        rs: [Result<()>; 4],
+    ) -> [Result<()>; 4] {
+        let [h0, h1, h2, h3] = hs;
+        let [o0, o1, o2, o3] = outs;
+        let [r0, r1, r2, r3] = rs;
+        let (r0, r1) = regroup_pair(h0, h1, qs[0], qs[1], o0, o1, r0, r1);
+        let (r2, r3) = regroup_pair(h2, h3, qs[2], qs[3], o2, o3, r2, r3);
+        [r0, r1, r2, r3]
+    }
+}
+
+/// One pair of a quad after the split: in lockstep again when its two lanes agree, else
+/// [`pair_loop`].
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn regroup_pair<const N: usize>(
+    ha: &mut [[f64; N]; N],
+    hb: &mut [[f64; N]; N],
+    qa: Qr,
+    qb: Qr,
+    oa: &mut [Complex64; N],
+    ob: &mut [Complex64; N],
+    ra: Result<()>,
+    rb: Result<()>,
+) -> (Result<()>, Result<()>) {
+    if agree(&[qa, qb], &[&ra, &rb]) {
+        let h = merge([&*ha, &*hb]);
+        let mut os = [*oa, *ob];
+        let [ra, rb] = francis_qr_lanes(h, qa, &mut [*ha, *hb], &mut os);
+        [*oa, *ob] = os;
+        (ra, rb)
+    } else {
+        pair_loop(ha, hb, qa, qb, oa, ob, ra, rb)
+    }
+}
+
+impl<const N: usize> Regroup<N, 8> for F<8> {
+    #[inline(always)]
+    fn regroup(
+        hs: &mut [[[f64; N]; N]; 8],
+        qs: [Qr; 8],
+        outs: &mut [[Complex64; N]; 8],
+        rs: [Result<()>; 8],
+    ) -> [Result<()>; 8] {
+        let mut rs = rs.map(Some);
+        for g in 0..2 {
+            let lanes = 4 * g..4 * g + 4;
+            let hq: &mut [[[f64; N]; N]; 4] = (&mut hs[lanes.clone()]).try_into().expect("4");
+            let oq: &mut [[Complex64; N]; 4] = (&mut outs[lanes.clone()]).try_into().expect("4");
+            let qq: [Qr; 4] = std::array::from_fn(|q| qs[4 * g + q]);
+            let rq: [Result<()>; 4] = std::array::from_fn(|q| rs[4 * g + q].take().expect("set"));
+            let done = if agree(&qq, &[&rq[0], &rq[1], &rq[2], &rq[3]]) {
+                let h = merge([&hq[0], &hq[1], &hq[2], &hq[3]]);
+                francis_qr_lanes(h, qq[0], hq, oq)
+            } else {
+                <F<4> as Regroup<N, 4>>::regroup(hq, qq, oq, rq)
+            };
+            for (q, r) in done.into_iter().enumerate() {
+                rs[4 * g + q] = Some(r);
+            }
+        }
+        rs.map(|r| r.expect("set"))
+    }
+}
+
+/// A sweep as [`Qr::next`] plans it: the block `l..=i` and the shifts
+/// `[rt1r, rt1i, rt2r, rt2i]`.
+type SweepPlan = (usize, usize, [f64; 4]);
+
+/// What [`Qr::next_lanes`] found.
+enum Lanes<const W: usize> {
+    /// Every eigenvalue of every lane is found.
+    Done,
+    /// Every lane needs a sweep of the block `l..=i`, with these shifts lane by lane
+    /// (`[rt1r, rt1i, rt2r, rt2i]`).
+    Sweep(usize, usize, [F<W>; 4]),
+    /// The lanes decide differently (or a rare case: a zero diagonal in the deflation
+    /// test, exceptional shifts, the iteration limit); nothing was changed.
+    Mixed,
+}
+
+/// Lane-wise `|x|`.
+#[inline(always)]
+fn abs_lanes<const W: usize>(x: F<W>) -> F<W> {
+    F(x.0.map(f64::abs))
+}
+
+/// The lanes of a comparison as a bit mask (bit `q` for lane `q`).
+#[inline(always)]
+fn mask<const W: usize>(f: impl Fn(usize) -> bool) -> u8 {
+    (0..W).fold(0, |m, q| m | (u8::from(f(q)) << q))
+}
+
+/// The mask with every lane's bit set.
+const fn all_lanes(w: usize) -> u8 {
+    ((1u16 << w) - 1) as u8
+}
+
+/// [`negligible`] for every lane of `h` at once (without `dlahqr`'s special case of a
+/// zero diagonal: `None` when a lane has it): bit `q` of the mask is lane `q`'s answer.
+#[inline(always)]
+fn negligible_lanes<const N: usize, const W: usize>(
+    h: &[[F<W>; N]; N],
+    k: usize,
+    smlnum: f64,
+) -> Option<u8> {
+    let hkk1 = abs_lanes(h[k][k - 1]);
+    let tst = abs_lanes(h[k - 1][k - 1]) + abs_lanes(h[k][k]);
+    if mask::<W>(|q| tst.0[q] == 0.0) != 0 {
+        return None;
+    }
+    let tiny = mask::<W>(|q| hkk1.0[q] <= smlnum);
+    let doubt = mask::<W>(|q| hkk1.0[q] <= ULP * tst.0[q]);
+    if (tiny | doubt) == 0 {
+        return Some(0); // the common case: no lane negligible, no lane in doubt
+    }
+    let hk1k = abs_lanes(h[k - 1][k]);
+    let d = abs_lanes(h[k - 1][k - 1] - h[k][k]);
+    let hkk = abs_lanes(h[k][k]);
+    let at = mask::<W>(|q| {
+        let ab = hkk1.0[q].max(hk1k.0[q]);
+        let ba = hkk1.0[q].min(hk1k.0[q]);
+        let aa = hkk.0[q].max(d.0[q]);
+        let bb = hkk.0[q].min(d.0[q]);
+        let s = aa + ab;
+        ba * (ab / s) <= smlnum.max(ULP * (bb * (aa / s)))
+    });
+    Some(tiny | (doubt & at))
+}
+
+impl Qr {
+    /// [`Qr::next`] for `W` lane-interleaved matrices whose iteration states are all
+    /// `self`, every test on all lanes at once. Returns [`Lanes::Mixed`] (and changes
+    /// nothing) as soon as the lanes would decide differently, or in a rare case that
+    /// [`Qr::next`] handles alone.
+    #[inline(always)]
+    fn next_lanes<const N: usize, const W: usize>(
+        &mut self,
+        h: &mut [[F<W>; N]; N],
+        outs: &mut [[Complex64; N]; W],
+    ) -> Lanes<W> {
+        const KEXSH: usize = 10;
+        let lo = self.lo;
+        let every = all_lanes(W);
+        loop {
+            if self.done {
+                return Lanes::Done;
+            }
+            let i = self.i;
+            let mut k = i;
+            while k > self.l {
+                match negligible_lanes(h, k, self.smlnum) {
+                    Some(0) => k -= 1,
+                    Some(x) if x == every => break,
+                    _ => return Lanes::Mixed,
+                }
+            }
+            let l = k;
+            let next_kdefl = self.kdefl + 1;
+            if l + 1 < i && (self.its > self.itmax || next_kdefl.is_multiple_of(KEXSH)) {
+                return Lanes::Mixed; // the error, or exceptional shifts: lane by lane
+            }
+            self.l = l;
+            if l > lo {
+                h[l][l - 1] = F([0.0; W]);
+            }
+            if l + 1 >= i {
+                // One or two eigenvalues have converged in every lane.
+                for (q, out) in outs.iter_mut().enumerate() {
+                    if l == i {
+                        out[i] = Complex64::new(h[i][i].0[q], 0.0);
+                    } else {
+                        let (a, b, c, d) = lanv2(
+                            h[i - 1][i - 1].0[q],
+                            h[i - 1][i].0[q],
+                            h[i][i - 1].0[q],
+                            h[i][i].0[q],
+                        );
+                        let (z1, z2) = pair_from_lanv2(a, b, c, d);
+                        out[i - 1] = z1;
+                        out[i] = z2;
+                    }
+                }
+                self.kdefl = 0;
+                if l <= lo {
+                    self.done = true;
+                    return Lanes::Done;
+                }
+                self.i = l - 1;
+                self.l = lo;
+                self.its = 0;
+                continue;
+            }
+            self.kdefl = next_kdefl;
+            let mut rt = [F([0.0; W]); 4];
+            for q in 0..W {
+                let (r1r, r1i, r2r, r2i) = francis_shifts(
+                    h[i - 1][i - 1].0[q],
+                    h[i - 1][i].0[q],
+                    h[i][i - 1].0[q],
+                    h[i][i].0[q],
+                );
+                (rt[0].0[q], rt[1].0[q], rt[2].0[q], rt[3].0[q]) = (r1r, r1i, r2r, r2i);
+            }
+            #[cfg(test)]
+            tests::SWEEPS.with(|c| c.set(c.get() + W));
+            self.its += 1;
+            return Lanes::Sweep(l, i, rt);
+        }
+    }
+}
+
+/// [`start_row`] for every lane of `h` at once: the common start row, or `None` when the
+/// lanes' start rows differ (or the unscaled first column could have underflowed in a
+/// lane, the rare case [`start_row`] decides alone).
+#[inline(always)]
+fn start_row_lanes<const N: usize, const W: usize>(
+    h: &[[F<W>; N]; N],
+    l: usize,
+    i: usize,
+    rt: [F<W>; 4],
+) -> Option<usize> {
+    let [rt1r, rt1i, rt2r, rt2i] = rt;
+    let mut m = i - 2;
+    while m > l {
+        let (hmm, h21, h11) = (h[m][m], h[m + 1][m], h[m + 1][m + 1]);
+        let v0 = h21 * h[m][m + 1] + (hmm - rt1r) * (hmm - rt2r) - rt1i * rt2i;
+        let v1 = h21 * (hmm + h11 - rt1r - rt2r);
+        let v2 = h21 * h[m + 2][m + 1];
+        let tiny = 2f64.powi(-600);
+        if mask::<W>(|q| v0.0[q].abs().max(v1.0[q].abs()).max(v2.0[q].abs()) < tiny) != 0 {
+            return None;
+        }
+        let h00 = abs_lanes(h[m][m - 1]) * (abs_lanes(v1) + abs_lanes(v2));
+        let ulp_v0 = F(abs_lanes(v0).0.map(|x| ULP * x));
+        let h01 = ulp_v0 * (abs_lanes(h[m - 1][m - 1]) + abs_lanes(hmm) + abs_lanes(h11));
+        match mask::<W>(|q| h00.0[q] <= h01.0[q]) {
+            0 => m -= 1,
+            x if x == all_lanes(W) => break,
+            _ => return None,
+        }
+    }
+    Some(m)
+}
+
+/// [`start_vector`] for every lane of `h` at once: the first reflector's input.
+#[inline(always)]
+fn start_vector_lanes<const N: usize, const W: usize>(
+    h: &[[F<W>; N]; N],
+    m: usize,
+    rt: [F<W>; 4],
+) -> [F<W>; 3] {
+    let [rt1r, rt1i, rt2r, rt2i] = rt;
+    let h21s = h[m + 1][m];
+    let s = abs_lanes(h[m][m] - rt2r) + abs_lanes(rt2i) + abs_lanes(h21s);
+    let h21s = h21s / s;
+    let v0 = h21s * h[m][m + 1] + (h[m][m] - rt1r) * ((h[m][m] - rt2r) / s) - rt1i * (rt2i / s);
+    let v1 = h21s * (h[m][m] + h[m + 1][m + 1] - rt1r - rt2r);
+    let v2 = h21s * h[m + 2][m + 1];
+    let s = abs_lanes(v0) + abs_lanes(v1) + abs_lanes(v2);
+    [v0 / s, v1 / s, v2 / s]
+}
+
+/// Two matrices after their lockstep group split ([`Regroup`]): their sweeps
 /// interleaved step by step ([`francis_sweep_pair`]) while both need one, then alone.
 /// `ra`, `rb` are the results so far (an `Err` stops that matrix).
 #[allow(clippy::too_many_arguments)]
@@ -1168,6 +1625,7 @@ fn pair_loop<const N: usize>(
 
 /// The iteration state of [`francis_qr`] between sweeps (`dlahqr`'s loop variables), so
 /// that sweeps of independent matrices can be interleaved.
+#[derive(Clone, Copy, PartialEq)]
 struct Qr {
     lo: usize,
     hi: usize,
@@ -1708,6 +2166,8 @@ mod tests {
 
     thread_local! {
         pub(super) static SWEEPS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+        /// Lockstep groups split, by width (index 2: pairs, 4: quads).
+        pub(super) static SPLITS: std::cell::Cell<[usize; 5]> = const { std::cell::Cell::new([0; 5]) };
     }
 
     #[test]
@@ -2400,6 +2860,31 @@ mod tests {
                 eigenvalues_batch(ss, &vs[k..=k], &mut single).unwrap();
                 assert_eq!(out[n * k..n * (k + 1)], single[..]);
             }
+            // Calls of 2, 3, 5 and 7 speeds (pairs and singles only, one quad and the
+            // rest), and a shuffled order (other quads, pairs, splits): the same bits.
+            for size in [2, 3, 5, 7] {
+                let mut part = vec![Complex64::new(0.0, 0.0); n * vs.len()];
+                for (c, o) in vs.chunks(size).zip(part.chunks_mut(n * size)) {
+                    eigenvalues_batch(ss, c, o).unwrap();
+                }
+                assert_eq!(out, part, "calls of {size} speeds");
+            }
+            let perm: Vec<usize> = (0..vs.len()).map(|k| (k * 97) % vs.len()).collect();
+            let shuffled: Vec<f64> = perm.iter().map(|&k| vs[k]).collect();
+            let mut out_sh = vec![Complex64::new(0.0, 0.0); n * vs.len()];
+            eigenvalues_batch(ss, &shuffled, &mut out_sh).unwrap();
+            for (j, &k) in perm.iter().enumerate() {
+                assert_eq!(out[n * k..n * (k + 1)], out_sh[n * j..n * (j + 1)]);
+            }
+        }
+        // The comparisons above went through group splits (quads only where the CPU has
+        // AVX2), so the regrouping paths were checked too.
+        let splits = SPLITS.with(|c| c.get());
+        println!("group splits (pairs, quads): {}, {}", splits[2], splits[4]);
+        assert!(splits[2] > 0, "{splits:?}");
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            assert!(splits[4] > 0, "{splits:?}");
         }
         println!("batch vs single solves {vs_single:e}, vs nalgebra {vs_nalgebra:e}");
         assert!(vs_single < 1e-13, "{vs_single:e}");
