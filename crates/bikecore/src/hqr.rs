@@ -1514,16 +1514,7 @@ impl Qr {
                 continue;
             }
             self.kdefl = next_kdefl;
-            let mut rt = [F([0.0; W]); 4];
-            for q in 0..W {
-                let (r1r, r1i, r2r, r2i) = francis_shifts(
-                    h[i - 1][i - 1].0[q],
-                    h[i - 1][i].0[q],
-                    h[i][i - 1].0[q],
-                    h[i][i].0[q],
-                );
-                (rt[0].0[q], rt[1].0[q], rt[2].0[q], rt[3].0[q]) = (r1r, r1i, r2r, r2i);
-            }
+            let rt = francis_shifts_lanes(h[i - 1][i - 1], h[i - 1][i], h[i][i - 1], h[i][i]);
             #[cfg(test)]
             tests::SWEEPS.with(|c| c.set(c.get() + W));
             self.its += 1;
@@ -1770,6 +1761,39 @@ impl Qr {
             return Ok(Some((l, i, [rt1r, rt1i, rt2r, rt2i])));
         }
     }
+}
+
+/// [`francis_shifts`] lane by lane without branches: both cases computed, the lane's
+/// one selected (the same operations per lane, so the same values).
+#[inline(always)]
+fn francis_shifts_lanes<const W: usize>(h11: F<W>, h12: F<W>, h21: F<W>, h22: F<W>) -> [F<W>; 4] {
+    let s = abs_lanes(h11) + abs_lanes(h12) + abs_lanes(h21) + abs_lanes(h22);
+    let (h11, h12, h21, h22) = (h11 / s, h12 / s, h21 / s, h22 / s);
+    let tr = (h11 + h22) / F([2.0; W]);
+    let det = (h11 - tr) * (h22 - tr) - h12 * h21;
+    let rtdisc = abs_lanes(det).sqrt();
+    let (r1, r2) = (tr + rtdisc, tr - rtdisc);
+    let (r1s, r2s, trs, rds) = (r1 * s, r2 * s, tr * s, rtdisc * s);
+    let (d1, d2) = (abs_lanes(r1 - h22), abs_lanes(r2 - h22));
+    let mut rt = [F([0.0; W]); 4];
+    for q in 0..W {
+        let lane = if s.0[q] == 0.0 {
+            [0.0; 4]
+        } else if det.0[q] >= 0.0 {
+            [trs.0[q], rds.0[q], trs.0[q], -rtdisc.0[q] * s.0[q]]
+        } else {
+            let r = if d1.0[q] <= d2.0[q] {
+                r1s.0[q]
+            } else {
+                r2s.0[q]
+            };
+            [r, 0.0, r, 0.0]
+        };
+        for (x, v) in rt.iter_mut().zip(lane) {
+            x.0[q] = v;
+        }
+    }
+    rt
 }
 
 /// The shifts of `dlahqr` from the 2x2 block `[[h11, h12], [h21, h22]]`: its eigenvalues
