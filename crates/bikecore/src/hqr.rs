@@ -984,6 +984,7 @@ impl Real for f64 {
 /// one (Rust never contracts `a * b + c` into a fused multiply-add, so enabling AVX2/FMA
 /// does not change a single bit).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C, align(32))]
 struct F<const W: usize>([f64; W]);
 
 macro_rules! lanes_op {
@@ -1165,18 +1166,20 @@ fn francis_qr_lanes<const N: usize, const W: usize>(
 where
     F<W>: Regroup<N, W>,
 {
-    loop {
+    'outer: loop {
         let sweep = match q.next_lanes(&mut h, outs) {
             Lanes::Done => return std::array::from_fn(|_| Ok(())),
             Lanes::Sweep(l, i, rt) => match start_row_lanes(&h, l, i, rt) {
                 Some(m) => Some((l, i, m, rt)),
                 None => {
-                    // The start rows differ: these sweeps alone, then split.
-                    for (lq, hq) in hs.iter_mut().enumerate() {
-                        *hq = lane(&h, lq);
-                        francis_sweep(hq, l, i, rt.map(|x| x.0[lq]));
+                    // The start rows differ: this sweep lane by lane, then on together
+                    // (the iteration state is still the same for all).
+                    for lq in 0..W {
+                        let mut alone = lane(&h, lq);
+                        francis_sweep(&mut alone, l, i, rt.map(|x| x.0[lq]));
+                        put_lane(&mut h, lq, &alone);
                     }
-                    return split_group(hs, [q; W], outs, std::array::from_fn(|_| Ok(())));
+                    continue;
                 }
             },
             Lanes::Mixed => None,
@@ -1184,47 +1187,74 @@ where
         let (l, i, m, rt) = match sweep {
             Some(s) => s,
             None => {
-                // Redo this step lane by lane (`next_lanes` changed nothing).
+                // Redo this step lane by lane (`next_lanes` changed nothing). Where some
+                // lanes have deflated further than others, the lanes behind sweep alone
+                // (up to CATCH_UP sweeps each) until all plan the same sweep again:
+                // each lane still does exactly its own sequence of sweeps.
                 let mut qs = [q; W];
-                let s: [Result<Option<SweepPlan>>; W] = std::array::from_fn(|lq| {
+                let mut s: [Result<Option<SweepPlan>>; W] = std::array::from_fn(|lq| {
                     qs[lq].next(&mut LaneAt { h: &mut h, q: lq }, &mut [], &mut outs[lq])
                 });
-                let agree = qs.iter().all(|x| *x == qs[0]);
-                let common = match &s[0] {
-                    Ok(Some((l, i, _))) if agree => Some((*l, *i)),
-                    _ => None,
-                }
-                .filter(|&li| {
-                    s.iter()
-                        .all(|x| matches!(x, Ok(Some((l, i, _))) if (*l, *i) == li))
-                });
-                let step = common.and_then(|(l, i)| {
-                    let rt: [F<W>; 4] = std::array::from_fn(|r| {
-                        F(std::array::from_fn(|lq| match &s[lq] {
-                            Ok(Some((_, _, rt))) => rt[r],
-                            _ => 0.0,
-                        }))
+                let mut caught_up = 0;
+                let step = loop {
+                    let agree = qs.iter().all(|x| *x == qs[0]);
+                    let common = match &s[0] {
+                        Ok(Some((l, i, _))) if agree => Some((*l, *i)),
+                        _ => None,
+                    }
+                    .filter(|&li| {
+                        s.iter()
+                            .all(|x| matches!(x, Ok(Some((l, i, _))) if (*l, *i) == li))
                     });
-                    start_row_lanes(&h, l, i, rt).map(|m| (l, i, m, rt))
-                });
+                    if let Some((l, i)) = common {
+                        let rt: [F<W>; 4] = std::array::from_fn(|r| {
+                            F(std::array::from_fn(|lq| plan_shifts(&s[lq])[r]))
+                        });
+                        if let Some(m) = start_row_lanes(&h, l, i, rt) {
+                            break Some((l, i, m, rt));
+                        }
+                        // The start rows differ: this sweep lane by lane, then on.
+                        for lq in 0..W {
+                            let mut alone = lane(&h, lq);
+                            francis_sweep(&mut alone, l, i, plan_shifts(&s[lq]));
+                            put_lane(&mut h, lq, &alone);
+                        }
+                        q = qs[0];
+                        continue 'outer;
+                    }
+                    let bottoms: Option<[usize; W]> = s
+                        .iter()
+                        .map(|p| match p {
+                            Ok(Some((_, i, _))) => Some(*i),
+                            _ => None,
+                        })
+                        .collect::<Option<Vec<_>>>()
+                        .map(|v| std::array::from_fn(|lq| v[lq]));
+                    let Some(bottoms) = bottoms.filter(|_| caught_up < CATCH_UP) else {
+                        break None;
+                    };
+                    let ahead = bottoms.iter().copied().min().unwrap_or(0);
+                    if bottoms.iter().all(|&i| i == ahead) {
+                        break None; // the same block, other states or start rows
+                    }
+                    for lq in (0..W).filter(|&lq| bottoms[lq] > ahead) {
+                        let Ok(Some((l, i, rt))) = s[lq] else {
+                            unreachable!("planned")
+                        };
+                        let mut alone = lane(&h, lq);
+                        francis_sweep(&mut alone, l, i, rt);
+                        put_lane(&mut h, lq, &alone);
+                        s[lq] =
+                            qs[lq].next(&mut LaneAt { h: &mut h, q: lq }, &mut [], &mut outs[lq]);
+                    }
+                    caught_up += 1;
+                };
                 match step {
                     Some(st) => {
                         q = qs[0];
                         st
                     }
-                    None => {
-                        // Different blocks or start rows, some finished or failed.
-                        let mut rs: [Result<()>; W] = std::array::from_fn(|_| Ok(()));
-                        for (lq, (sq, hq)) in s.into_iter().zip(hs.iter_mut()).enumerate() {
-                            *hq = lane(&h, lq);
-                            match sq {
-                                Ok(Some((l, i, rt))) => francis_sweep(hq, l, i, rt),
-                                Ok(None) => {}
-                                Err(e) => rs[lq] = Err(e),
-                            }
-                        }
-                        return split_group(hs, qs, outs, rs);
-                    }
+                    None => return split_planned(h, hs, qs, outs, s),
                 }
             }
         };
@@ -1239,21 +1269,68 @@ where
             }
             k += 1;
         }
-        if k == i {
-            continue; // lockstep sweep done
-        }
-        // Split at step k: finish the sweeps alone, then go on split.
-        let vin = carry.unwrap_or_else(|| column_vector(&h, k, i));
-        for (lq, hq) in hs.iter_mut().enumerate() {
-            *hq = lane(&h, lq);
-            let mut c = Some(vin.map(|x| x.0[lq]));
-            for kk in k..i {
-                let v = c.unwrap_or_else(|| column_vector(hq, kk, i));
-                c = chase_step(hq, l, m, kk, i, v).carry();
+        if k < i {
+            // The lanes' reflectors differ in kind at step k: the rest of this sweep
+            // lane by lane, then on together.
+            let vin = carry.unwrap_or_else(|| column_vector(&h, k, i));
+            for lq in 0..W {
+                let mut alone = lane(&h, lq);
+                let mut c = Some(vin.map(|x| x.0[lq]));
+                for kk in k..i {
+                    let v = c.unwrap_or_else(|| column_vector(&alone, kk, i));
+                    c = chase_step(&mut alone, l, m, kk, i, v).carry();
+                }
+                put_lane(&mut h, lq, &alone);
             }
         }
-        return split_group(hs, [q; W], outs, std::array::from_fn(|_| Ok(())));
     }
+}
+
+/// Sweeps a lane of [`francis_qr_lanes`] may do alone to catch up with the others.
+const CATCH_UP: usize = 3;
+
+/// The shifts of a planned sweep (zeros for none).
+#[inline(always)]
+fn plan_shifts(plan: &Result<Option<SweepPlan>>) -> [f64; 4] {
+    match plan {
+        Ok(Some((_, _, rt))) => *rt,
+        _ => [0.0; 4],
+    }
+}
+
+/// Write matrix `m` into lane `q` of `h`.
+#[inline(always)]
+fn put_lane<const N: usize, const W: usize>(h: &mut [[F<W>; N]; N], q: usize, m: &[[f64; N]; N]) {
+    for (row, src) in h.iter_mut().zip(m) {
+        for (x, &v) in row.iter_mut().zip(src) {
+            x.0[q] = v;
+        }
+    }
+}
+
+/// Split a group whose lanes have planned (and counted) their next sweeps: each lane does
+/// its sweep alone, then [`split_group`].
+#[inline(always)]
+fn split_planned<const N: usize, const W: usize>(
+    h: [[F<W>; N]; N],
+    hs: &mut [[[f64; N]; N]; W],
+    qs: [Qr; W],
+    outs: &mut [[Complex64; N]; W],
+    plans: [Result<Option<SweepPlan>>; W],
+) -> [Result<()>; W]
+where
+    F<W>: Regroup<N, W>,
+{
+    let mut rs: [Result<()>; W] = std::array::from_fn(|_| Ok(()));
+    for (lq, (plan, hq)) in plans.into_iter().zip(hs.iter_mut()).enumerate() {
+        *hq = lane(&h, lq);
+        match plan {
+            Ok(Some((l, i, rt))) => francis_sweep(hq, l, i, rt),
+            Ok(None) => {}
+            Err(e) => rs[lq] = Err(e),
+        }
+    }
+    split_group(hs, qs, outs, rs)
 }
 
 /// The rest of [`francis_qr_lanes`] once its `W` lanes need different sweeps: each half
