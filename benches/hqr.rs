@@ -7,7 +7,8 @@
 //! [`bikecore::hqr::synthetic::extended_like`] (assembly `A0 + v A1 + v^2 A2` included),
 //! so the per-matrix time is the median divided by 1000:
 //! - `hqr12/batch`: [`eigenvalues_batch`], the path of `Extended.eigenvalues` (balanced
-//!   once per model, two speeds in lockstep; each value independent of the others);
+//!   once per model, four speeds in lockstep (AVX2) or two; each value independent of
+//!   the others);
 //! - `hqr12/cold`: [`eigenvalues_sweep`] without warm start;
 //! - `hqr12/warm`: the same sweep, each solve shifted by the previous speed's eigenvalues;
 //! - `hqr12/small_dyn`: the dynamic-size entry point `eigenvalues_small` per speed;

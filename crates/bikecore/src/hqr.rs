@@ -42,32 +42,41 @@
 //! [`crate::eig::state_space_eigenvalues_batch`], hence `Extended.eigenvalues`): every
 //! value is a function of (model, speed) alone, with no warm start, so it is bit-identical
 //! for any thread count, split or order of the speeds. It balances once per model (the
-//! `dgebal` scaling of `A(10 m/s)` applied exactly to `A0, A1, A2`), and solves speeds in
-//! pairs in lockstep: the two matrices are interleaved lane by lane (`F2`) and one
-//! packed instruction does each operation of the Hessenberg reduction and of the bulge
-//! chase for both, as long as both need the same sweep (same block and start row: 6960 of
-//! 7000 sweeps on the bench sweep); at the first difference they split and continue with
-//! their sweeps interleaved step by step. Each lane performs exactly the scalar
-//! operations, so every value equals, bit for bit, that of a call with its speed alone.
-//! On the bench
-//! sweep (1000 speeds, 5..25 m/s; criterion medians on the loaded 2-core machine, one
-//! thread): 4.3 us per 12x12 (real extended model 4.5 us, rigid-front 10x10 2.7 us)
-//! against 5.9 us cold and 5.1 us warm for [`eigenvalues_sweep`]; callgrind: 67.6M
-//! against 87.7M instructions for the 1000 solves. Through Python
-//! (`benches/hqr_numpy.py`, real model, assembly and call included) that is 4.6 us per
-//! 12x12 against 16.0 us for `numpy.linalg.eigvals` on the same stack, 3.5x (10x10:
-//! 3.0 against 11.8 us, 3.9x), short of the 5x goal: what remains is the QR iteration
-//! itself (about 15 double-shift sweeps per 12x12, each step a dependent chain of a
-//! square root, divisions and small products). Wider vectors do not change that: built
-//! with `-C target-cpu=x86-64-v3` (AVX2) the batch needs 51.0M instead of 67.6M
-//! instructions but takes 3.9 instead of 4.1 us. Two lockstep pairs (four speeds) with
-//! their sweeps alternating step by step were tried and dropped: 4.09 instead of 4.13 us,
-//! within the noise. A fixed permutation of the extended model's states before the
-//! Hessenberg reduction (simulated on its sparsity pattern) would save at most 28% of
-//! the reduction's flops because of fill-in, and was not implemented.
+//! `dgebal` scaling of `A(10 m/s)` applied exactly to `A0, A1, A2`), and solves the speeds
+//! in lockstep groups (`F`: four `f64` lanes in one 256-bit AVX2 register where the CPU
+//! has AVX2, detected at run time; else pairs in SSE2 registers): `A(v)` is assembled with
+//! the group's speeds in the lanes, and one packed instruction does each operation of
+//! the Hessenberg reduction and of the QR iteration for all of them. While the lanes
+//! agree, one iteration state serves the group and the deflation scan, the shifts and the
+//! start-row search run lane-wise too (on one lane at a time they cost as much as the
+//! bulge chase). Where they disagree: a lane that has deflated less sweeps alone (up to
+//! `CATCH_UP` sweeps) until all plan the same sweep; a sweep whose start rows or
+//! reflector kinds differ is finished lane by lane and the group goes on together; only
+//! then does a group split (quad into pairs into interleaved singles, `Regroup`). Each
+//! lane performs exactly the scalar operations of a call with its speed alone (Rust never
+//! contracts to fused multiply-adds, so AVX2 changes no bit), which the tests check over
+//! calls of 1, 2, 3, 5, 7 and all speeds, reversed and shuffled.
+//!
+//! Measured on the 2-core machine, one thread, the real extended model over 1000 speeds
+//! (5..25 m/s): 2.7 us per 12x12 (`HQR_BEST_OF=1 cargo bench -p bikecore --bench hqr`),
+//! 32.5k instructions per matrix under callgrind; through Python
+//! (`benches/hqr_numpy.py`, assembly and call included) 2.86-2.92 us against 15.4-15.7 us
+//! for `numpy.linalg.eigvals` on the same stack, 5.3-5.5x (10x10: 2.03 against 11.5 us,
+//! 5.5-5.7x), four runs. The steps there: the pair path alone was 4.4 us; four lanes with
+//! the control still lane by lane 4.2 us; with lane-wise control 3.0 us; re-synchronising
+//! instead of splitting 2.85 us; `align(32)` lanes 2.72 us (with 8-byte alignment the
+//! vectors straddled cache lines depending on where the stack began, so runs were
+//! bimodal, 2.7 or 3.3-4.4 us). Tried and dropped: eight lanes (AVX-512, or two AVX2
+//! registers: 3.6-3.7 us, register pressure and more splits), and lanes that sit a sweep
+//! out with their matrices restored afterwards (more instructions than it saved). The
+//! rest is the QR iteration itself (about 14.5 double-shift sweeps per 12x12) and the
+//! Hessenberg reduction (0.48 us, at its flop count). A fixed permutation of the
+//! extended model's states before the Hessenberg reduction (simulated on its sparsity
+//! pattern) would save at most 28% of the reduction's flops because of fill-in, and was
+//! not implemented.
 //!
 //! Where the time goes in the single-matrix path (12x12, one core of the 2-core machine,
-//! `timing_probe` test, before the batch path):
+//! `timing_probe` test, measured before the batch path existed):
 //! balancing 0.6 us, Hessenberg 0.9 us, QR 4.4 us (15 sweeps; one full 12x12 sweep
 //! alone 0.37 us, about 100 cycles per bulge step). Each step needs a square root and
 //! two divisions and feeds the next, so wider SIMD hardly helps (`-C target-cpu=native`,
