@@ -1442,35 +1442,6 @@ fn regroup_pair<const N: usize>(
     }
 }
 
-impl<const N: usize> Regroup<N, 8> for F<8> {
-    #[inline(always)]
-    fn regroup(
-        hs: &mut [[[f64; N]; N]; 8],
-        qs: [Qr; 8],
-        outs: &mut [[Complex64; N]; 8],
-        rs: [Result<()>; 8],
-    ) -> [Result<()>; 8] {
-        let mut rs = rs.map(Some);
-        for g in 0..2 {
-            let lanes = 4 * g..4 * g + 4;
-            let hq: &mut [[[f64; N]; N]; 4] = (&mut hs[lanes.clone()]).try_into().expect("4");
-            let oq: &mut [[Complex64; N]; 4] = (&mut outs[lanes.clone()]).try_into().expect("4");
-            let qq: [Qr; 4] = std::array::from_fn(|q| qs[4 * g + q]);
-            let rq: [Result<()>; 4] = std::array::from_fn(|q| rs[4 * g + q].take().expect("set"));
-            let done = if agree(&qq, &[&rq[0], &rq[1], &rq[2], &rq[3]]) {
-                let h = merge([&hq[0], &hq[1], &hq[2], &hq[3]]);
-                francis_qr_lanes(h, qq[0], hq, oq)
-            } else {
-                <F<4> as Regroup<N, 4>>::regroup(hq, qq, oq, rq)
-            };
-            for (q, r) in done.into_iter().enumerate() {
-                rs[4 * g + q] = Some(r);
-            }
-        }
-        rs.map(|r| r.expect("set"))
-    }
-}
-
 /// A sweep as [`Qr::next`] plans it: the block `l..=i` and the shifts
 /// `[rt1r, rt1i, rt2r, rt2i]`.
 type SweepPlan = (usize, usize, [f64; 4]);
