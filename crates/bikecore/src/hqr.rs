@@ -2,7 +2,8 @@
 //!
 //! The kernel behind the extended model's 10x10 and 12x12 state matrices, solved once per
 //! speed over thousands of speeds. It is the LAPACK `dgeev` path without eigenvectors,
-//! written for fixed sizes on stack arrays (const generic `N`, no allocation, no unsafe):
+//! written for fixed sizes on stack arrays (const generic `N`, no allocation; the one
+//! `unsafe` is the call into the AVX2 build of the batch path, after checking the CPU):
 //!
 //! 1. an exact power-of-two prescaling when the entries are near overflow or underflow;
 //! 2. balancing as LAPACK `dgebal` (job `B`): permutations that isolate eigenvalues sitting
