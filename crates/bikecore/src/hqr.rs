@@ -356,36 +356,42 @@ fn balanced_model<const N: usize>(ss: &StateSpace) -> [[[f64; N]; N]; 3] {
 /// `[2^-100, 2^100]` in magnitude (the range where [`eigen_core`] does not prescale).
 #[inline(always)]
 fn plain<const N: usize>(h: &[[f64; N]; N]) -> bool {
-    // All |x| <= 2^100 (false for NaN and infinities) and some |x| >= 2^-100: the same
-    // as "finite and max |x| in [2^-100, 2^100]", as two boolean reductions without a
-    // serial max chain (they vectorise).
-    let (top, bottom) = (2f64.powi(100), 2f64.powi(-100));
-    let mut within = true;
-    let mut some = false;
+    // One running maximum per column (no serial chain across the matrix).
+    let mut top = [0u64; N];
     for row in h {
-        for &x in row {
-            within &= x.abs() <= top;
-            some |= x.abs() >= bottom;
+        for (t, &x) in top.iter_mut().zip(row) {
+            *t = (*t).max(abs_bits(x));
         }
     }
-    within && some
+    plain_bits(top.into_iter().fold(0, u64::max))
+}
+
+/// The bits of `|x|`. Non-negative floats order as their bits, and NaN's bits lie above
+/// infinity's, so the largest `|x|` bits of a matrix decide [`plain`] ([`plain_bits`]).
+#[inline(always)]
+fn abs_bits(x: f64) -> u64 {
+    x.to_bits() & !(1 << 63)
+}
+
+/// Are these the bits of a largest `|x|` within `[2^-100, 2^100]`?
+#[inline(always)]
+fn plain_bits(top: u64) -> bool {
+    (2f64.powi(-100).to_bits()..=2f64.powi(100).to_bits()).contains(&top)
 }
 
 /// [`plain`] for every lane of `h`.
 #[inline(always)]
 fn plain_lanes<const N: usize, const W: usize>(h: &[[F<W>; N]; N]) -> bool {
-    // Non-negative floats order as their bits, and NaN's bits lie above infinity's: the
-    // largest |x| bits of a lane within the bits of [2^-100, 2^100] is `plain`.
+    // One running maximum per column and lane (no serial chain across the matrix).
     let mut top = [[0u64; W]; N];
     for row in h {
         for (t, x) in top.iter_mut().zip(row) {
             for q in 0..W {
-                t[q] = t[q].max(x.0[q].to_bits() & !(1 << 63));
+                t[q] = t[q].max(abs_bits(x.0[q]));
             }
         }
     }
-    let range = 2f64.powi(-100).to_bits()..=2f64.powi(100).to_bits();
-    (0..W).all(|q| range.contains(&top.iter().map(|t| t[q]).max().unwrap_or(0)))
+    (0..W).all(|q| plain_bits(top.iter().map(|t| t[q]).fold(0, u64::max)))
 }
 
 fn batch_fixed<const N: usize>(
@@ -1547,28 +1553,11 @@ impl Qr {
             if l + 1 >= i {
                 // One or two eigenvalues have converged in every lane.
                 for (q, out) in outs.iter_mut().enumerate() {
-                    if l == i {
-                        out[i] = Complex64::new(h[i][i].0[q], 0.0);
-                    } else {
-                        let (a, b, c, d) = lanv2(
-                            h[i - 1][i - 1].0[q],
-                            h[i - 1][i].0[q],
-                            h[i][i - 1].0[q],
-                            h[i][i].0[q],
-                        );
-                        let (z1, z2) = pair_from_lanv2(a, b, c, d);
-                        out[i - 1] = z1;
-                        out[i] = z2;
-                    }
+                    write_converged(&LaneAt { h: &mut *h, q }, l, i, out);
                 }
-                self.kdefl = 0;
-                if l <= lo {
-                    self.done = true;
+                if self.deflated(l) {
                     return Lanes::Done;
                 }
-                self.i = l - 1;
-                self.l = lo;
-                self.its = 0;
                 continue;
             }
             self.kdefl = next_kdefl;
@@ -1743,27 +1732,10 @@ impl Qr {
             }
             if l + 1 >= i {
                 // One or two eigenvalues have converged.
-                if l == i {
-                    out[i] = Complex64::new(h.at(i, i), 0.0);
-                } else {
-                    let (a, b, c, d) = lanv2(
-                        h.at(i - 1, i - 1),
-                        h.at(i - 1, i),
-                        h.at(i, i - 1),
-                        h.at(i, i),
-                    );
-                    let (z1, z2) = pair_from_lanv2(a, b, c, d);
-                    out[i - 1] = z1;
-                    out[i] = z2;
-                }
-                self.kdefl = 0;
-                if l <= lo {
-                    self.done = true;
+                write_converged(h, l, i, out);
+                if self.deflated(l) {
                     return Ok(None);
                 }
-                self.i = l - 1;
-                self.l = lo;
-                self.its = 0;
                 continue;
             }
             if self.its > self.itmax {
@@ -1818,6 +1790,47 @@ impl Qr {
             self.its += 1;
             return Ok(Some((l, i, [rt1r, rt1i, rt2r, rt2i])));
         }
+    }
+}
+
+/// The eigenvalues of the converged block `l..=i` (`l == i`: one real; `l + 1 == i`: the
+/// 2x2 block in standard form, [`lanv2`]) into `out[l..=i]`.
+#[inline(always)]
+fn write_converged<const N: usize, M: MatView<N>>(
+    h: &M,
+    l: usize,
+    i: usize,
+    out: &mut [Complex64; N],
+) {
+    if l == i {
+        out[i] = Complex64::new(h.at(i, i), 0.0);
+    } else {
+        let (a, b, c, d) = lanv2(
+            h.at(i - 1, i - 1),
+            h.at(i - 1, i),
+            h.at(i, i - 1),
+            h.at(i, i),
+        );
+        let (z1, z2) = pair_from_lanv2(a, b, c, d);
+        out[i - 1] = z1;
+        out[i] = z2;
+    }
+}
+
+impl Qr {
+    /// The block `l..=i` has converged: go on with the block above it. Returns whether
+    /// every eigenvalue of the window is found.
+    #[inline(always)]
+    fn deflated(&mut self, l: usize) -> bool {
+        self.kdefl = 0;
+        if l <= self.lo {
+            self.done = true;
+            return true;
+        }
+        self.i = l - 1;
+        self.l = self.lo;
+        self.its = 0;
+        false
     }
 }
 

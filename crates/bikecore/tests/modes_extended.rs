@@ -217,15 +217,20 @@ mod with_extended {
         for comp in [Some(Compliance::nominal()), None] {
             let (got, reference) = fine_rule(&model(comp.as_ref()));
             for &k in areas {
-                assert!(
-                    (got[k] - reference[k]).abs() <= 1e-8 * reference[k].abs(),
-                    "area {k}: {} vs fine rule {} (rel {:.2e})",
-                    got[k],
-                    reference[k],
-                    (got[k] - reference[k]).abs() / reference[k].abs()
-                );
+                assert_area_close(&got, &reference, k);
             }
         }
+    }
+
+    /// Area `k` within 1e-8 (relative) of the fine composite rule's.
+    fn assert_area_close(got: &[f64], reference: &[f64], k: usize) {
+        assert!(
+            (got[k] - reference[k]).abs() <= 1e-8 * reference[k].abs(),
+            "area {k}: {} vs fine rule {} (rel {:.2e})",
+            got[k],
+            reference[k],
+            (got[k] - reference[k]).abs() / reference[k].abs()
+        );
     }
 
     /// Weave, wobble and self-stability areas of the nominal benchmark runs (compliant
@@ -251,13 +256,7 @@ mod with_extended {
         let (got, reference) =
             fine_rule(&factorial_run(&Bicycle::benchmark(), &factor_levels(), 440));
         for k in 0..4 {
-            assert!(
-                (got[k] - reference[k]).abs() <= 1e-8 * reference[k].abs(),
-                "area {k}: {} vs fine rule {} (rel {:.2e})",
-                got[k],
-                reference[k],
-                (got[k] - reference[k]).abs() / reference[k].abs()
-            );
+            assert_area_close(&got, &reference, k);
         }
     }
 }
