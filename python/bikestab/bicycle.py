@@ -72,6 +72,26 @@ def _as_float(name: str, value: Any) -> float:
 class Bicycle:
     """An immutable, validated set of benchmark parameters.
 
+    The 25 parameters of Meijaard et al. (2007), doi:10.1098/rspa.2007.1857, Table 1, plus
+    gravity ``g``, in the order of :data:`PARAMETER_NAMES`. Validated in the Rust core on
+    construction: all finite, ``w``, radii and masses > 0, ``g >= 0``, ``|lam| < pi/2``,
+    inertia tensors positive definite with the triangle inequalities.
+
+    Parameters
+    ----------
+    values : Mapping[str, float]
+        Every name of :data:`PARAMETER_NAMES` to its value: lengths [m], masses [kg],
+        inertias [kg m^2], ``lam`` [rad], ``g`` [m/s^2].
+    name : str, optional
+        A label used in tables, titles and files (default ``"bicycle"``).
+
+    Raises
+    ------
+    ValueError
+        On a missing or unknown name, or a value outside its range (the message names it).
+    TypeError
+        On a value that is not a real number.
+
     Examples
     --------
     >>> bike = Bicycle.benchmark()
@@ -101,19 +121,87 @@ class Bicycle:
     # -- construction -------------------------------------------------------------
     @classmethod
     def from_dict(cls, params: Mapping[str, Any], name: str | None = None) -> Bicycle:
-        """Build from flat benchmark names (``w, c, lam, g, rR, mR, ...``) or the nested
-        TOML layout (``rear_wheel.r``, ``rear_frame.Ixz``, ...). Unknown names raise."""
+        """Build from flat benchmark names or the nested TOML layout.
+
+        Parameters
+        ----------
+        params : Mapping[str, Any]
+            Flat benchmark names (``w, c, lam, g, rR, mR, ...``) or the nested TOML layout
+            (``rear_wheel.r``, ``rear_frame.Ixz``, ...), in SI units; the metadata keys
+            ``name, v, units, description, source`` and the vehicle tables ``tyre,
+            compliance, steering, saddle`` are ignored.
+        name : str, optional
+            The bicycle's name (default ``params["name"]`` or ``"bicycle"``).
+
+        Returns
+        -------
+        Bicycle
+            The validated parameter set.
+
+        Raises
+        ------
+        ValueError
+            On an unknown, missing or out-of-range parameter.
+        TypeError
+            On a value that is not a real number.
+
+        Examples
+        --------
+        >>> d = Bicycle.benchmark().to_dict()
+        >>> Bicycle.from_dict({**d, "c": 0.06}, name="short trail")["c"]
+        0.06
+        >>> Bicycle.from_dict({"rear_wheel": {"r": 0.3, "x": 1.0}})
+        Traceback (most recent call last):
+        ...
+        ValueError: unknown parameter rear_wheel.x; allowed in [rear_wheel]: r, m, Ixx, Iyy
+        """
         flat = _flatten(params)
         return cls(flat, name=name or str(params.get("name", "bicycle")))
 
     @classmethod
     def benchmark(cls) -> Bicycle:
-        """The benchmark bicycle of Meijaard et al. (2007), Table 1."""
+        """The benchmark bicycle of Meijaard et al. (2007), doi:10.1098/rspa.2007.1857, Table 1.
+
+        Returns
+        -------
+        Bicycle
+            Named ``"benchmark"``: wheelbase ``w = 1.02`` m, trail ``c = 0.08`` m, steer
+            axis tilt ``lam = pi/10`` rad.
+
+        Examples
+        --------
+        >>> bike = Bicycle.benchmark()
+        >>> bike["w"], bike["c"], bike["mB"]
+        (1.02, 0.08, 85.0)
+        """
         return cls.named("benchmark")
 
     @classmethod
     def named(cls, name: str) -> Bicycle:
-        """A bundled vehicle by name: see :func:`bundled_names`."""
+        """The bicycle of a bundled vehicle.
+
+        Parameters
+        ----------
+        name : str
+            One of :func:`bundled_names`.
+
+        Returns
+        -------
+        Bicycle
+            Its benchmark parameters (the vehicle file's tyre, compliance and damper
+            tables are not part of a Bicycle: see :class:`bikestab.Vehicle`).
+
+        Raises
+        ------
+        ValueError
+            If no bundled vehicle has this name.
+
+        Examples
+        --------
+        >>> bike = Bicycle.named("electra_glide")
+        >>> bike.name, bike["w"], round(bike["lam"], 6)
+        ('electra_glide', 1.5621, 0.535816)
+        """
         names = bundled_names()
         if name not in names:
             raise ValueError(f"no bundled bicycle {name!r}; bundled: {', '.join(names)}")
@@ -124,10 +212,35 @@ class Bicycle:
     def from_file(cls, path: str | Path) -> Bicycle:
         """Read a parameter file.
 
-        Formats, by extension: ``.toml`` (the layout of ``shared/reference``, or flat
-        benchmark names), ``.yml``/``.yaml`` (BicycleParameters' flat parameter sets),
-        ``.txt`` (BicycleParameters' ``*Benchmark.txt``: ``name = value+/-uncertainty``).
-        Malformed files raise ValueError naming the file and line.
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            The file. Formats, by extension: ``.toml`` (the layout of ``shared/reference``
+            and of :meth:`to_toml`, or flat benchmark names), ``.yml``/``.yaml``
+            (BicycleParameters' flat parameter sets), ``.txt`` (BicycleParameters'
+            ``*Benchmark.txt``: ``name = value+/-uncertainty``). SI units.
+
+        Returns
+        -------
+        Bicycle
+            Named after the file's ``name`` key, else the file stem (without
+            ``Benchmark`` for ``.txt``).
+
+        Raises
+        ------
+        ValueError
+            If the file does not exist, has an unknown extension, is malformed (the
+            message names the file and line) or holds an invalid parameter set.
+
+        Examples
+        --------
+        >>> import tempfile, pathlib
+        >>> with tempfile.TemporaryDirectory() as d:
+        ...     p = pathlib.Path(d) / "mine.toml"
+        ...     _ = p.write_text(Bicycle.benchmark().replace(c=0.06).to_toml())
+        ...     bike = Bicycle.from_file(p)
+        >>> bike.name, bike["c"]
+        ('benchmark', 0.06)
         """
         p = Path(path)
         if not p.is_file():
@@ -203,15 +316,52 @@ class Bicycle:
 
     @property
     def values(self) -> np.ndarray:
-        """The 26 values in the order of :data:`PARAMETER_NAMES` (read-only array)."""
+        """The 26 values in the order of :data:`PARAMETER_NAMES` [SI units].
+
+        ndarray of float, shape (26,), read-only.
+        """
         return self._values
 
     def to_dict(self) -> dict[str, float]:
-        """Flat benchmark names to values."""
+        """The parameters as a plain dictionary.
+
+        Returns
+        -------
+        dict[str, float]
+            The 26 flat benchmark names of :data:`PARAMETER_NAMES` to their values [SI units].
+
+        Examples
+        --------
+        >>> d = Bicycle.benchmark().to_dict()
+        >>> len(d), d["rF"], d["IBxz"]
+        (26, 0.35, 2.4)
+        """
         return {k: float(v) for k, v in zip(PARAMETER_NAMES, self._values, strict=True)}
 
     def replace(self, **changes: float) -> Bicycle:
-        """A copy with some parameters changed (validated), e.g. ``bike.replace(c=0.06)``."""
+        """A copy with some parameters changed (validated).
+
+        Parameters
+        ----------
+        **changes : float
+            Benchmark names to new values [SI units], e.g. ``c=0.06`` (trail [m]).
+
+        Returns
+        -------
+        Bicycle
+            The changed copy, with the same name.
+
+        Raises
+        ------
+        ValueError
+            On an unknown name or an invalid resulting parameter set.
+
+        Examples
+        --------
+        >>> bike = Bicycle.benchmark().replace(c=0.06, mB=70.0)
+        >>> bike["c"], bike["mB"]
+        (0.06, 70.0)
+        """
         d = self.to_dict()
         unknown = [k for k in changes if k not in d]
         if unknown:
@@ -229,15 +379,42 @@ class Bicycle:
         z: float = 0.0,
         inertia: tuple[float, float, float, float] | Mapping[str, Any] | None = None,
     ) -> Bicycle:
-        """A copy with a rigid lumped mass attached to ``body`` (``"rear_frame"`` or
-        ``"front_frame"``) at ``(x, z)`` [m]: the body's mass, centre of mass and inertia
-        tensor are recomputed exactly by the parallel-axis theorem (in the Rust core).
+        """A copy with a rigid lumped mass attached to a frame.
 
-        ``inertia``: None (point mass), ``(Ixx, Iyy, Izz, Ixz)`` about the mass's own
-        centre [kg m^2], or ``{"box": (lx, ly, lz)}`` for a uniform box [m] (add ``"pitch": angle`` [rad] to
-        tilt its ``lx`` edge nose up about y, e.g. along a frame tube). A negative
-        ``m`` with negated inertia removes a mass added before.
+        The body's mass, centre of mass and inertia tensor are recomputed exactly by the
+        parallel-axis theorem (in the Rust core): ``m' = m_b + m``, ``x' = (m_b x_b + m x)
+        / m'`` (likewise z), and both inertia tensors are moved to the new centre and
+        added. A negative ``m`` with negated inertia removes a mass added before.
 
+        Parameters
+        ----------
+        body : {"rear_frame", "front_frame"}
+            The body the mass is fixed to (B or H of the benchmark).
+        m : float
+            The mass [kg]; negative removes a mass (the body's mass must stay > 0).
+        x, z : float
+            Position of the mass's centre [m] (x forward, z down, from the rear contact).
+        inertia : tuple of 4 float, mapping or None, optional
+            None (point mass), ``(Ixx, Iyy, Izz, Ixz)`` about the mass's own centre
+            [kg m^2], or ``{"box": (lx, ly, lz)}`` for a uniform box with edges [m] >= 0
+            (add ``"pitch": angle`` [rad] to tilt its ``lx`` edge nose up about y, e.g.
+            along a frame tube).
+
+        Returns
+        -------
+        Bicycle
+            The changed copy, with the same name.
+
+        Raises
+        ------
+        ValueError
+            On an unknown body, a malformed ``inertia``, a negative box edge or an
+            invalid resulting body.
+        TypeError
+            On a value that is not a real number.
+
+        Examples
+        --------
         >>> bike = Bicycle.benchmark()
         >>> ebike = bike.add_mass("rear_frame", m=4.0, x=0.6, z=-0.5)
         >>> round(ebike["mB"], 3), round(ebike["xB"], 4)
@@ -268,9 +445,37 @@ class Bicycle:
         return Bicycle(dict(zip(PARAMETER_NAMES, values, strict=True)), name=self.name)
 
     def add_hub_motor(self, wheel: str = "rear", m: float = 0.0, Ixx: float = 0.0, Iyy: float = 0.0) -> Bicycle:  # noqa: N803
-        """A copy with a hub motor of mass ``m`` [kg], diametral inertia ``Ixx`` and polar
-        inertia ``Iyy`` [kg m^2] (about the axle) in the ``"front"`` or ``"rear"`` wheel.
+        """A copy with a hub motor in a wheel.
 
+        The motor sits on the axle: ``m``, ``Ixx`` and ``Iyy`` add to the wheel's mass and
+        inertias (``mF' = mF + m``, ``IFxx' = IFxx + Ixx``, ``IFyy' = IFyy + Iyy`` for the
+        front wheel); the wheel stays axisymmetric.
+
+        Parameters
+        ----------
+        wheel : {"rear", "front"}
+            The wheel (R or F of the benchmark).
+        m : float
+            Motor mass [kg].
+        Ixx : float
+            Diametral inertia about the axle centre [kg m^2].
+        Iyy : float
+            Polar inertia about the axle [kg m^2].
+
+        Returns
+        -------
+        Bicycle
+            The changed copy, with the same name.
+
+        Raises
+        ------
+        ValueError
+            On an unknown wheel or an invalid resulting wheel.
+        TypeError
+            On a value that is not a real number.
+
+        Examples
+        --------
         >>> Bicycle.benchmark().add_hub_motor("front", m=3.0, Ixx=0.02, Iyy=0.03)["mF"]
         6.0
         """
@@ -284,7 +489,23 @@ class Bicycle:
         return Bicycle(dict(zip(PARAMETER_NAMES, values, strict=True)), name=self.name)
 
     def to_toml(self) -> str:
-        """The parameter set in the nested TOML layout that :meth:`from_file` reads."""
+        """The parameter set as text in the nested TOML layout that :meth:`from_file` reads.
+
+        Returns
+        -------
+        str
+            ``name``, ``w, c, lam, g`` and the tables ``[rear_wheel]``, ``[rear_frame]``,
+            ``[front_frame]``, ``[front_wheel]`` [SI units]; values round-trip exactly.
+
+        Examples
+        --------
+        >>> for line in Bicycle.benchmark().to_toml().splitlines()[:4]:
+        ...     print(line)
+        name = "benchmark"
+        w = 1.02
+        c = 0.08
+        lam = 0.3141592653589793
+        """
         lines = [f'name = "{self.name}"']
         lines += [f"{k} = {self[k]!r}" for k in ("w", "c", "lam", "g")]
         for table, letter in _BODIES.items():
@@ -338,17 +559,48 @@ def _flatten(params: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def bundled_names() -> list[str]:
-    """Names of the vehicles shipped with bikestab."""
+    """Names of the vehicles shipped with bikestab.
+
+    Returns
+    -------
+    list of str
+        Sorted names, each accepted by :meth:`Bicycle.named` and :meth:`bikestab.Vehicle.named`.
+
+    Examples
+    --------
+    >>> bundled_names()
+    ['benchmark', 'browser_jason', 'electra_glide', 'pista_rider']
+    """
     data = resources.files("bikestab") / "data" / "vehicles"
     return sorted(p.name[:-5] for p in data.iterdir() if p.name.endswith(".toml"))
 
 
 def as_parameter_array(bikes: Any) -> np.ndarray:
-    """Stack bicycles into a ``(n, 26)`` array.
+    """Stack bicycles into one parameter array.
 
-    Accepts a :class:`Bicycle`, a sequence of them, a ``(n, 26)`` array in the order of
-    :data:`PARAMETER_NAMES`, or a mapping of parameter names to arrays (broadcast together;
-    missing names are taken from the benchmark bicycle).
+    Parameters
+    ----------
+    bikes : Bicycle, sequence of Bicycle, ndarray or mapping
+        A :class:`Bicycle`, a sequence of them, a ``(n, 26)`` (or ``(26,)``) array in the
+        order of :data:`PARAMETER_NAMES`, or a mapping of parameter names to arrays
+        (broadcast together; missing names are taken from the benchmark bicycle).
+
+    Returns
+    -------
+    ndarray of float, shape (n_bikes, 26)
+        C-contiguous parameters [SI units] (not validated here).
+
+    Raises
+    ------
+    ValueError
+        On an unknown name in a mapping.
+    TypeError
+        On a sequence that does not hold only Bicycle objects.
+
+    Examples
+    --------
+    >>> as_parameter_array({"c": [0.06, 0.08], "mB": 85.0})[:, :3].round(4).tolist()
+    [[1.02, 0.06, 0.3142], [1.02, 0.08, 0.3142]]
     """
     if isinstance(bikes, Bicycle):
         return bikes.values.reshape(1, -1)
