@@ -35,9 +35,33 @@ def _speeds(speeds: Any) -> np.ndarray:
 class Extended(ModalAnalysis):
     """The linear extended model of one bicycle with tyres and compliance.
 
-    ``tyre``: one :class:`Tyre` for both wheels, or ``(front, rear)``; default nominal.
-    ``compliance``: default nominal, ignored (and must be None) with ``rigid_front=True``.
-    ``c_delta``: steering damper [N m s/rad].
+    ``x' = A(v) x + B u`` with ``A(v) = A0 + v A1 + v^2 A2``, the Whipple bodies with
+    linear relaxed tyres and a front-frame twist joint (Doria & Roa 2017,
+    doi:10.1080/00423114.2017.1403032; bodies of Meijaard et al. 2007,
+    doi:10.1098/rspa.2007.1857). States ``phi, delta, beta, v_y, r, phidot, deltadot,
+    betadot, alpha_r, alpha_f, gamma_r, gamma_f`` (without ``beta, betadot`` when
+    ``rigid_front=True``), inputs ``u = [Tphi, Tdelta]`` [N m].
+
+    Parameters
+    ----------
+    bike : Bicycle
+        The benchmark parameters.
+    tyre : Tyre or (Tyre, Tyre) or None, optional
+        One :class:`Tyre` for both wheels, or ``(front, rear)``; None: :meth:`Tyre.nominal`.
+    compliance : Compliance or None, optional
+        The twist joint; None: :meth:`Compliance.nominal` (must be None with
+        ``rigid_front=True``).
+    rigid_front : bool, optional
+        No twist joint (10 states instead of 12).
+    c_delta : float, optional
+        Steering damper [N m s/rad], >= 0 (default 0).
+
+    Raises
+    ------
+    TypeError
+        On arguments of the wrong type.
+    ValueError
+        On a compliance with ``rigid_front=True`` or an invalid parameter (naming it).
 
     Examples
     --------
@@ -99,34 +123,133 @@ class Extended(ModalAnalysis):
 
     @property
     def n_states(self) -> int:
-        """12, or 10 with a rigid front frame."""
+        """Number of states: 12, or 10 with a rigid front frame (int)."""
         return len(self.state_names)
 
     def state_matrix(self, v: float | Any) -> np.ndarray:
-        """``A(v)``: shape (n, n) for a scalar speed, (k, n, n) for an array."""
+        """The state matrix ``A(v) = A0 + v A1 + v^2 A2``.
+
+        Parameters
+        ----------
+        v : float or array_like of float
+            Forward speed(s) [m/s], scalar or 1-D, finite.
+
+        Returns
+        -------
+        ndarray of float, shape (n_states, n_states) or (n_speeds, n_states, n_states)
+            ``A(v)`` in the order of :attr:`state_names` [SI units]; 2-D for a scalar speed.
+
+        Raises
+        ------
+        ValueError
+            On bad speeds.
+
+        Examples
+        --------
+        >>> model = Extended(Bicycle.benchmark())
+        >>> model.state_matrix(5.0).shape, model.state_matrix([1.0, 2.0]).shape
+        ((12, 12), (2, 12, 12))
+        """
         a = _core.extended_state_matrices(*self._args, _speeds(v))
         return a[0] if np.ndim(v) == 0 else a
 
     def input_matrix(self) -> np.ndarray:
-        """``B`` (n x 2) for ``[Tphi, Tdelta]`` [N m]."""
+        """The input matrix ``B`` for ``u = [Tphi, Tdelta]`` [N m].
+
+        Returns
+        -------
+        ndarray of float, shape (n_states, 2)
+            ``B`` in the order of :attr:`state_names` [state unit / (N m s)].
+
+        Examples
+        --------
+        >>> Extended(Bicycle.benchmark()).input_matrix().shape
+        (12, 2)
+        """
         return _core.extended_input_matrix(*self._args)
 
     def lateral_force_input(self, x: float, z: float) -> np.ndarray:
-        """Input column (n,) of a lateral force [N] (positive right) on the rear frame at
-        ``(x, z)`` [m], e.g. the saddle."""
+        """The input column of a lateral force on the rear frame, e.g. at the saddle.
+
+        Parameters
+        ----------
+        x, z : float
+            Point of application [m] (x forward, z down, from the rear contact point).
+
+        Returns
+        -------
+        ndarray of float, shape (n_states,)
+            ``b`` with ``x' = A(v) x + b F`` for a force ``F`` [N], positive to the right.
+
+        Examples
+        --------
+        >>> b = Extended(Bicycle.benchmark()).lateral_force_input(0.3, -0.9)
+        >>> b.shape, round(float(b[3]), 4)
+        ((12,), 0.0097)
+        """
         return _core.extended_lateral_force_input(*self._args, float(x), float(z))
 
     def mass_matrix(self) -> np.ndarray:
-        """Mechanical mass matrix on the speeds ``v_y, r, phidot, deltadot[, betadot]``."""
+        """The mechanical mass matrix on the speeds ``v_y, r, phidot, deltadot[, betadot]``.
+
+        Returns
+        -------
+        ndarray of float, shape (5, 5) or (4, 4)
+            Symmetric positive definite [kg, kg m, kg m^2 blocks]; (4, 4) with a rigid
+            front frame.
+
+        Examples
+        --------
+        >>> mm = Extended(Bicycle.benchmark()).mass_matrix()
+        >>> mm.shape, round(float(mm[0, 0]), 3)
+        ((5, 5), 94.0)
+        """
         return _core.extended_mechanics(*self._args)[0]
 
     def gravity_stiffness(self) -> np.ndarray:
-        """Gravity stiffness ``g K0`` on ``phi, delta[, beta]``."""
+        """The gravity stiffness ``g K0`` on ``phi, delta[, beta]``.
+
+        Returns
+        -------
+        ndarray of float, shape (3, 3) or (2, 2)
+            Symmetric [N m/rad]; (2, 2) with a rigid front frame (then ``g K0`` of the
+            benchmark, Meijaard et al. 2007, doi:10.1098/rspa.2007.1857).
+
+        Examples
+        --------
+        >>> k = Extended(Bicycle.benchmark(), rigid_front=True).gravity_stiffness()
+        >>> (k / 9.81).round(6).tolist()
+        [[-80.95, -2.599517], [-2.599517, -0.803295]]
+        """
         return _core.extended_mechanics(*self._args)[1]
 
     def eigenvalues(self, speeds: Any, threads: int | None = None) -> np.ndarray:
-        """Eigenvalues of ``A(v)``, shape (n_speeds, n), each row sorted by real part
-        (a complex pair with ``+im`` first) [1/s]."""
+        """Eigenvalues of ``A(v) = A0 + v A1 + v^2 A2`` at many speeds.
+
+        Parameters
+        ----------
+        speeds : float or array_like of float
+            Forward speeds [m/s], scalar or 1-D, finite.
+        threads : int or None, optional
+            Worker threads (None: all cores); results do not depend on it.
+
+        Returns
+        -------
+        ndarray of complex, shape (n_speeds, n_states)
+            Eigenvalues [1/s], each row sorted by real part (a complex pair with ``+im``
+            first). Not tracked or labelled: see :meth:`sweep` for modes.
+
+        Raises
+        ------
+        ValueError
+            On bad speeds.
+
+        Examples
+        --------
+        >>> ev = Extended(Bicycle.benchmark()).eigenvalues([5.0, 10.0])
+        >>> ev.shape, ev.real.max(axis=1).round(4).tolist()
+        ((2, 12), [1.8122, -1.3443])
+        """
         return _core.extended_eigenvalues(*self._args, _speeds(speeds), threads)[0]
 
     def _core_state_space(self) -> Any:
@@ -134,8 +257,36 @@ class Extended(ModalAnalysis):
         return _core.extended_state_space(*self._args)
 
     def simulate(self, t_end: float, dt_out: float = 0.001, **kw: Any) -> Any:
-        """Time response: see :func:`bikestab.sim.simulate` (``speed=`` is required;
-        ``disturbance``, ``tyres``, ``x0``, ``saturation``, ``method``, ``rtol``, ``atol``)."""
+        """Time response of this model: ``simulate(self, t_end, dt_out, **kw)``.
+
+        Parameters
+        ----------
+        t_end : float
+            End time [s], > 0.
+        dt_out : float, optional
+            Output sample interval [s], > 0 (default 1 ms).
+        **kw
+            Keywords of :func:`bikestab.sim.simulate`: ``speed`` (required, [m/s] or a
+            ``(times, speeds)`` profile), ``disturbance``, ``tyres`` (``"linear"`` or
+            ``"saturating"``), ``x0``, ``saturation``, ``method``, ``rtol``, ``atol``.
+
+        Returns
+        -------
+        Response
+            ``frame`` indexed by ``t`` [s]: the states, tyre loads ``Fy_r, Fy_f`` [N] and
+            ``Mz_r, Mz_f`` [N m], ``input`` and ``speed`` [m/s].
+
+        Raises
+        ------
+        ValueError
+            On a bad keyword value (see :func:`bikestab.sim.simulate`).
+
+        Examples
+        --------
+        >>> r = Extended(Bicycle.benchmark()).simulate(2.0, 0.01, speed=5.0)
+        >>> r.frame.shape, list(r.frame.columns[-6:])
+        ((201, 18), ['Fy_r', 'Fy_f', 'Mz_r', 'Mz_f', 'input', 'speed'])
+        """
         from bikestab.sim import simulate
 
         return simulate(self, t_end, dt_out, **kw)
