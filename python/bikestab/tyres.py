@@ -59,6 +59,36 @@ def _check_keys(kind: str, given: Mapping[str, Any], allowed: tuple[str, ...]) -
 class Tyre:
     """Linear tyre coefficients normalised by static load (see the module docstring).
 
+    ``Fy = Fz (C_alpha a' + C_gamma g')``, ``Mz = Fz (-C_Malpha a' + C_Mgamma g')``,
+    ``Mx = -Fz C_Mx g`` and ``(sigma_alpha / v) da'/dt + a' = a`` (Doria & Roa 2017,
+    doi:10.1080/00423114.2017.1403032, Table 4).
+
+    Parameters
+    ----------
+    C_alpha : float
+        Cornering stiffness per load [1/rad], >= 0.
+    C_gamma : float
+        Camber stiffness per load [1/rad], >= 0.
+    C_Malpha : float
+        Self-aligning moment stiffness per load [m/rad], >= 0.
+    C_Mgamma : float
+        Twisting moment stiffness per load [m/rad], >= 0.
+    C_Mx : float
+        Overturning moment coefficient per load [m/rad], >= 0.
+    sigma_alpha : float
+        Slip relaxation length [m], > 0.
+    sigma_gamma : float or None, optional
+        Camber relaxation length [m], > 0; None: ``0.1 sigma_alpha``.
+
+    Raises
+    ------
+    TypeError
+        On a value that is not a real number.
+    ValueError
+        On a value out of range (naming it).
+
+    Examples
+    --------
     >>> t = Tyre.nominal()
     >>> t.C_alpha, t.sigma_gamma
     (12.753, 0.0075)
@@ -84,18 +114,73 @@ class Tyre:
 
     @classmethod
     def nominal(cls) -> Tyre:
-        """Nominal values of Doria & Roa (2017), Table 4 (``sigma_gamma = 0.1 sigma_alpha``)."""
+        """The nominal tyre of Doria & Roa (2017), doi:10.1080/00423114.2017.1403032, Table 4.
+
+        Returns
+        -------
+        Tyre
+            With ``sigma_gamma = 0.1 sigma_alpha``.
+
+        Examples
+        --------
+        >>> t = Tyre.nominal()
+        >>> t.C_alpha, t.C_Malpha, t.sigma_alpha
+        (12.753, 0.312, 0.075)
+        """
         return cls.from_dict(_level("nominal"))
 
     @classmethod
     def level(cls, which: str) -> Tyre:
-        """The ``'low'``, ``'nominal'`` or ``'high'`` level of every tyre factor of Table 4."""
+        """One level of every tyre factor of Doria & Roa (2017), Table 4.
+
+        Parameters
+        ----------
+        which : {"low", "nominal", "high"}
+            The level.
+
+        Returns
+        -------
+        Tyre
+            Every coefficient at that level (``sigma_gamma = 0.1 sigma_alpha``).
+
+        Raises
+        ------
+        ValueError
+            On another level name.
+
+        Examples
+        --------
+        >>> Tyre.level("low").C_alpha, Tyre.level("high").C_alpha
+        (9.565, 15.941)
+        """
         return cls.from_dict(_level(which))
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> Tyre:
-        """From a mapping; keys that are not tyre parameters are ignored only if they are
-        compliance parameters (so one factor row can feed both)."""
+        """A tyre from a mapping of its coefficients.
+
+        Parameters
+        ----------
+        d : Mapping[str, float]
+            Names of :data:`TYRE_NAMES` to values (``sigma_gamma`` optional); keys that
+            are compliance parameters are ignored (so one factor row can feed both).
+
+        Returns
+        -------
+        Tyre
+            The validated tyre.
+
+        Raises
+        ------
+        ValueError
+            On an unknown or missing name, or a value out of range.
+
+        Examples
+        --------
+        >>> d = {**Tyre.nominal().to_dict(), "k_beta": 2800.0}
+        >>> Tyre.from_dict(d) == Tyre.nominal()
+        True
+        """
         _check_keys("tyre", {k: v for k, v in d.items() if k not in COMPLIANCE_NAMES}, TYRE_NAMES)
         missing = [k for k in TYRE_NAMES if k not in d and k != "sigma_gamma"]
         if missing:
@@ -104,12 +189,36 @@ class Tyre:
 
     @property
     def values(self) -> np.ndarray:
-        """Values in the order of :data:`TYRE_NAMES`."""
+        """Values in the order of :data:`TYRE_NAMES`: ndarray of float, shape (7,) [1/rad, m/rad, m]."""
         return np.array([getattr(self, k) for k in TYRE_NAMES], dtype=float)
 
     def replace(self, **changes: float) -> Tyre:
-        """A copy with changes; changing ``sigma_alpha`` alone keeps ``sigma_gamma`` at
-        0.1 sigma_alpha only if it was at that default before."""
+        """A copy with some coefficients changed (validated).
+
+        Changing ``sigma_alpha`` alone keeps ``sigma_gamma`` at 0.1 sigma_alpha only if it
+        was at that default before.
+
+        Parameters
+        ----------
+        **changes : float
+            Names of :data:`TYRE_NAMES` to new values.
+
+        Returns
+        -------
+        Tyre
+            The changed copy.
+
+        Raises
+        ------
+        ValueError
+            On an unknown name or a value out of range.
+
+        Examples
+        --------
+        >>> t = Tyre.nominal().replace(sigma_alpha=0.1)
+        >>> t.sigma_alpha, round(t.sigma_gamma, 12)
+        (0.1, 0.01)
+        """
         _check_keys("tyre", changes, TYRE_NAMES)
         if "sigma_alpha" in changes and "sigma_gamma" not in changes:
             if abs(self.sigma_gamma - 0.1 * self.sigma_alpha) <= 1e-15 * self.sigma_alpha:  # type: ignore[operator]
@@ -117,7 +226,18 @@ class Tyre:
         return replace(self, **changes)
 
     def to_dict(self) -> dict[str, float]:
-        """Parameter names to values."""
+        """The coefficients as a plain dictionary.
+
+        Returns
+        -------
+        dict[str, float]
+            Names of :data:`TYRE_NAMES` to values.
+
+        Examples
+        --------
+        >>> Tyre.nominal().to_dict()["C_gamma"]
+        1.149
+        """
         return asdict(self)
 
 
@@ -125,6 +245,28 @@ class Tyre:
 class Compliance:
     """Front-frame twist compliance (see the module docstring).
 
+    A twist joint between front frame and front wheel, axis in the plane of symmetry
+    perpendicular to the steer axis, ``h_beta`` above the front wheel centre (Doria & Roa
+    2017, doi:10.1080/00423114.2017.1403032).
+
+    Parameters
+    ----------
+    k_beta : float
+        Twist stiffness [N m/rad], > 0.
+    c_beta : float
+        Twist damping [N m s/rad], >= 0.
+    h_beta : float
+        Height of the twist axis above the front wheel centre [m].
+
+    Raises
+    ------
+    TypeError
+        On a value that is not a real number.
+    ValueError
+        On a value out of range (naming it).
+
+    Examples
+    --------
     >>> Compliance.nominal()
     Compliance(k_beta=2800.0, c_beta=25.0, h_beta=0.32)
     """
@@ -143,17 +285,70 @@ class Compliance:
 
     @classmethod
     def nominal(cls) -> Compliance:
-        """Nominal values of Doria & Roa (2017), Table 4."""
+        """The nominal compliance of Doria & Roa (2017), doi:10.1080/00423114.2017.1403032, Table 4.
+
+        Returns
+        -------
+        Compliance
+            ``k_beta`` [N m/rad], ``c_beta`` [N m s/rad], ``h_beta`` [m].
+
+        Examples
+        --------
+        >>> Compliance.nominal().k_beta
+        2800.0
+        """
         return cls.from_dict(_level("nominal"))
 
     @classmethod
     def level(cls, which: str) -> Compliance:
-        """The ``'low'``, ``'nominal'`` or ``'high'`` level of Table 4."""
+        """One level of the compliance factors of Doria & Roa (2017), Table 4.
+
+        Parameters
+        ----------
+        which : {"low", "nominal", "high"}
+            The level.
+
+        Returns
+        -------
+        Compliance
+            Every compliance parameter at that level.
+
+        Raises
+        ------
+        ValueError
+            On another level name.
+
+        Examples
+        --------
+        >>> Compliance.level("low")
+        Compliance(k_beta=2100.0, c_beta=19.0, h_beta=0.24)
+        """
         return cls.from_dict(_level(which))
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> Compliance:
-        """From a mapping; tyre parameter names are ignored."""
+        """A compliance from a mapping of its parameters.
+
+        Parameters
+        ----------
+        d : Mapping[str, float]
+            ``k_beta``, ``c_beta``, ``h_beta`` to values; tyre parameter names are ignored.
+
+        Returns
+        -------
+        Compliance
+            The validated compliance.
+
+        Raises
+        ------
+        ValueError
+            On an unknown or missing name, or a value out of range.
+
+        Examples
+        --------
+        >>> Compliance.from_dict({"k_beta": 3000.0, "c_beta": 20.0, "h_beta": 0.3, "C_alpha": 12.0})
+        Compliance(k_beta=3000.0, c_beta=20.0, h_beta=0.3)
+        """
         _check_keys("compliance", {k: v for k, v in d.items() if k not in TYRE_NAMES}, COMPLIANCE_NAMES)
         missing = [k for k in COMPLIANCE_NAMES if k not in d]
         if missing:
@@ -162,14 +357,46 @@ class Compliance:
 
     @property
     def values(self) -> np.ndarray:
-        """Values in the order of :data:`COMPLIANCE_NAMES`."""
+        """Values in the order of :data:`COMPLIANCE_NAMES`: ndarray of float, shape (3,) [N m/rad, N m s/rad, m]."""
         return np.array([getattr(self, k) for k in COMPLIANCE_NAMES], dtype=float)
 
     def replace(self, **changes: float) -> Compliance:
-        """A copy with changes."""
+        """A copy with some parameters changed (validated).
+
+        Parameters
+        ----------
+        **changes : float
+            Names of :data:`COMPLIANCE_NAMES` to new values.
+
+        Returns
+        -------
+        Compliance
+            The changed copy.
+
+        Raises
+        ------
+        ValueError
+            On an unknown name or a value out of range.
+
+        Examples
+        --------
+        >>> Compliance.nominal().replace(k_beta=1e5).k_beta
+        100000.0
+        """
         _check_keys("compliance", changes, COMPLIANCE_NAMES)
         return replace(self, **changes)
 
     def to_dict(self) -> dict[str, float]:
-        """Parameter names to values."""
+        """The parameters as a plain dictionary.
+
+        Returns
+        -------
+        dict[str, float]
+            ``k_beta``, ``c_beta``, ``h_beta`` to values.
+
+        Examples
+        --------
+        >>> Compliance.nominal().to_dict()
+        {'k_beta': 2800.0, 'c_beta': 25.0, 'h_beta': 0.32}
+        """
         return asdict(self)
