@@ -6,10 +6,36 @@ import numpy as np
 
 
 def speed_range(start: float, stop: float, step: float) -> np.ndarray:
-    """Speeds from ``start`` to ``stop`` inclusive in steps of ``step`` [m/s].
+    """Speeds from ``start`` to ``stop`` inclusive in steps of ``step``.
 
+    ``start + step * k`` for ``k = 0, 1, ...`` while ``<= stop`` (1e-9 relative slack),
+    with ``stop`` itself appended (or snapped to) when the steps do not land on it.
+
+    Parameters
+    ----------
+    start : float
+        First speed [m/s], finite.
+    stop : float
+        Last speed [m/s], finite, ``>= start``; always included.
+    step : float
+        Spacing [m/s], finite, > 0.
+
+    Returns
+    -------
+    ndarray of float, shape (n_speeds,)
+        Increasing speeds [m/s].
+
+    Raises
+    ------
+    ValueError
+        On a value that is not finite, ``step <= 0`` or ``stop < start``.
+
+    Examples
+    --------
     >>> speed_range(0, 1, 0.25).tolist()
     [0.0, 0.25, 0.5, 0.75, 1.0]
+    >>> speed_range(0, 1, 0.3).round(12).tolist()
+    [0.0, 0.3, 0.6, 0.9, 1.0]
     """
     for name, value in (("start", start), ("stop", stop), ("step", step)):
         if not np.isfinite(value):
@@ -28,9 +54,26 @@ def speed_range(start: float, stop: float, step: float) -> np.ndarray:
 
 
 def parse_speeds(spec: str | float | np.ndarray) -> np.ndarray:
-    """Parse ``"start:stop:step"`` (stop included), ``"start:stop"`` (step 0.01) or a
-    single number into an array of speeds [m/s].
+    """Parse a speed specification into an array of speeds.
 
+    Parameters
+    ----------
+    spec : str, float or ndarray
+        ``"start:stop:step"`` (stop included, see :func:`speed_range`), ``"start:stop"``
+        (step 0.01), a single number, or an array of speeds [m/s].
+
+    Returns
+    -------
+    ndarray of float, shape (n_speeds,)
+        The speeds [m/s].
+
+    Raises
+    ------
+    ValueError
+        On a malformed string or a speed that is not finite.
+
+    Examples
+    --------
     >>> parse_speeds("0:10:2.5").tolist()
     [0.0, 2.5, 5.0, 7.5, 10.0]
     """
