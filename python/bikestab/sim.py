@@ -64,9 +64,24 @@ def _real(name: str, value: Any) -> float:
 class Saturation:
     """Magic-Formula saturation ``Y(s) = D sin(C atan(s / (C D)))`` of both tyres.
 
-    ``force_D`` is a friction coefficient, ``moment_D`` a length [m]; ``*_C`` are the
-    shape factors. Defaults come from the Rust core (see the module docstring).
+    ``Y'(0) = 1``, so small motions equal the linear model (Pacejka, *Tire and Vehicle
+    Dynamics*, 3rd ed. 2012, sec. 4.3.2). Defaults come from the Rust core (see the module
+    docstring).
 
+    Parameters
+    ----------
+    force_D : float, optional
+        Peak of the normalised lateral force ``Fy / Fz``: a friction coefficient [-], > 0
+        (default 1.0).
+    force_C : float, optional
+        Shape factor of the force [-], > 0 (default 1.3).
+    moment_D : float, optional
+        Peak of the normalised aligning moment ``Mz / Fz`` [m], > 0 (default 0.017).
+    moment_C : float, optional
+        Shape factor of the moment [-], > 0 (default 2.4).
+
+    Examples
+    --------
     >>> Saturation()
     Saturation(force_D=1.0, force_C=1.3, moment_D=0.017, moment_C=2.4)
     """
@@ -77,6 +92,23 @@ class Saturation:
     moment_C: float = field(default_factory=lambda: _core.sim_saturation_defaults()[3])
 
     def values(self) -> list[float]:
+        """The four factors in field order.
+
+        Returns
+        -------
+        list of float
+            ``[force_D, force_C, moment_D [m], moment_C]``.
+
+        Raises
+        ------
+        TypeError
+            On a factor that is not a real number.
+
+        Examples
+        --------
+        >>> Saturation(force_D=0.8).values()
+        [0.8, 1.3, 0.017, 2.4]
+        """
         return [_real(k, v) for k, v in asdict(self).items()]
 
 
@@ -95,6 +127,38 @@ class Disturbance:
     - ``"table"``: piecewise linear through ``table = (times, values)``, zero outside
       (a repeated time is a jump);
     - ``"none"``: free response from ``x0``.
+
+    Parameters
+    ----------
+    kind : {"impulse", "pulse", "sine", "table", "none"}, optional
+        The signal (default ``"impulse"``).
+    input : {"Tdelta", "Tphi", "lateral"}, optional
+        Where it enters (default ``"Tdelta"``).
+    amplitude : float, optional
+        Amplitude [N m or N; N m s or N s for an impulse] (default 0.5).
+    frequency : float, optional
+        Sine frequency [Hz] (default 2.0).
+    start : float, optional
+        Start time [s] (default 0).
+    cycles : float, optional
+        Number of sine cycles (default 1).
+    duration : float, optional
+        Pulse duration [s] (default 0.05).
+    point : (float, float) or None, optional
+        ``(x, z)`` of a lateral force [m]; None: ``(xB, zB)``.
+    table : (sequence of float, sequence of float) or None, optional
+        ``(times [s], values)`` of a ``"table"`` signal.
+
+    Raises
+    ------
+    ValueError
+        On an unknown kind or input, or a ``"table"`` kind without ``table``.
+
+    Examples
+    --------
+    >>> d = Disturbance("sine", "Tdelta", amplitude=2.0, frequency=1.0, cycles=3)
+    >>> d.end
+    3.0
     """
 
     kind: str = "impulse"
@@ -117,17 +181,74 @@ class Disturbance:
 
     @classmethod
     def steer_impulse(cls, magnitude: float = 0.5, time: float = 0.0) -> Disturbance:
-        """A steer-torque impulse [N m s] (default 0.5 N m s at t = 0)."""
+        """A steer-torque impulse ``magnitude * dirac(t - time)``.
+
+        Parameters
+        ----------
+        magnitude : float, optional
+            Impulse [N m s] (default 0.5).
+        time : float, optional
+            When [s] (default 0).
+
+        Returns
+        -------
+        Disturbance
+            ``kind="impulse"``, ``input="Tdelta"``.
+
+        Examples
+        --------
+        >>> d = Disturbance.steer_impulse(1.0, time=0.2)
+        >>> d.kind, d.input, d.amplitude, d.end
+        ('impulse', 'Tdelta', 1.0, 0.2)
+        """
         return cls("impulse", "Tdelta", amplitude=magnitude, start=time)
 
     @classmethod
     def roll_impulse(cls, magnitude: float = 5.0, time: float = 0.0) -> Disturbance:
-        """A roll-torque impulse [N m s] on the rear frame."""
+        """A roll-torque impulse on the rear frame, ``magnitude * dirac(t - time)``.
+
+        Parameters
+        ----------
+        magnitude : float, optional
+            Impulse [N m s] (default 5.0).
+        time : float, optional
+            When [s] (default 0).
+
+        Returns
+        -------
+        Disturbance
+            ``kind="impulse"``, ``input="Tphi"``.
+
+        Examples
+        --------
+        >>> Disturbance.roll_impulse().amplitude
+        5.0
+        """
         return cls("impulse", "Tphi", amplitude=magnitude, start=time)
 
     @classmethod
     def steer_pulse(cls, amplitude: float = 10.0, duration: float = 0.05, start: float = 0.0) -> Disturbance:
-        """A rectangular steer-torque pulse [N m] of ``duration`` [s]."""
+        """A rectangular steer-torque pulse.
+
+        Parameters
+        ----------
+        amplitude : float, optional
+            Torque [N m] (default 10).
+        duration : float, optional
+            Length [s] (default 0.05).
+        start : float, optional
+            Start time [s] (default 0).
+
+        Returns
+        -------
+        Disturbance
+            ``kind="pulse"``, ``input="Tdelta"``.
+
+        Examples
+        --------
+        >>> Disturbance.steer_pulse(20.0, duration=0.1, start=0.5).end
+        0.6
+        """
         return cls("pulse", "Tdelta", amplitude=amplitude, start=start, duration=duration)
 
     @classmethod
@@ -139,7 +260,32 @@ class Disturbance:
         start: float = 0.0,
         cycles: float = 1.0,
     ) -> Disturbance:
-        """One cycle of a sine lateral force at the saddle (default 100 lbf, 2 Hz)."""
+        """A sine lateral force at the saddle, ``amplitude sin(2 pi frequency (t - start))``.
+
+        Parameters
+        ----------
+        amplitude : float, optional
+            Force [N], positive right (default 100 lbf = 444.822 N).
+        frequency : float, optional
+            [Hz] (default 2).
+        point : (float, float) or None, optional
+            ``(x, z)`` on the rear frame [m]; None: its mass centre ``(xB, zB)``.
+        start : float, optional
+            Start time [s] (default 0).
+        cycles : float, optional
+            Number of cycles (default 1).
+
+        Returns
+        -------
+        Disturbance
+            ``kind="sine"``, ``input="lateral"``.
+
+        Examples
+        --------
+        >>> d = Disturbance.saddle_sine()
+        >>> round(d.amplitude, 3), d.frequency, d.end
+        (444.822, 2.0, 0.5)
+        """
         return cls(
             "sine",
             "lateral",
@@ -158,12 +304,58 @@ class Disturbance:
         input: str = "Tdelta",
         point: tuple[float, float] | None = None,
     ) -> Disturbance:
-        """Any tabulated input, piecewise linear (evaluated in Rust)."""
+        """Any tabulated input, piecewise linear (evaluated in Rust), zero outside.
+
+        Parameters
+        ----------
+        times : sequence of float
+            Sample times [s], non-decreasing (a repeated time is a jump).
+        values : sequence of float
+            Input values at ``times`` [N m, or N for ``"lateral"``].
+        input : {"Tdelta", "Tphi", "lateral"}, optional
+            Where it enters (default ``"Tdelta"``).
+        point : (float, float) or None, optional
+            ``(x, z)`` of a lateral force [m]; None: ``(xB, zB)``.
+
+        Returns
+        -------
+        Disturbance
+            ``kind="table"``.
+
+        Examples
+        --------
+        >>> d = Disturbance.tabulated([0.0, 0.1, 0.2], [0.0, 5.0, 0.0])
+        >>> d.kind, d.end
+        ('table', 0.2)
+        """
         return cls("table", input, point=point, table=(list(map(float, times)), list(map(float, values))))
 
     @classmethod
     def named(cls, name: str) -> Disturbance:
-        """One of :data:`DISTURBANCE_NAMES` with its defaults."""
+        """A named disturbance with its defaults.
+
+        Parameters
+        ----------
+        name : str
+            One of :data:`DISTURBANCE_NAMES`: ``"steer-impulse"``, ``"steer-pulse"``,
+            ``"saddle-sine"``, ``"roll-impulse"``, ``"none"``.
+
+        Returns
+        -------
+        Disturbance
+            As :meth:`steer_impulse`, :meth:`steer_pulse`, :meth:`saddle_sine`,
+            :meth:`roll_impulse` or ``Disturbance("none")``.
+
+        Raises
+        ------
+        ValueError
+            On another name.
+
+        Examples
+        --------
+        >>> Disturbance.named("steer-pulse").amplitude
+        10.0
+        """
         makers = {
             "steer-impulse": cls.steer_impulse,
             "steer-pulse": cls.steer_pulse,
@@ -193,12 +385,34 @@ class Disturbance:
 class Metrics:
     """Envelope metrics of one state's free response (DESIGN.md "Time domain").
 
-    ``t_half`` / ``t_double``: time for the peak envelope to halve / double [s] (NaN
-    unless the response oscillates and decays / grows); ``exponent``: fitted envelope
-    exponent [1/s] (of ``|y|`` when it does not oscillate); ``frequency`` [Hz];
-    ``damping_ratio``; ``initial_amplitude`` and ``initial_time``: the first peak of the
-    fit (the peak of the second cycle after the disturbance ends); ``peaks``: number of
-    peaks fitted.
+    The peaks after the disturbance are fitted by ``A exp(exponent t)``, so
+    ``t_half = ln 2 / -exponent`` and the damping ratio is ``-exponent / sqrt(exponent^2
+    + (2 pi frequency)^2)``.
+
+    Attributes
+    ----------
+    t_half, t_double : float
+        Time for the peak envelope to halve / double [s] (NaN unless the response
+        oscillates and decays / grows).
+    exponent : float
+        Fitted envelope exponent [1/s] (of ``|y|`` when it does not oscillate).
+    frequency : float
+        Oscillation frequency [Hz] (NaN if it does not oscillate).
+    damping_ratio : float
+        [-], NaN if it does not oscillate.
+    initial_amplitude, initial_time : float
+        The first peak of the fit [state unit], [s] (the peak of the second cycle after
+        the disturbance ends).
+    peaks : int
+        Number of peaks fitted.
+
+    Examples
+    --------
+    >>> from bikestab import Bicycle, Extended
+    >>> model = Extended(Bicycle.named("pista_rider"), rigid_front=True)
+    >>> m = model.simulate(10.0, 0.001, speed=13.0).metrics()
+    >>> round(m.t_half, 3), round(m.damping_ratio, 3), m.peaks
+    (0.318, 0.344, 17)
     """
 
     t_half: float
@@ -217,13 +431,43 @@ class Metrics:
         return cls(**d)
 
     def to_dict(self) -> dict[str, float]:
+        """The metrics as a plain dictionary.
+
+        Returns
+        -------
+        dict[str, float]
+            :data:`METRIC_NAMES` to values (units as the attributes).
+
+        Examples
+        --------
+        >>> Metrics(0.3, float("nan"), -2.0, 1.0, 0.3, 0.01, 1.4, 12).to_dict()["peaks"]
+        12
+        """
         return asdict(self)
 
 
 @dataclass(frozen=True)
 class Spectrogram:
-    """Power spectral density of one state over time: ``power[i, j]`` at
-    ``frequencies[i]`` [Hz] and window centre ``times[j]`` [s]."""
+    """Power spectral density of one state over time.
+
+    Attributes
+    ----------
+    frequencies : ndarray of float, shape (n_freqs,)
+        [Hz].
+    times : ndarray of float, shape (n_windows,)
+        Window centres [s].
+    power : ndarray of float, shape (n_freqs, n_windows)
+        PSD at ``frequencies[i]`` and ``times[j]`` [state unit^2 / Hz].
+    state : str
+        The state's name.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> s = Spectrogram(np.array([0.0, 1.0, 2.0]), np.array([0.5]), np.array([[9.0], [1.0], [4.0]]), "delta")
+    >>> s.dominant_frequency().tolist()
+    [2.0]
+    """
 
     frequencies: np.ndarray
     times: np.ndarray
@@ -231,13 +475,51 @@ class Spectrogram:
     state: str
 
     def dominant_frequency(self) -> np.ndarray:
-        """The frequency of largest power in each window [Hz] (the DC bin excluded)."""
+        """The frequency of largest power in each window (the DC bin excluded).
+
+        Returns
+        -------
+        ndarray of float, shape (n_windows,)
+            [Hz].
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> s = Spectrogram(np.array([0.0, 1.0]), np.array([0.5, 1.5]), np.array([[9.0, 9.0], [1.0, 2.0]]), "phi")
+        >>> s.dominant_frequency().tolist()
+        [1.0, 1.0]
+        """
         return self.frequencies[1:][np.argmax(self.power[1:], axis=0)]
 
 
 class Response:
-    """A simulated response: ``frame`` (DataFrame indexed by time ``t`` [s]: states
-    [rad, m/s, rad/s], tyre loads [N, N m], ``input``, ``speed`` [m/s]) plus the setup."""
+    """A simulated response and its setup (returned by :func:`simulate`).
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        Indexed by time ``t`` [s]: states [rad, m/s, rad/s], tyre loads ``Fy_r, Fy_f`` [N]
+        and ``Mz_r, Mz_f`` [N m] (extended model), ``input`` [N m or N], ``speed`` [m/s].
+    state_names : tuple of str
+        The model's states, in column order.
+    disturbance : Disturbance
+        The disturbance applied.
+    tyres : str
+        ``"linear"`` or ``"saturating"``.
+    info : Mapping[str, Any]
+        Integrator statistics: ``steps``, ``rejected``, ``exact`` (matrix exponential used).
+    title : str, optional
+        Title of the figures.
+
+    Examples
+    --------
+    >>> from bikestab import Bicycle, Whipple
+    >>> r = Whipple(Bicycle.benchmark()).simulate(5.0, 0.01, speed=5.0)
+    >>> r
+    Response(501 samples, t_end=5 s, impulse Tdelta, tyres=linear)
+    >>> r.info["exact"], r.frame.index.name
+    (True, 't')
+    """
 
     def __init__(
         self,
@@ -262,7 +544,34 @@ class Response:
         )
 
     def metrics(self, state: str = "phi") -> Metrics:
-        """Envelope metrics of ``state`` (default the roll angle) after the disturbance."""
+        """Envelope metrics of one state after the disturbance ends.
+
+        Parameters
+        ----------
+        state : str, optional
+            A column of :attr:`frame` (default ``"phi"``, the roll angle).
+
+        Returns
+        -------
+        Metrics
+            ``t_half`` [s], ``exponent`` [1/s], ``frequency`` [Hz], damping ratio, ...
+
+        Raises
+        ------
+        ValueError
+            On an unknown column.
+
+        Examples
+        --------
+        The fitted envelope matches the weave eigenvalue ``-2.182 +- 5.955i`` 1/s
+        (``5.955 / 2 pi = 0.948`` Hz):
+
+        >>> from bikestab import Bicycle, Extended
+        >>> model = Extended(Bicycle.named("pista_rider"), rigid_front=True)
+        >>> m = model.simulate(10.0, 0.001, speed=13.0).metrics("phi")
+        >>> round(m.exponent, 3), round(m.frequency, 3)
+        (-2.182, 0.948)
+        """
         if state not in self.frame.columns:
             raise ValueError(f"state {state!r}: allowed {', '.join(self.frame.columns)}")
         t = np.ascontiguousarray(self.frame.index.to_numpy(dtype=float))
@@ -270,9 +579,38 @@ class Response:
         return Metrics._from_row(_core.sim_envelope_metrics(t, y, float(self.disturbance.end)))
 
     def spectrogram(self, state: str = "delta", window_s: float = 2.0, overlap: float = 0.9) -> Spectrogram:
-        """Spectrogram of ``state`` with ``scipy.signal.spectrogram`` (Hann windows of
-        ``window_s`` seconds, overlapping by the fraction ``overlap``, linear detrend).
-        Needs scipy (imported here only)."""
+        """Spectrogram of one state with ``scipy.signal.spectrogram``.
+
+        Hann windows of ``window_s`` seconds, overlapping by the fraction ``overlap``,
+        linear detrend, PSD scaling. Needs scipy (imported here only).
+
+        Parameters
+        ----------
+        state : str, optional
+            A column of :attr:`frame` (default ``"delta"``).
+        window_s : float, optional
+            Window length [s] (default 2; at least 8 samples, at most the record).
+        overlap : float, optional
+            Overlap fraction, in [0, 1) (default 0.9).
+
+        Returns
+        -------
+        Spectrogram
+            ``power`` of shape (n_freqs, n_windows) [state unit^2 / Hz].
+
+        Raises
+        ------
+        ValueError
+            On an unknown column or ``overlap`` outside [0, 1).
+
+        Examples
+        --------
+        >>> from bikestab import Bicycle, Extended
+        >>> model = Extended(Bicycle.named("pista_rider"), rigid_front=True)
+        >>> sp = model.simulate(10.0, 0.01, speed=13.0).spectrogram("delta", window_s=2.0)
+        >>> sp.power.shape, float(sp.frequencies[1])
+        ((101, 41), 0.5)
+        """
         from scipy import signal
 
         if state not in self.frame.columns:
@@ -295,7 +633,26 @@ class Response:
         return Spectrogram(f, tt + t[0], p, state)
 
     def plot(self, states: Sequence[str] | None = None) -> Any:
-        """Time histories (default roll, steer, twist if present, yaw rate)."""
+        """Time histories, one panel per state (angles in degrees).
+
+        Parameters
+        ----------
+        states : sequence of str or None, optional
+            Columns of :attr:`frame`; None: the first four of roll, steer, twist (if
+            present), yaw rate and roll rate.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            One panel per state against time [s].
+
+        Examples
+        --------
+        >>> from bikestab import Bicycle, Whipple
+        >>> fig = Whipple(Bicycle.benchmark()).simulate(2.0, 0.01, speed=5.0).plot(["phi", "delta"])
+        >>> [ax.get_ylabel() for ax in fig.axes]
+        ['roll phi [deg]', 'steer delta [deg]']
+        """
         from bikestab.plots import plot_response
 
         if states is None:
@@ -303,7 +660,27 @@ class Response:
         return plot_response(self.frame, list(states), title=self.title)
 
     def plot_spectrogram(self, state: str = "delta", **kw: Any) -> Any:
-        """The spectrogram of ``state`` as a figure (speed overlaid when it varies)."""
+        """The spectrogram of one state as a figure (speed overlaid when it varies).
+
+        Parameters
+        ----------
+        state : str, optional
+            A column of :attr:`frame` (default ``"delta"``).
+        **kw
+            ``window_s`` and ``overlap`` of :meth:`spectrogram`.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            Log10 PSD over time [s] and frequency [Hz].
+
+        Examples
+        --------
+        >>> from bikestab import Bicycle, Whipple
+        >>> r = Whipple(Bicycle.benchmark()).simulate(6.0, 0.01, speed=5.0)
+        >>> r.plot_spectrogram("delta", window_s=1.0).axes[0].get_ylabel()
+        'frequency [Hz]'
+        """
         from bikestab.plots import plot_spectrogram
 
         return plot_spectrogram(self.spectrogram(state, **kw), self.frame["speed"], title=self.title)
@@ -401,15 +778,61 @@ def simulate(
     rtol: float = 1e-8,
     atol: float = 1e-10,
 ) -> Response:
-    """Response of ``model`` (``Whipple`` or ``Extended``) over ``[0, t_end]`` sampled
-    every ``dt_out`` [s].
+    """Time response of a model over ``[0, t_end]`` sampled every ``dt_out``.
 
-    ``speed``: a number [m/s] or a profile ``(times, speeds)`` (piecewise linear, held at
-    the ends; quasi-static). ``disturbance``: a :class:`Disturbance` or a name in
-    :data:`DISTURBANCE_NAMES`. ``tyres``: ``"linear"`` or ``"saturating"`` (Extended
-    only; ``saturation`` sets the factors). ``x0``: initial state (array or
-    ``{name: value}``). ``method``: ``"auto"`` (exact when possible), ``"exact"``,
-    ``"adaptive"``; ``rtol``, ``atol``: tolerances of the adaptive path.
+    Integrates ``x' = A(v) x + b u(t)`` exactly by the matrix exponential of the augmented
+    system when the speed is constant and the tyres linear (Van Loan 1978,
+    doi:10.1109/TAC.1978.1101743), else by the Dormand-Prince 5(4) pair with dense output
+    (a speed profile is quasi-static: ``A(v(t))``, no ``dv/dt`` terms).
+
+    Parameters
+    ----------
+    model : Whipple or Extended
+        The model.
+    t_end : float
+        End time [s], > 0.
+    dt_out : float, optional
+        Output sample interval [s], > 0 (default 1 ms).
+    speed : float or (array_like, array_like)
+        A constant speed [m/s] or a profile ``(times [s], speeds [m/s])``, piecewise
+        linear, held at the ends. Keyword only, required.
+    disturbance : Disturbance, str or None, optional
+        A :class:`Disturbance`, a name in :data:`DISTURBANCE_NAMES` (default
+        ``"steer-impulse"``), or None for a free response from ``x0``.
+    tyres : {"linear", "saturating"}, optional
+        Tyre model; ``"saturating"`` needs the Extended model.
+    x0 : array_like or Mapping[str, float] or None, optional
+        Initial state, shape (n_states,) or ``{state name: value}`` (others 0) [rad, m/s,
+        rad/s]; None: at rest.
+    saturation : Saturation or None, optional
+        Magic-Formula factors of ``"saturating"`` tyres (None: :class:`Saturation` ()).
+    method : {"auto", "exact", "adaptive"}, optional
+        ``"auto"``: exact when possible.
+    rtol, atol : float, optional
+        Relative and absolute tolerances of the adaptive path (default 1e-8, 1e-10).
+
+    Returns
+    -------
+    Response
+        ``frame`` with ``round(t_end / dt_out) + 1`` rows indexed by ``t`` [s]: one column
+        per state, tyre loads ``Fy_r, Fy_f`` [N], ``Mz_r, Mz_f`` [N m] (Extended), ``input``
+        and ``speed`` [m/s].
+
+    Raises
+    ------
+    ValueError
+        On an unknown disturbance, tyre model, method or state name, a missing speed, or
+        a bad time, tolerance or speed profile.
+    TypeError
+        On arguments of the wrong type.
+
+    Examples
+    --------
+    >>> from bikestab import Bicycle, Extended
+    >>> model = Extended(Bicycle.named("pista_rider"), rigid_front=True)
+    >>> r = simulate(model, 10.0, 0.001, speed=13.0, disturbance="saddle-sine", tyres="saturating")
+    >>> r.frame.shape, r.info["exact"], round(r.metrics().frequency, 3)
+    ((10001, 16), False, 0.948)
     """
     d = _disturbance(disturbance)
     spec = _spec(model, t_end, dt_out, d, speed, tyres, x0, saturation, method, rtol, atol)
@@ -445,8 +868,57 @@ def response_metrics(
     atol: float = 1e-10,
     threads: int | None = None,
 ) -> pd.DataFrame:
-    """Envelope metrics of ``state`` for many ``Extended`` models (same front type), one
-    row per model, computed in parallel in Rust (identical for any ``threads``)."""
+    """Envelope metrics of one state for many Extended models, computed in parallel in Rust.
+
+    Each model is simulated as :func:`simulate` does and its response reduced to
+    :class:`Metrics`; the results are identical for any ``threads``.
+
+    Parameters
+    ----------
+    models : sequence of Extended
+        Non-empty; all rigid or all compliant front.
+    t_end : float
+        End time [s], > 0.
+    dt_out : float, optional
+        Output sample interval [s], > 0 (default 1 ms).
+    speed : float or (array_like, array_like)
+        Constant speed [m/s] or ``(times, speeds)`` profile. Keyword only, required.
+    disturbance : Disturbance, str or None, optional
+        As in :func:`simulate` (default ``"steer-impulse"``).
+    tyres : {"linear", "saturating"}, optional
+        Tyre model.
+    state : str, optional
+        The state whose envelope is measured (default ``"phi"``).
+    saturation : Saturation or None, optional
+        Factors of ``"saturating"`` tyres.
+    rtol, atol : float, optional
+        Tolerances of the adaptive path.
+    threads : int or None, optional
+        Worker threads (None: all cores).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per model, columns :data:`METRIC_NAMES` (``t_half`` [s], ``t_double`` [s],
+        ``exponent`` [1/s], ``frequency`` [Hz], ``damping_ratio``, ``initial_amplitude``,
+        ``initial_time`` [s], ``peaks``).
+
+    Raises
+    ------
+    ValueError
+        On an empty list, mixed or non-Extended models, an unknown state or bad settings.
+
+    Examples
+    --------
+    A steering damper of 2 N m s/rad slows the weave's decay at 13 m/s:
+
+    >>> from bikestab import Bicycle, Extended
+    >>> bike = Bicycle.named("pista_rider")
+    >>> models = [Extended(bike, rigid_front=True, c_delta=c) for c in (0.0, 2.0)]
+    >>> df = response_metrics(models, 10.0, speed=13.0)
+    >>> df["t_half"].round(3).tolist(), df["peaks"].tolist()
+    ([0.318, 0.479], [17, 17])
+    """
     models = list(models)
     if not models:
         raise ValueError("models must not be empty")
