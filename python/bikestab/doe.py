@@ -34,7 +34,28 @@ KNOWN_PARAMETERS: frozenset[str] = frozenset([*_NAMES["bicycle"], *_NAMES["tyre"
 
 @dataclass(frozen=True)
 class Factor:
-    """A factor with its low and high levels (and optional nominal value)."""
+    """A factor with its low and high levels (and optional nominal value).
+
+    Parameters
+    ----------
+    name : str
+        A parameter of :data:`KNOWN_PARAMETERS` (bicycle, tyre, compliance or ``c_delta``).
+    low, high : float
+        The levels coded -1 and +1, finite, ``low < high`` [the parameter's unit].
+    nominal : float or None, optional
+        The nominal value, in ``[low, high]``.
+
+    Raises
+    ------
+    ValueError
+        On an unknown name, levels that are not finite or not ordered, or a nominal
+        value outside the levels.
+
+    Examples
+    --------
+    >>> Factor("C_alpha", 9.565, 15.941, nominal=12.753)
+    Factor(name='C_alpha', low=9.565, high=15.941, nominal=12.753)
+    """
 
     name: str
     low: float
@@ -56,8 +77,25 @@ class Factor:
             )
 
     def physical(self, coded: np.ndarray) -> np.ndarray:
-        """Physical values for coded levels: exactly ``low`` at -1 and ``high`` at +1,
-        linear in between."""
+        """Physical values for coded levels: ``(low + high) / 2 + (high - low) / 2 * coded``.
+
+        Exactly ``low`` at -1 and ``high`` at +1, linear in between.
+
+        Parameters
+        ----------
+        coded : array_like of float
+            Coded levels, any shape.
+
+        Returns
+        -------
+        ndarray of float, same shape as ``coded``
+            Physical values [the parameter's unit].
+
+        Examples
+        --------
+        >>> Factor("k_beta", 2100.0, 3500.0).physical([-1.0, 0.0, 1.0]).tolist()
+        [2100.0, 2800.0, 3500.0]
+        """
         c = np.asarray(coded, dtype=float)
         mid = 0.5 * (self.low + self.high) + 0.5 * (self.high - self.low) * c
         return np.where(c == 1.0, self.high, np.where(c == -1.0, self.low, mid))
@@ -65,14 +103,53 @@ class Factor:
 
 @dataclass(frozen=True)
 class FactorialDesign:
-    """A 2^k full factorial in Yates standard order."""
+    """A 2^k full factorial in Yates standard order (the first factor varying fastest).
+
+    Parameters
+    ----------
+    factors : tuple of Factor
+        The factors, in design order.
+
+    Examples
+    --------
+    >>> d = FactorialDesign.from_mapping({"C_alpha": {"low": 10.0, "high": 14.0, "nominal": 12.753},
+    ...                                   "k_beta": {"low": 2100.0, "high": 3500.0}})
+    >>> d.k, d.names
+    (2, ['C_alpha', 'k_beta'])
+    """
 
     factors: tuple[Factor, ...]
 
     @classmethod
     def from_file(cls, path: str | Path) -> FactorialDesign:
-        """Read ``[factors.NAME]`` tables with ``low``, ``high`` (and ``nominal``) from a TOML
-        file, keeping the file's order (the layout of ``doria2017_factors.toml``)."""
+        """Read a design from a TOML factor file.
+
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            A file of ``[factors.NAME]`` tables with ``low``, ``high`` (and ``nominal``);
+            the file's order is the design order (the layout of ``doria2017_factors.toml``).
+
+        Returns
+        -------
+        FactorialDesign
+            One factor per table.
+
+        Raises
+        ------
+        ValueError
+            If the file is missing or malformed, or a factor is invalid (naming the file).
+
+        Examples
+        --------
+        The nine tyre and compliance factors of Doria & Roa (2017),
+        doi:10.1080/00423114.2017.1403032, Table 4, shipped with bikestab:
+
+        >>> from importlib import resources
+        >>> d = FactorialDesign.from_file(resources.files("bikestab") / "data" / "factors" / "doria2017.toml")
+        >>> d.k, d.factors[0]
+        (9, Factor(name='C_alpha', low=9.565, high=15.941, nominal=12.753))
+        """
         p = Path(path)
         try:
             doc = tomllib.loads(p.read_text(encoding="utf-8"))
@@ -87,7 +164,31 @@ class FactorialDesign:
 
     @classmethod
     def from_mapping(cls, factors: Mapping[str, Mapping[str, Any]] | None) -> FactorialDesign:
-        """From ``{name: {"low": ..., "high": ..., "nominal": ...}}`` in factor order."""
+        """A design from a mapping of factor tables.
+
+        Parameters
+        ----------
+        factors : Mapping[str, Mapping[str, float]]
+            ``{name: {"low": ..., "high": ..., "nominal": ...}}`` in design order
+            (``nominal`` optional), non-empty.
+
+        Returns
+        -------
+        FactorialDesign
+            One factor per entry.
+
+        Raises
+        ------
+        ValueError
+            On an empty or malformed mapping, an unknown key or an invalid factor.
+
+        Examples
+        --------
+        >>> d = FactorialDesign.from_mapping({"C_alpha": {"low": 10.0, "high": 14.0, "nominal": 12.753},
+        ...                                   "k_beta": {"low": 2100.0, "high": 3500.0}})
+        >>> d.factors[0]
+        Factor(name='C_alpha', low=10.0, high=14.0, nominal=12.753)
+        """
         if not isinstance(factors, Mapping) or not factors:
             raise ValueError("expected a non-empty [factors] table")
         out = []
@@ -105,17 +206,25 @@ class FactorialDesign:
 
     @property
     def k(self) -> int:
-        """Number of factors."""
+        """Number of factors ``k`` (int); the design has ``2^k`` runs."""
         return len(self.factors)
 
     @property
     def names(self) -> list[str]:
-        """Factor names in order."""
+        """Factor names in design order (list of str)."""
         return [f.name for f in self.factors]
 
     def coded(self) -> np.ndarray:
-        """Coded design matrix (2^k x k) in Yates standard order.
+        """Coded design matrix in Yates standard order: run ``i`` has factor ``j`` at
+        ``+1`` if bit ``j`` of ``i`` is set, else ``-1``.
 
+        Returns
+        -------
+        ndarray of float, shape (2**k, k)
+            Coded levels -1 / +1.
+
+        Examples
+        --------
         >>> FactorialDesign.from_mapping({"C_alpha": {"low": 1, "high": 2},
         ...                               "k_beta": {"low": 3, "high": 4}}).coded().tolist()
         [[-1.0, -1.0], [1.0, -1.0], [-1.0, 1.0], [1.0, 1.0]]
@@ -123,23 +232,84 @@ class FactorialDesign:
         return _core.doe_design_matrix(self.k)
 
     def runs(self) -> pd.DataFrame:
-        """Physical factor values, one row per run (index ``run`` from 0)."""
+        """Physical factor values, one row per run.
+
+        Returns
+        -------
+        pandas.DataFrame
+            ``2^k`` rows (index ``run`` from 0), one column per factor [its unit].
+
+        Examples
+        --------
+        >>> d = FactorialDesign.from_mapping({"C_alpha": {"low": 10.0, "high": 14.0, "nominal": 12.753},
+        ...                                   "k_beta": {"low": 2100.0, "high": 3500.0}})
+        >>> runs = d.runs()
+        >>> runs.index.name, runs.to_numpy().tolist()
+        ('run', [[10.0, 2100.0], [14.0, 2100.0], [10.0, 3500.0], [14.0, 3500.0]])
+        """
         coded = self.coded()
         data = {f.name: f.physical(coded[:, j]) for j, f in enumerate(self.factors)}
         return pd.DataFrame(data, index=pd.RangeIndex(len(coded), name="run"))
 
     def nominal(self) -> dict[str, float]:
-        """Nominal values (midpoints where none is given)."""
+        """Nominal values of the factors (midpoints where none is given).
+
+        Returns
+        -------
+        dict[str, float]
+            Factor name to nominal value [its unit].
+
+        Examples
+        --------
+        >>> d = FactorialDesign.from_mapping({"C_alpha": {"low": 10.0, "high": 14.0, "nominal": 12.753},
+        ...                                   "k_beta": {"low": 2100.0, "high": 3500.0}})
+        >>> d.nominal()
+        {'C_alpha': 12.753, 'k_beta': 2800.0}
+        """
         return {f.name: f.nominal if f.nominal is not None else 0.5 * (f.low + f.high) for f in self.factors}
 
     def term_names(self) -> list[str]:
-        """Names of the terms by bit mask 1..2^k-1: ``A``, ``B``, ``A:B``, ``C``, ..."""
+        """Names of the terms by bit mask 1..2^k-1: ``A``, ``B``, ``A:B``, ``C``, ...
+
+        Returns
+        -------
+        list of str
+            ``2^k - 1`` names, interactions joined by ``:``.
+
+        Examples
+        --------
+        >>> d = FactorialDesign.from_mapping({"C_alpha": {"low": 10.0, "high": 14.0, "nominal": 12.753},
+        ...                                   "k_beta": {"low": 2100.0, "high": 3500.0}})
+        >>> d.term_names()
+        ['C_alpha', 'k_beta', 'C_alpha:k_beta']
+        """
         return [":".join(n for j, n in enumerate(self.names) if (t >> j) & 1) for t in range(1, 2**self.k)]
 
 
 @dataclass(frozen=True)
 class FactorialAnalysis:
-    """Effects, ANOVA and correlations of a set of responses of one design."""
+    """Effects, ANOVA and correlations of a set of responses of one design (see :func:`analyse`).
+
+    Attributes
+    ----------
+    effects : pandas.DataFrame
+        Term x response effects (mean at +1 minus mean at -1) [response unit], with an
+        ``order`` column (1: main effect).
+    sum_squares : pandas.DataFrame
+        Term x response sums of squares ``2^k effect^2 / 4`` [response unit^2], with ``order``.
+    anova : pandas.DataFrame
+        Rows ``main effects``, ``interactions``, ``total``, ``main share``; columns ``df``
+        and one per response.
+    correlations : pandas.DataFrame
+        Factor x response Pearson r [-].
+
+    Examples
+    --------
+    >>> d = FactorialDesign.from_mapping({"c": {"low": 0.06, "high": 0.1}, "k_beta": {"low": 2100, "high": 3500}})
+    >>> a = analyse(d, {"y": [1.0, 3.0, 2.0, 6.0]})
+    >>> a.effects["y"].tolist(), a.sum_squares["y"].tolist()
+    ([3.0, 2.0, 1.0], [9.0, 4.0, 1.0])
+    """
 
     effects: pd.DataFrame
     sum_squares: pd.DataFrame
@@ -148,12 +318,41 @@ class FactorialAnalysis:
 
 
 def analyse(design: FactorialDesign, responses: pd.DataFrame | Mapping[str, Sequence[float]]) -> FactorialAnalysis:
-    """Analyse responses (one column per index, one row per run in Yates order).
+    """Analyse the responses of a full factorial design.
 
-    Returns ``effects`` and ``sum_squares`` (term x response, with an ``order`` column),
-    ``anova`` (rows ``main effects``, ``interactions``, ``total`` with ``df`` and each
-    response's sum of squares, plus ``main share``), and ``correlations`` (factor x response
-    Pearson r). Boolean responses are analysed as 0/1.
+    Effects of all ``2^k - 1`` terms by the fast Walsh-Hadamard (Yates) transform,
+    ``effect = 2 / 2^k * sum_i s_i y_i`` (``s_i = +-1`` the term's sign in run ``i``),
+    sums of squares ``2^k effect^2 / 4`` (Montgomery, *Design and Analysis of
+    Experiments*); the saturated model has no residual, so no F or p.
+
+    Parameters
+    ----------
+    design : FactorialDesign
+        The design (``2^k`` runs).
+    responses : pandas.DataFrame or Mapping[str, sequence of float]
+        One column per response, one row per run in Yates order; booleans as 0/1.
+
+    Returns
+    -------
+    FactorialAnalysis
+        ``effects`` and ``sum_squares`` (term x response, with an ``order`` column),
+        ``anova`` (rows ``main effects``, ``interactions``, ``total`` with ``df`` and each
+        response's sum of squares, plus ``main share``), and ``correlations`` (factor x
+        response Pearson r).
+
+    Raises
+    ------
+    ValueError
+        If the number of rows is not ``2^k``.
+
+    Examples
+    --------
+    >>> d = FactorialDesign.from_mapping({"c": {"low": 0.06, "high": 0.1}, "k_beta": {"low": 2100, "high": 3500}})
+    >>> a = analyse(d, {"y": [1.0, 3.0, 2.0, 6.0]})
+    >>> a.anova["y"].round(4).tolist()
+    [13.0, 1.0, 14.0, 0.9286]
+    >>> a.correlations["y"].round(4).tolist()
+    [0.8018, 0.5345]
     """
     y = pd.DataFrame(responses).astype(float)
     n = 2**design.k
