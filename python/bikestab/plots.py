@@ -23,9 +23,42 @@ def plot_eigenvalues(
     title: str = "",
     ax: Any = None,
 ) -> Any:
-    """Real and imaginary parts of the eigenvalues against speed, in the style of the
-    benchmark paper's Figure 3: real parts as solid dots, |imaginary| parts as thin
-    points; vertical lines at the speeds in ``marks`` (e.g. weave and capsize)."""
+    """Real and imaginary parts of the eigenvalues against speed.
+
+    In the style of Meijaard et al. (2007), doi:10.1098/rspa.2007.1857, Figure 3: real
+    parts as solid dots, |imaginary| parts as thin points; vertical lines at the speeds in
+    ``marks`` (e.g. weave and capsize).
+
+    Parameters
+    ----------
+    speeds : ndarray of float, shape (n_speeds,)
+        Increasing speeds [m/s].
+    eigenvalues : ndarray of complex, shape (n_speeds, n_states)
+        Eigenvalues at each speed [1/s] (e.g. :meth:`Whipple.eigenvalues`).
+    marks : dict[str, float] or None, optional
+        Label to speed [m/s] of vertical lines; NaN speeds are skipped.
+    title : str, optional
+        Axes title.
+    ax : matplotlib.axes.Axes or None, optional
+        Axes to draw into (None: a new figure).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure: eigenvalue [1/s] against speed [m/s].
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from bikestab import Bicycle, Whipple
+    >>> model = Whipple(Bicycle.benchmark())
+    >>> v = np.linspace(0.0, 10.0, 101)
+    >>> cs = model.critical_speeds()
+    >>> fig = plot_eigenvalues(v, model.eigenvalues(v), {"weave": cs.weave_speed, "capsize": cs.capsize_speed})
+    >>> [t.get_text() for t in fig.axes[0].get_legend().get_texts()][2:]
+    ['weave 4.292 m/s', 'capsize 6.024 m/s']
+    >>> plt.close(fig)
+    """
     plt = _pyplot()
     if ax is None:
         fig, ax = plt.subplots(figsize=(7, 4.5))
@@ -60,9 +93,38 @@ def plot_real_and_frequency(
     title: str = "",
     real_limits: tuple[float, float] = (-30.0, 10.0),
 ) -> Any:
-    """Two panels against speed: real parts of all eigenvalues [1/s] (clipped to
-    ``real_limits``, the fast tyre modes lie far below) and the damped natural frequencies
-    ``|Im| / 2 pi`` [Hz] of the oscillatory ones."""
+    """Two panels against speed: real parts and damped natural frequencies.
+
+    The real parts of all eigenvalues [1/s] (clipped to ``real_limits``: the fast tyre
+    modes lie far below) and the frequencies ``|Im lambda| / 2 pi`` [Hz] of the
+    oscillatory ones.
+
+    Parameters
+    ----------
+    speeds : ndarray of float, shape (n_speeds,)
+        Increasing speeds [m/s].
+    eigenvalues : ndarray of complex, shape (n_speeds, n_states)
+        Eigenvalues at each speed [1/s].
+    title : str, optional
+        Title of the upper panel.
+    real_limits : (float, float), optional
+        y limits of the real-part panel [1/s] (default -30 to 10).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two panels sharing the speed axis [m/s].
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from bikestab import Bicycle, Extended
+    >>> v = np.linspace(1.0, 10.0, 10)
+    >>> fig = plot_real_and_frequency(v, Extended(Bicycle.benchmark()).eigenvalues(v))
+    >>> [ax.get_ylabel() for ax in fig.axes], [float(y) for y in fig.axes[0].get_ylim()]
+    (['real part [1/s]', 'frequency [Hz]'], [-30.0, 10.0])
+    >>> plt.close(fig)
+    """
     plt = _pyplot()
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 7), sharex=True)
     ev = np.asarray(eigenvalues)
@@ -87,10 +149,36 @@ _MODE_COLOURS = {"weave": "tab:blue", "capsize": "tab:red", "wobble": "tab:green
 
 
 def plot_sweep(sweep: Any, indexes: Any, title: str = "") -> Any:
-    """Two panels over speed: (1) the real part ``g(v) = max Re lambda`` of every mode,
-    with the stability area ``max(0, -g)`` of weave, capsize and wobble shaded and the
-    self-stable intervals marked; (2) the frequencies ``|Im lambda| / (2 pi)`` [Hz] of the
-    oscillatory modes."""
+    """Two panels over speed: the modes' real parts with their areas, and frequencies.
+
+    (1) The real part ``g(v) = max Re lambda`` of every mode, with the stability area
+    ``max(0, -g)`` of weave, capsize and wobble shaded and the self-stable intervals
+    marked; (2) the frequencies ``|Im lambda| / (2 pi)`` [Hz] of the oscillatory modes.
+
+    Parameters
+    ----------
+    sweep : Sweep
+        Tracked, labelled eigenvalues (:meth:`Whipple.sweep`, :meth:`Extended.sweep`).
+    indexes : Indexes
+        Areas (shown in the legend) and self-stable intervals.
+    title : str, optional
+        Title of the upper panel.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Real parts [1/s] and frequencies [Hz] against speed [m/s].
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from bikestab import Bicycle, Whipple
+    >>> model = Whipple(Bicycle.benchmark())
+    >>> fig = plot_sweep(model.sweep(np.linspace(0.0, 10.0, 41)), model.indexes(0.0, 10.0))
+    >>> [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    ['weave', 'weave area 12.15', 'capsize', 'capsize area 12.16', 'castering', 'self-stable']
+    >>> plt.close(fig)
+    """
     plt = _pyplot()
     fig, (ax, axf) = plt.subplots(2, 1, figsize=(7, 7), sharex=True)
     v = np.asarray(sweep.speeds)
@@ -150,8 +238,32 @@ _UNITS = {
 
 
 def plot_response(frame: Any, states: list[str], title: str = "") -> Any:
-    """Time histories of ``states`` (columns of a response frame), one panel each, in
-    degrees for angles and deg/s for rates."""
+    """Time histories of some states, one panel each, in degrees for angles and deg/s for rates.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        A response frame indexed by time [s] (:attr:`Response.frame`).
+    states : list of str
+        Columns to draw.
+    title : str, optional
+        Title of the top panel.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        ``len(states)`` panels sharing the time axis [s].
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from bikestab import Bicycle, Whipple
+    >>> r = Whipple(Bicycle.benchmark()).simulate(2.0, 0.01, speed=5.0)
+    >>> fig = plot_response(r.frame, ["phi", "deltadot"])
+    >>> [ax.get_ylabel() for ax in fig.axes]
+    ['roll phi [deg]', 'steer rate [deg/s]']
+    >>> plt.close(fig)
+    """
     plt = _pyplot()
     fig, axes = plt.subplots(len(states), 1, figsize=(7, 1.9 * len(states) + 0.8), sharex=True, squeeze=False)
     t = frame.index.to_numpy()
@@ -172,8 +284,34 @@ def plot_response(frame: Any, states: list[str], title: str = "") -> Any:
 
 
 def plot_spectrogram(spec: Any, speed: Any = None, title: str = "", f_max: float | None = None) -> Any:
-    """A spectrogram (``bikestab.sim.Spectrogram``) as log power over time and frequency;
-    with ``speed`` (a Series indexed by time) that varies, it is drawn on a second axis."""
+    """A spectrogram as log10 power over time and frequency.
+
+    Parameters
+    ----------
+    spec : bikestab.sim.Spectrogram
+        The spectrogram (:meth:`Response.spectrogram`).
+    speed : pandas.Series or None, optional
+        Speed [m/s] indexed by time [s]; drawn on a second axis when it varies.
+    title : str, optional
+        Axes title.
+    f_max : float or None, optional
+        Upper frequency limit [Hz] (None: all).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Log10 PSD (6 decades shown) over time [s] and frequency [Hz], with a colour bar.
+
+    Examples
+    --------
+    >>> import matplotlib.pyplot as plt
+    >>> from bikestab import Bicycle, Whipple
+    >>> r = Whipple(Bicycle.benchmark()).simulate(6.0, 0.01, speed=5.0)
+    >>> fig = plot_spectrogram(r.spectrogram("delta", window_s=1.0), f_max=5.0)
+    >>> [float(y) for y in fig.axes[0].get_ylim()]
+    [0.0, 5.0]
+    >>> plt.close(fig)
+    """
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(7, 4.2))
     p = np.log10(np.maximum(spec.power, 1e-30))
