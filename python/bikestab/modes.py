@@ -508,6 +508,8 @@ class Sweep:
         >>> fig = Whipple(Bicycle.benchmark()).sweep([0.0, 5.0, 10.0]).plot(title="benchmark")
         >>> [ax.get_ylabel() for ax in fig.axes]
         ['real part [1/s]', 'frequency [Hz]']
+        >>> import matplotlib.pyplot as plt
+        >>> plt.close(fig)
         """
         from bikestab.plots import plot_sweep
 

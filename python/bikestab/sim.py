@@ -652,6 +652,8 @@ class Response:
         >>> fig = Whipple(Bicycle.benchmark()).simulate(2.0, 0.01, speed=5.0).plot(["phi", "delta"])
         >>> [ax.get_ylabel() for ax in fig.axes]
         ['roll phi [deg]', 'steer delta [deg]']
+        >>> import matplotlib.pyplot as plt
+        >>> plt.close(fig)
         """
         from bikestab.plots import plot_response
 
@@ -678,8 +680,11 @@ class Response:
         --------
         >>> from bikestab import Bicycle, Whipple
         >>> r = Whipple(Bicycle.benchmark()).simulate(6.0, 0.01, speed=5.0)
-        >>> r.plot_spectrogram("delta", window_s=1.0).axes[0].get_ylabel()
+        >>> fig = r.plot_spectrogram("delta", window_s=1.0)
+        >>> fig.axes[0].get_ylabel()
         'frequency [Hz]'
+        >>> import matplotlib.pyplot as plt
+        >>> plt.close(fig)
         """
         from bikestab.plots import plot_spectrogram
 
