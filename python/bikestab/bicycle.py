@@ -32,6 +32,10 @@ else:  # pragma: no cover
 
 #: Benchmark parameter names, in the order of every parameter array.
 PARAMETER_NAMES: tuple[str, ...] = tuple(_core.bicycle_names())
+"""The 26 benchmark parameter names (Meijaard et al. 2007, doi:10.1098/rspa.2007.1857,
+Table 1, plus ``g``), in the order of every parameter array: ``w, c, lam, g, rR, mR,
+IRxx, IRyy, xB, zB, mB, IBxx, IByy, IBzz, IBxz, xH, zH, mH, IHxx, IHyy, IHzz, IHxz, rF,
+mF, IFxx, IFyy``."""
 
 #: Body tables of the TOML layout and the benchmark letter of each.
 _BODIES = {"rear_wheel": "R", "rear_frame": "B", "front_frame": "H", "front_wheel": "F"}
