@@ -24,9 +24,10 @@ import bikestab
 #: Library modules whose public names must all be documented (besides ``bikestab.__all__``).
 MODULES = ("bicycle", "whipple", "tyres", "speeds", "modes", "sim", "extended", "plots", "doe")
 
-#: Exports whose module is rewritten on another branch (the single vehicle specification
-#: of issue 13 item 1); strict xfail: once they are documented this fails, and the entry
-#: must be removed.
+#: Exports whose module is being rewritten on another branch (the single vehicle
+#: specification of issue 13 item 1, ``vehicle.py``): their checks are expected to fail
+#: (non-strict xfail, so an entry point documented there shows as XPASS) until that
+#: rewrite lands with numpydoc docstrings; then empty this set.
 PENDING = {"Vehicle", "vehicle"}
 
 _HEADER = re.compile(r"^[ \t]*([A-Z][A-Za-z ]+)[ \t]*\n[ \t]*-{3,}[ \t]*$", re.M)
@@ -149,7 +150,7 @@ def _params() -> list[Any]:
         parts = dotted.split(".")
         marks = []
         if parts[1] in PENDING:
-            marks = [pytest.mark.xfail(strict=True, reason="vehicle.py is rewritten on the vehicle branch")]
+            marks = [pytest.mark.xfail(strict=False, reason="vehicle.py is rewritten on the vehicle branch")]
         out.append(pytest.param(obj, kind, id=dotted, marks=marks))
     return out
 
