@@ -24,7 +24,7 @@ class CanonicalMatrices:
     """The benchmark's canonical matrices and gravity.
 
     ``M q'' + v C1 q' + (g K0 + v**2 K2) q = f`` with ``q = [phi, delta]``
-    (Meijaard et al. 2007, doi:10.1098/rspa.2007.1857, eq. (A 20) and appendix A).
+    (Meijaard et al. 2007, doi:10.1098/rspa.2007.1857, appendix A).
 
     Attributes
     ----------
@@ -147,7 +147,7 @@ class Whipple(ModalAnalysis):
 
     Examples
     --------
-    The benchmark's eigenvalues at 5 m/s (Meijaard et al. 2007, Table 2: castering
+    The benchmark's published eigenvalues at 5 m/s (Meijaard et al. 2007: castering
     -14.0784, weave -0.7753 +- 4.4649i, capsize -0.3229) and weave speed:
 
     >>> model = Whipple(Bicycle.benchmark())
@@ -178,7 +178,8 @@ class Whipple(ModalAnalysis):
 
         Examples
         --------
-        The benchmark's published values (Meijaard et al. 2007, eq. (A 20)):
+        The benchmark's published values (Meijaard et al. 2007; 40-digit values in
+        ``shared/reference/benchmark_matrices.toml``):
 
         >>> cm = Whipple(Bicycle.benchmark()).canonical_matrices()
         >>> cm.C1.round(6).tolist()
