@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 import tomllib
 
-from bikestab import Bicycle, Extended, Vehicle, Whipple, motorcycle, vehicle
+from bikestab import Bicycle, Compliance, Extended, Tyre, Vehicle, Whipple, motorcycle, vehicle
 from bikestab.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -146,7 +146,10 @@ def test_bundled_vehicle_loads(eg: Vehicle, tmp_path: Path) -> None:
     assert Bicycle.named("electra_glide") == eg.bike
     bike, tyre, compliance, c_delta = eg[:4]
     assert compliance.k_beta == 1.0e5 and tyre.sigma_gamma == pytest.approx(0.1 * tyre.sigma_alpha)
-    assert Vehicle.named("benchmark").tyre is None and Vehicle.named("benchmark").c_delta == 0.0
+    bench = Vehicle.named("benchmark")  # no [tyre]/[compliance]/[steering]: the documented nominal parts
+    assert bench.tyre == Tyre.nominal() == bench.rear_tyre and bench.compliance == Compliance.nominal()
+    assert bench.c_delta == 0.0 and bench.sources["tyres"] == "nominal (Doria & Roa 2017)"
+    assert eg.sources["tyres"] == eg.sources["compliance"] == "from electra_glide"
     text = (ROOT / "python" / "bikestab" / "data" / "vehicles" / "electra_glide.toml").read_text("utf-8")
     bad = tmp_path / "bad.toml"
     bad.write_text(text + "[fairing]\nm = 3.0\n", encoding="utf-8")

@@ -5,7 +5,11 @@
 metrics on stderr.
 
 ``BIKE`` is a bundled name (``bikestab list``) or a parameter file (.toml, .yml,
-BicycleParameters ``*Benchmark.txt``). Speed ranges ``start:stop:step`` include stop.
+BicycleParameters ``*Benchmark.txt``), loaded by :meth:`bikestab.Vehicle.load`; the
+model is built by :meth:`bikestab.Vehicle.model`. ``--model``, ``--tyre``, ``--compliance``,
+``--rigid-front`` (= ``--model rigid``) and ``--c-delta`` override the vehicle's own parts;
+the first line on stderr says which tyres, compliance and damper were used. Speed ranges
+``start:stop:step`` include stop.
 """
 
 from __future__ import annotations
@@ -17,80 +21,76 @@ from pathlib import Path
 import numpy as np
 
 from bikestab.bicycle import Bicycle, bundled_names
+from bikestab.extended import Extended
+from bikestab.kinds import MODEL_KINDS, check_kind
 from bikestab.speeds import parse_speeds
+from bikestab.tables import critical_speeds, critical_table, eigen_table
+from bikestab.vehicle import Vehicle
 
 
 def load_bike(spec: str) -> Bicycle:
-    """A bundled bicycle by name, or one read from a file."""
-    if spec in bundled_names():
-        return Bicycle.named(spec)
-    if Path(spec).exists():
-        return Bicycle.from_file(spec)
-    raise ValueError(f"{spec!r} is neither a bundled bicycle ({', '.join(bundled_names())}) nor a file")
+    """The bicycle of a bundled vehicle or a file (``Vehicle.load(spec).bike``)."""
+    return Vehicle.load(spec).bike
 
 
-def eigen_table(speeds: np.ndarray, ev: np.ndarray) -> str:
-    """CSV text: ``v, re1, im1, ..., reN, imN`` (columns as in the reference files)."""
-    n = ev.shape[1]
-    head = "v," + ",".join(f"re{k},im{k}" for k in range(1, n + 1))
-    rows = [
-        ",".join([repr(float(v))] + [f"{x:.17g}" for z in row for x in (z.real, z.imag)])
-        for v, row in zip(speeds, ev, strict=True)
-    ]
-    return "\n".join([head, *rows]) + "\n"
+#: Tyre and compliance levels of the Doria & Roa (2017) table the options accept.
+LEVELS = ("nominal", "low", "high")
 
 
-def _extended_from_args(args: argparse.Namespace, bike: Bicycle):  # noqa: ANN202
-    from bikestab.extended import Extended
+def vehicle_from_args(args: argparse.Namespace) -> tuple[Vehicle, str]:
+    """The vehicle of ``args.bike`` with the options as overrides (an option left out keeps
+    the vehicle's own part), and the model kind (``--rigid-front``: ``rigid``)."""
     from bikestab.tyres import Compliance, Tyre
 
-    tyre = Tyre.level(args.tyre)
-    compliance = None if args.rigid_front else Compliance.level(args.compliance)
-    return Extended(bike, tyre=tyre, compliance=compliance, rigid_front=args.rigid_front, c_delta=args.c_delta)
+    veh = Vehicle.load(args.bike)
+    kind = check_kind(args.model if args.model is not None else veh.kind, "--model")
+    if args.rigid_front:
+        if kind == "whipple" and args.model is not None:
+            raise ValueError("--rigid-front: the Whipple model has no front frame compliance; use --model rigid")
+        kind = "rigid"
+    if args.tyre is not None:
+        veh = veh.with_tyre(Tyre.level(args.tyre), source=f"Doria & Roa 2017 {args.tyre} (--tyre)")
+    if args.compliance is not None:
+        veh = veh.with_compliance(Compliance.level(args.compliance),
+                                  source=f"Doria & Roa 2017 {args.compliance} (--compliance)")  # fmt: skip
+    if args.c_delta is not None:
+        veh = veh.with_c_delta(args.c_delta, source="--c-delta")
+    return veh.with_kind(kind), kind
 
 
 def _cmd_eig(args: argparse.Namespace) -> int:
-    from bikestab.whipple import CriticalSpeeds, Whipple
-
-    bike = load_bike(args.bike)
+    veh, kind = vehicle_from_args(args)
+    bike = veh.bike
     speeds = parse_speeds(args.speeds)
-    if args.model == "extended":
-        model = _extended_from_args(args, bike)
-        ev = model.eigenvalues(speeds, threads=args.jobs)
-        marks: dict[str, float] = {}
-        front = "rigid" if args.rigid_front else "compliant"
-        title = f"{bike.name}: extended model ({front} front, tyre {args.tyre})"
-    else:
-        model = Whipple(bike)
-        ev = model.eigenvalues(speeds, threads=args.jobs)
-        v_min, v_max = float(np.min(speeds)), float(np.max(speeds))
-        if v_max > v_min:
-            crit = model.critical_speeds(v_min, v_max)
-        else:  # a single speed: no range to search
-            nan = float("nan")
-            crit = CriticalSpeeds(nan, nan, nan)
-        marks = {"weave": crit.weave_speed, "capsize": crit.capsize_speed}
-        title = f"{bike.name}: Whipple model"
-        print(
-            f"{bike.name}: weave speed {crit.weave_speed:.10f} m/s, capsize speed "
-            f"{crit.capsize_speed:.10f} m/s, coalescence {crit.coalescence_speed:.10f} m/s",
-            file=sys.stderr,
-        )
+    model = veh.model(kind)
+    ev = model.eigenvalues(speeds, threads=args.jobs)
+    crit = critical_speeds(model, float(np.min(speeds)), float(np.max(speeds)))
+    print(f"{bike.name}: {kind} model; {veh.describe(kind)}", file=sys.stderr)
+    print(
+        f"{bike.name}: weave speed {crit['weave_speed']:.10f} m/s, capsize speed "
+        f"{crit['capsize_speed']:.10f} m/s, coalescence {crit['coalescence_speed']:.10f} m/s",
+        file=sys.stderr,
+    )
     table = eigen_table(speeds, ev)
     if args.out:
         Path(args.out).write_text(table, encoding="utf-8")
         print(f"wrote {len(speeds)} speeds x {ev.shape[1]} eigenvalues to {args.out}")
     elif not args.plot:
         sys.stdout.write(table)
+    if args.critical:
+        Path(args.critical).write_text(critical_table(crit), encoding="utf-8")
+        print(f"wrote {len(crit['events'])} critical speeds to {args.critical}", file=sys.stderr)
     if args.plot:
         import matplotlib.pyplot as plt
 
         from bikestab.plots import plot_eigenvalues, plot_real_and_frequency
 
-        if args.model == "extended":
-            fig = plot_real_and_frequency(speeds, ev, title=title)
+        if kind == "whipple":
+            marks = {"weave": crit["weave_speed"], "capsize": crit["capsize_speed"]}
+            fig = plot_eigenvalues(speeds, ev, marks, title=f"{bike.name}: Whipple model")
         else:
-            fig = plot_eigenvalues(speeds, ev, marks, title=title)
+            front = "rigid" if isinstance(model, Extended) and model.rigid_front else "compliant"
+            fig = plot_real_and_frequency(speeds, ev, title=f"{bike.name}: extended model ({front} front)")
         fig.savefig(args.plot, dpi=150)
         plt.close(fig)
         print(f"wrote {args.plot}", file=sys.stderr)
@@ -99,10 +99,10 @@ def _cmd_eig(args: argparse.Namespace) -> int:
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
     from bikestab.sim import Disturbance
-    from bikestab.whipple import Whipple
 
-    bike = load_bike(args.bike)
-    model = _extended_from_args(args, bike) if args.model == "extended" else Whipple(bike)
+    veh, kind = vehicle_from_args(args)
+    model = veh.model(kind)
+    print(f"{veh.bike.name}: {kind} model; {veh.describe(kind)}", file=sys.stderr)
     d = Disturbance.named(args.disturbance)
     if args.amplitude is not None:
         d = Disturbance(**{**d.__dict__, "amplitude": args.amplitude})
@@ -129,6 +129,20 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         plt.close(fig)
         print(f"wrote {args.plot}", file=sys.stderr)
     return 0
+
+
+def _vehicle_options(p: argparse.ArgumentParser) -> None:
+    """``--model``, ``--tyre``, ``--compliance``, ``--rigid-front``, ``--c-delta``: overrides
+    of the vehicle's own parts (left out: the vehicle's own)."""
+    p.add_argument("--model", default=None, choices=MODEL_KINDS,
+                   help="model kind (default: the vehicle's own, whipple for the bundled ones)")  # fmt: skip
+    p.add_argument("--tyre", default=None, choices=LEVELS,
+                   help="both tyres at this level of the Doria & Roa (2017) table (default: the vehicle's own)")  # fmt: skip
+    p.add_argument("--compliance", default=None, choices=LEVELS,
+                   help="twist compliance at this level of the same table (default: the vehicle's own)")  # fmt: skip
+    p.add_argument("--rigid-front", action="store_true", help="the same as --model rigid")
+    p.add_argument("--c-delta", type=float, default=None,
+                   help="steering damper [N m s/rad] (default: the vehicle's own)")  # fmt: skip
 
 
 def _cmd_list(args: argparse.Namespace) -> int:
@@ -159,28 +173,15 @@ def build_parser() -> argparse.ArgumentParser:
     e = sub.add_parser("eig", help="eigenvalues against speed")
     e.add_argument("bike", help="bundled name or parameter file")
     e.add_argument("--speeds", default="0:10:0.01", help="start:stop:step in m/s, stop included")
-    e.add_argument("--model", default="whipple", choices=["whipple", "extended"])
-    e.add_argument(
-        "--tyre",
-        default="nominal",
-        choices=["nominal", "low", "high"],
-        help="tyre level of the Doria & Roa (2017) table (extended model)",
-    )
-    e.add_argument(
-        "--compliance",
-        default="nominal",
-        choices=["nominal", "low", "high"],
-        help="twist compliance level of the same table (extended model)",
-    )
-    e.add_argument("--rigid-front", action="store_true", help="extended model without the twist joint")
-    e.add_argument("--c-delta", type=float, default=0.0, help="steering damper [N m s/rad]")
+    _vehicle_options(e)
     e.add_argument("--out", help="CSV file for the eigenvalues")
     e.add_argument("--plot", help="PNG file for the eigenvalue plot")
+    e.add_argument("--critical", help="CSV file for the critical speeds (mode, speed, crossing)")
     e.add_argument("--jobs", type=int, default=None, help="threads (default: all cores)")
     e.set_defaults(func=_cmd_eig)
     s = sub.add_parser("simulate", help="time response to a disturbance")
     s.add_argument("bike", help="bundled name or parameter file")
-    s.add_argument("--model", default="whipple", choices=["whipple", "extended"])
+    _vehicle_options(s)
     s.add_argument("--speed", type=float, required=True, help="forward speed [m/s] (start of a ramp)")
     s.add_argument("--speed-end", type=float, default=None, help="ramp linearly to this speed at t-end")
     s.add_argument(
@@ -197,10 +198,6 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--tyres", default="linear", choices=["linear", "saturating"])
     s.add_argument("--t-end", type=float, default=10.0, help="duration [s]")
     s.add_argument("--dt", type=float, default=0.001, help="output interval [s]")
-    s.add_argument("--tyre", default="nominal", choices=["nominal", "low", "high"])
-    s.add_argument("--compliance", default="nominal", choices=["nominal", "low", "high"])
-    s.add_argument("--rigid-front", action="store_true")
-    s.add_argument("--c-delta", type=float, default=0.0)
     s.add_argument("--out", help="CSV file of the response")
     s.add_argument("--plot", help="PNG file of roll, steer, twist and yaw rate")
     s.set_defaults(func=_cmd_simulate)

@@ -1,49 +1,142 @@
-"""A vehicle file: the bicycle (benchmark parameters) plus what the extended model needs.
+"""A vehicle: everything a model needs, and the one place every face builds its model.
+
+A :class:`Vehicle` holds the bicycle (benchmark parameters), the front and rear tyre, the
+front-frame twist compliance (None: a rigid front), the steering damper ``c_delta``, the
+saddle point, the model kind (:data:`bikestab.kinds.MODEL_KINDS`) and where each part came
+from (:attr:`Vehicle.sources`). The Python API, ``bikestab eig``/``simulate``, the studies,
+grids and the explorer all load it with :meth:`Vehicle.load` and build the model with
+:meth:`Vehicle.model`; their options are overrides (:meth:`Vehicle.with_tyre`, ...).
 
 A vehicle file is a bicycle TOML file (the layout :meth:`Bicycle.from_file` reads) with
 optional extra tables::
 
     [tyre]        C_alpha, C_gamma, C_Malpha, C_Mgamma, C_Mx, sigma_alpha[, sigma_gamma]
+    [front_tyre]  the same, front only (instead of [tyre]); [rear_tyre] likewise
     [compliance]  k_beta, c_beta, h_beta
     [steering]    c_delta            # steering damper [N m s/rad]
     [saddle]      x, z               # where a saddle force acts [m]
 
-Any other table, and unknown keys inside these, raise ValueError.
+Any other table, and unknown keys inside these, raise ValueError. What a file does not
+give is nominal: the tyre and compliance of Doria & Roa (2017, Table 4,
+doi:10.1080/00423114.2017.1403032; ``Tyre.nominal()``, ``Compliance.nominal()``), no
+steering damper (``c_delta = 0``), no saddle point; :attr:`Vehicle.sources` then says
+``"nominal (Doria & Roa 2017)"``. YAML and ``*Benchmark.txt`` files hold a bicycle only.
 """
 
 from __future__ import annotations
 
 import sys
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
-from typing import Any, NamedTuple
+from types import MappingProxyType
+from typing import Any
 
 from bikestab.bicycle import Bicycle, bundled_names
 from bikestab.extended import Extended
+from bikestab.kinds import check_kind
 from bikestab.tyres import Compliance, Tyre
+from bikestab.whipple import Whipple
 
 if sys.version_info >= (3, 11):
     import tomllib
 else:  # pragma: no cover
     import tomli as tomllib
 
+#: What :attr:`Vehicle.sources` says of a part the file does not give.
+NOMINAL = "nominal (Doria & Roa 2017)"
+#: The parts :attr:`Vehicle.sources` names.
+PARTS = ("bike", "tyres", "compliance", "c_delta", "saddle")
 
-class Vehicle(NamedTuple):
-    """A bicycle with its tyre, compliance, steering damper and saddle point; unpacks as
-    ``bike, tyre, compliance, c_delta = vehicle(name)[:4]``.
+
+@dataclass(frozen=True)
+class Vehicle:
+    """A bicycle with its tyres, compliance, steering damper, saddle point and model kind.
+
+    Immutable; change a part with :meth:`with_tyre`, :meth:`with_compliance`,
+    :meth:`with_c_delta`, :meth:`with_kind` or :meth:`replace`. For compatibility it
+    unpacks as ``bike, tyre, compliance, c_delta, saddle`` (``tyre`` is the front tyre).
 
     >>> v = Vehicle.named("electra_glide")
     >>> round(v.bike["lam"] * 180 / 3.141592653589793, 2), round(v.c_delta, 4)
     (30.7, 3.8194)
-    >>> Vehicle.named("benchmark").tyre is None
-    True
+    >>> v.sources["tyres"], Vehicle.named("benchmark").sources["tyres"]
+    ('from electra_glide', 'nominal (Doria & Roa 2017)')
+    >>> bike, tyre, compliance, c_delta = v[:4]
+    >>> round(tyre.C_alpha, 4)
+    5.7869
+    >>> m = v.model("extended")
+    >>> round(float(m.eigenvalues([20.0]).real.max()), 6)
+    0.835374
     """
 
     bike: Bicycle
-    tyre: Tyre | None
+    front_tyre: Tyre
+    rear_tyre: Tyre
     compliance: Compliance | None
-    c_delta: float
-    saddle: tuple[float, float] | None
+    c_delta: float = 0.0
+    saddle: tuple[float, float] | None = None
+    kind: str = "whipple"
+    sources: Mapping[str, str] = field(default_factory=dict, compare=False)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.bike, Bicycle):
+            raise TypeError(f"bike must be a Bicycle, got {type(self.bike).__name__}")
+        for name in ("front_tyre", "rear_tyre"):
+            if not isinstance(getattr(self, name), Tyre):
+                raise TypeError(f"{name} must be a Tyre, got {type(getattr(self, name)).__name__}")
+        if self.compliance is not None and not isinstance(self.compliance, Compliance):
+            raise TypeError(f"compliance must be a Compliance or None, got {type(self.compliance).__name__}")
+        c = self.c_delta
+        if isinstance(c, bool) or not isinstance(c, (int, float)):
+            raise TypeError(f"c_delta must be a real number, got {c!r}")
+        if not (float(c) >= 0 and float(c) < float("inf")):
+            raise ValueError(f"c_delta = {c}: must be a finite number >= 0 N m s/rad")
+        object.__setattr__(self, "c_delta", float(c))
+        check_kind(self.kind, "kind")
+        known = {p: "given" for p in PARTS}
+        unknown = [k for k in self.sources if k not in PARTS]
+        if unknown:
+            raise ValueError(f"sources: unknown part(s) {unknown}; parts: {', '.join(PARTS)}")
+        object.__setattr__(self, "sources", MappingProxyType({**known, **self.sources}))
+
+    # -- the legacy tuple view -----------------------------------------------------------
+    @property
+    def tyre(self) -> Tyre:
+        """The front tyre (both tyres unless the vehicle gives them separately)."""
+        return self.front_tyre
+
+    def _legacy(self) -> tuple[Any, ...]:
+        return (self.bike, self.tyre, self.compliance, self.c_delta, self.saddle)
+
+    def __iter__(self) -> Iterator[Any]:
+        return iter(self._legacy())
+
+    def __getitem__(self, i: int | slice) -> Any:
+        return self._legacy()[i]
+
+    def __len__(self) -> int:
+        return 5
+
+    # -- loading ---------------------------------------------------------------------
+    @classmethod
+    def load(cls, spec: str | Path | Vehicle | Bicycle) -> Vehicle:
+        """A bundled vehicle by name (``bikestab.bundled_names()``), or one read from a
+        vehicle or bicycle file (``.toml``, ``.yml``/``.yaml``, BicycleParameters
+        ``*Benchmark.txt``). A :class:`Vehicle` is returned as is, a :class:`Bicycle` gets
+        the nominal parts (:meth:`from_bicycle`)."""
+        if isinstance(spec, Vehicle):
+            return spec
+        if isinstance(spec, Bicycle):
+            return cls.from_bicycle(spec)
+        if not isinstance(spec, (str, Path)):
+            raise TypeError(f"vehicle must be a bundled name or a file path, got {type(spec).__name__}")
+        if isinstance(spec, str) and spec in bundled_names():
+            return cls.named(spec)
+        if Path(spec).exists():
+            return cls.from_file(spec)
+        raise ValueError(f"{str(spec)!r} is neither a bundled bicycle or vehicle ({', '.join(bundled_names())}) nor a file")
 
     @classmethod
     def named(cls, name: str) -> Vehicle:
@@ -51,47 +144,138 @@ class Vehicle(NamedTuple):
         if name not in bundled_names():
             raise ValueError(f"no bundled vehicle {name!r}; bundled: {', '.join(bundled_names())}")
         path = resources.files("bikestab") / "data" / "vehicles" / f"{name}.toml"
-        return cls._from_text(path.read_text(encoding="utf-8"), f"bundled {name}", name)
+        return cls._from_text(path.read_text(encoding="utf-8"), f"bundled {name}", name, f"from {name}")
 
     @classmethod
     def from_file(cls, path: str | Path) -> Vehicle:
-        """Read a vehicle (or plain bicycle) TOML file."""
+        """Read a vehicle (or plain bicycle) file: TOML with the optional tables of the
+        module docstring, or a YAML / ``*Benchmark.txt`` bicycle (nominal parts)."""
         p = Path(path)
         if not p.is_file():
             raise ValueError(f"no such vehicle file: {p}")
-        return cls._from_text(p.read_text(encoding="utf-8"), str(p), p.stem)
+        if p.suffix.lower() != ".toml":
+            return cls.from_bicycle(Bicycle.from_file(p), source=f"from {p}")
+        return cls._from_text(p.read_text(encoding="utf-8"), str(p), p.stem, f"from {p}")
 
     @classmethod
-    def _from_text(cls, text: str, where: str, default_name: str) -> Vehicle:
+    def from_bicycle(cls, bike: Bicycle, source: str = "given") -> Vehicle:
+        """``bike`` with the nominal tyres and compliance, no damper, no saddle point."""
+        tyre = Tyre.nominal()
+        return cls(bike, tyre, tyre, Compliance.nominal(), 0.0, None, "whipple",
+                   {"bike": source, "tyres": NOMINAL, "compliance": NOMINAL, "c_delta": "none",
+                    "saddle": "none"})  # fmt: skip
+
+    @classmethod
+    def _from_text(cls, text: str, where: str, default_name: str, source: str) -> Vehicle:
         bike = Bicycle._from_toml_text(text, where, default_name)
         doc = tomllib.loads(text)
+        sources = {"bike": source}
         try:
-            tyre = Tyre.from_dict(_table(doc, "tyre")) if "tyre" in doc else None
-            compliance = Compliance.from_dict(_table(doc, "compliance")) if "compliance" in doc else None
-            steering = _table(doc, "steering") if "steering" in doc else {"c_delta": 0.0}
+            if "tyre" in doc and ("front_tyre" in doc or "rear_tyre" in doc):
+                raise ValueError("give [tyre] (both wheels) or [front_tyre] and [rear_tyre], not both")
+            both = Tyre.from_dict(_table(doc, "tyre")) if "tyre" in doc else None
+            front = Tyre.from_dict(_table(doc, "front_tyre")) if "front_tyre" in doc else both
+            rear = Tyre.from_dict(_table(doc, "rear_tyre")) if "rear_tyre" in doc else both
+            if front is None and rear is None:
+                sources["tyres"] = NOMINAL
+            elif front is None or rear is None:
+                sources["tyres"] = f"{'rear' if front is None else 'front'} {NOMINAL}, the other {source}"
+            else:
+                sources["tyres"] = source
+            front = front or Tyre.nominal()
+            rear = rear or Tyre.nominal()
+            if "compliance" in doc:
+                compliance = Compliance.from_dict(_table(doc, "compliance"))
+                sources["compliance"] = source
+            else:
+                compliance = Compliance.nominal()
+                sources["compliance"] = NOMINAL
+            steering = _table(doc, "steering") if "steering" in doc else {}
             _only(steering, "steering", ("c_delta",))
-            c_delta = float(steering.get("c_delta", 0.0))
+            c_delta = steering.get("c_delta", 0.0)
+            sources["c_delta"] = source if "c_delta" in steering else "none"
+            if isinstance(c_delta, bool) or not isinstance(c_delta, (int, float)):
+                raise TypeError(f"steering.c_delta must be a real number, got {c_delta!r}")
             saddle = None
+            sources["saddle"] = "none"
             if "saddle" in doc:
                 s = _table(doc, "saddle")
                 _only(s, "saddle", ("x", "z"))
                 saddle = (float(s["x"]), float(s["z"]))
+                sources["saddle"] = source
         except (ValueError, TypeError, KeyError) as e:
             raise ValueError(f"{where}: {e}") from None
         if c_delta < 0:
             raise ValueError(f"{where}: steering.c_delta = {c_delta} must be >= 0 N m s/rad")
-        return cls(bike, tyre, compliance, c_delta, saddle)
+        return cls(bike, front, rear, compliance, float(c_delta), saddle, "whipple", sources)
 
-    def extended(self, rigid_front: bool = False) -> Extended:
-        """The extended model of this vehicle (its own tyre, compliance and damper; the
-        nominal Doria & Roa values for whatever the file does not give)."""
+    # -- overrides -------------------------------------------------------------------
+    def replace(self, **changes: Any) -> Vehicle:
+        """A copy with fields changed (``dataclasses.replace``); ``sources`` of the
+        changed parts become ``"given"`` unless ``sources`` is passed too."""
+        part = {"bike": "bike", "front_tyre": "tyres", "rear_tyre": "tyres", "compliance": "compliance",
+                "c_delta": "c_delta", "saddle": "saddle"}  # fmt: skip
+        sources = dict(self.sources)
+        for k in changes:
+            if k in part:
+                sources[part[k]] = "given"
+        sources.update(changes.pop("sources", {}))
+        return replace(self, **changes, sources=sources)
+
+    def with_tyre(self, front: Tyre, rear: Tyre | None = None, source: str = "given") -> Vehicle:
+        """The same vehicle on tyre ``front`` (and ``rear``, default the same)."""
+        return self.replace(front_tyre=front, rear_tyre=front if rear is None else rear, sources={"tyres": source})
+
+    def with_compliance(self, compliance: Compliance | None, source: str = "given") -> Vehicle:
+        """The same vehicle with another twist compliance (None: a rigid front)."""
+        return self.replace(compliance=compliance,
+                            sources={"compliance": source if compliance is not None else "none (rigid front)"})  # fmt: skip
+
+    def with_c_delta(self, c_delta: float, source: str = "given") -> Vehicle:
+        """The same vehicle with steering damper ``c_delta`` [N m s/rad]."""
+        return self.replace(c_delta=c_delta, sources={"c_delta": source})
+
+    def with_kind(self, kind: str) -> Vehicle:
+        """The same vehicle analysed with model ``kind`` (see :mod:`bikestab.kinds`)."""
+        return replace(self, kind=check_kind(kind, "kind"))
+
+    # -- the model -------------------------------------------------------------------
+    def model(self, kind: str | None = None) -> Whipple | Extended:
+        """The model of this vehicle: ``kind`` (default :attr:`kind`) ``"whipple"`` (the
+        bicycle only), ``"extended"`` (tyres, twist compliance, damper; a rigid front when
+        :attr:`compliance` is None) or ``"rigid"`` (tyres and damper, rigid front)."""
+        kind = check_kind(self.kind if kind is None else kind, "kind")
+        if kind == "whipple":
+            return Whipple(self.bike)
+        rigid = kind == "rigid" or self.compliance is None
         return Extended(
             self.bike,
-            tyre=self.tyre,
-            compliance=None if rigid_front else self.compliance,
-            rigid_front=rigid_front,
+            tyre=(self.front_tyre, self.rear_tyre),
+            compliance=None if rigid else self.compliance,
+            rigid_front=rigid,
             c_delta=self.c_delta,
         )
+
+    def extended(self, rigid_front: bool = False) -> Extended:
+        """The extended model (``model("rigid")`` with ``rigid_front=True``)."""
+        m = self.model("rigid" if rigid_front else "extended")
+        assert isinstance(m, Extended)
+        return m
+
+    def describe(self, kind: str | None = None) -> str:
+        """Which parts the model of ``kind`` uses and where they came from, e.g.
+        ``'tyres: from electra_glide; compliance: from electra_glide; c_delta: 3.8194 N m s/rad
+        (from electra_glide)'``; every face prints it."""
+        kind = check_kind(self.kind if kind is None else kind, "kind")
+        s = self.sources
+        if kind == "whipple":
+            return f"bike: {s['bike']}; Whipple model (no tyres, compliance or damper)"
+        rigid = kind == "rigid" or self.compliance is None
+        comp = "none (rigid front)" if rigid else s["compliance"]
+        return f"tyres: {s['tyres']}; compliance: {comp}; c_delta: {self.c_delta:.5g} N m s/rad ({s['c_delta']})"
+
+    def __repr__(self) -> str:
+        return f"Vehicle({self.bike.name!r}, kind={self.kind!r}, {self.describe('extended')})"
 
 
 def _table(doc: dict[str, Any], name: str) -> dict[str, Any]:
@@ -108,6 +292,10 @@ def _only(t: dict[str, Any], name: str, allowed: tuple[str, ...]) -> None:
 
 
 def vehicle(name: str) -> Vehicle:
-    """``Vehicle.named(name)``: bicycle, tyre, compliance, c_delta and saddle point of a
-    bundled vehicle."""
-    return Vehicle.named(name)
+    """``Vehicle.load(name)``: a bundled vehicle or a vehicle file."""
+    return Vehicle.load(name)
+
+
+def load_bike(spec: str) -> Bicycle:
+    """The bicycle of ``Vehicle.load(spec)`` (kept for ``bikestab.cli.load_bike``)."""
+    return Vehicle.load(spec).bike
