@@ -137,7 +137,7 @@ def _vehicle_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--model", default=None, choices=MODEL_KINDS,
                    help="model kind (default: the vehicle's own, whipple for the bundled ones)")  # fmt: skip
     p.add_argument("--tyre", default=None, choices=LEVELS,
-                   help="both tyres at this level of the Doria & Roa (2017) table (default: the vehicle's own)")  # fmt: skip
+                   help="both tyres at this Doria & Roa (2017) level (default: the vehicle's own)")  # fmt: skip
     p.add_argument("--compliance", default=None, choices=LEVELS,
                    help="twist compliance at this level of the same table (default: the vehicle's own)")  # fmt: skip
     p.add_argument("--rigid-front", action="store_true", help="the same as --model rigid")

@@ -6,12 +6,10 @@ Every design point is a :class:`Bicycle` changed consistently in the Rust core
 parallel-axis updates); its stability comes from the exact Whipple critical speeds
 (:meth:`Whipple.critical_speeds`). Python only builds the design points and tables.
 
-Stability measures (all from :func:`stability`, the one place to change when the mode
-tracking and indexes layer lands): weave speed, capsize speed, the self-stable speed range
-(total length of the speeds in ``[v_min, v_max]`` where every root is stable; for the
-benchmark bicycle exactly capsize - weave speed) and the self-stability area. The area
-needs the tracked modes: it is filled in from ``Whipple.indexes`` when that exists
-(branch ``modes``) and NaN otherwise.
+Stability measures (all from :func:`stability`): weave speed, capsize speed, the
+self-stable speed range (total length of the speeds in ``[v_min, v_max]`` where weave,
+capsize and castering are all stable; for the benchmark bicycle exactly capsize - weave
+speed) and the self-stability area, from the core's :class:`bikestab.Indexes`.
 
 Battery mounts on the benchmark bicycle (Meijaard et al. 2007; axes x forward, z down,
 origin at the rear contact point; the benchmark gives no frame tubes, so these points are
@@ -55,7 +53,8 @@ import numpy as np
 import pandas as pd
 
 from bikestab.bicycle import Bicycle
-from bikestab.whipple import Whipple
+from bikestab.tables import critical_speeds
+from bikestab.vehicle import Vehicle
 
 #: Battery edge lengths (length along the tube, width, height) [m].
 BATTERY_BOX: tuple[float, float, float] = (0.36, 0.09, 0.10)
@@ -142,30 +141,24 @@ def stability(bike: Bicycle, v_min: float = V_RANGE[0], v_max: float = V_RANGE[1
     """Weave and capsize speeds, self-stable range (with its intervals) and self-stability
     area of the Whipple model of ``bike`` on ``[v_min, v_max]``.
 
-    Today: the exact critical speeds; the stable intervals are the pieces between
-    consecutive stability changes whose midpoint has every root in the left half plane.
-    When ``Whipple.indexes`` exists (branch ``modes``), its area is used and its range must
-    agree; this is the single function to switch over to ``Sweep.indexes``.
+    The critical speeds are the exact ones of the characteristic quartic
+    (:func:`bikestab.tables.critical_speeds`, as every face reports them); the self-stable
+    intervals, their total length and the self-stability area are the core's
+    (:class:`bikestab.Indexes` of ``model.indexes(v_min, v_max)``).
     """
     if not (math.isfinite(v_min) and math.isfinite(v_max) and 0 <= v_min < v_max):
         raise ValueError(f"speed range v_min = {v_min}, v_max = {v_max}: need 0 <= v_min < v_max")
-    model = Whipple(bike)
-    crit = model.critical_speeds(v_min, v_max)
-    changes = sorted(e.speed for e in crit.events if e.crossing in ("stabilises", "destabilises"))
-    edges = np.array([v_min, *[s for s in changes if v_min < s < v_max], v_max])
-    mids = (edges[:-1] + edges[1:]) / 2
-    stable = np.max(model.eigenvalues(mids).real, axis=1) < 0
-    intervals = tuple((float(a), float(b)) for a, b, s in zip(edges[:-1], edges[1:], stable, strict=True) if s)
-    area = float("nan")
-    if hasattr(model, "indexes"):  # the modes layer: adaptive self-stability area
-        area = float(model.indexes(v_min, v_max).self_stability_area)
+    model = Vehicle.from_bicycle(bike).model("whipple")
+    crit = critical_speeds(model, v_min, v_max)
+    ix = model.indexes(v_min, v_max)
+    intervals = ix.self_stable_intervals
     return {
-        "weave_speed": crit.weave_speed,
-        "capsize_speed": crit.capsize_speed,
-        "self_stable_range": float(sum(b - a for a, b in intervals)),
+        "weave_speed": crit["weave_speed"],
+        "capsize_speed": crit["capsize_speed"],
+        "self_stable_range": float(ix.self_stability_range),
         "self_stable_from": intervals[0][0] if intervals else float("nan"),
         "self_stable_to": intervals[-1][1] if intervals else float("nan"),
-        "self_stability_area": area,
+        "self_stability_area": float(ix.self_stability_area),
     }
 
 

@@ -20,8 +20,13 @@ import pandas as pd
 
 from bikestab.bicycle import Bicycle
 from bikestab.doe import FactorialAnalysis, FactorialDesign, analyse
+from bikestab.kinds import check_kind
 from bikestab.studies import evaluate_points, parameter_arrays
 from bikestab.tyres import COMPLIANCE_NAMES, TYRE_NAMES, Compliance, Tyre
+from bikestab.vehicle import Vehicle
+
+#: The model kinds of the factorial study (its factors are tyre and compliance properties).
+FACTORIAL_KINDS = ("extended", "rigid")
 
 #: The index fields of every run, in report order.
 INDEX_FIELDS = (
@@ -51,18 +56,24 @@ class FactorialStudy:
     v_min: float
     v_max: float
     meta: dict[str, float] = field(default_factory=dict)
+    #: Bicycle name -> :meth:`Vehicle.describe` of the base vehicle (its parts not varied).
+    vehicles: dict[str, str] = field(default_factory=dict)
+    model: str = "extended"
 
 
-def _parameter_arrays(bike: Bicycle, values: pd.DataFrame, model: str) -> dict[str, np.ndarray | None]:
-    """Arguments of ``evaluate_points``: the factor columns override the nominal tyre and
-    compliance (and any bicycle parameter or ``c_delta`` named as a factor)."""
+def _parameter_arrays(bike: Bicycle | Vehicle, values: pd.DataFrame, model: str) -> dict[str, np.ndarray | None]:
+    """Arguments of ``evaluate_points``: the factor columns override the vehicle's own tyres,
+    compliance and damper (a :class:`Bicycle`: the nominal ones), and any bicycle parameter
+    or ``c_delta`` named as a factor."""
+    veh = Vehicle.load(bike)
     overrides = {name: values[name].to_numpy(dtype=float) for name in values.columns}
-    return parameter_arrays(model, bike.to_dict(), Tyre.nominal().to_dict(), Compliance.nominal().to_dict(), 0.0,
-                            overrides, len(values))  # fmt: skip
+    comp = (veh.compliance or Compliance.nominal()).to_dict()
+    return parameter_arrays(model, veh.bike.to_dict(), veh.front_tyre.to_dict(), veh.rear_tyre.to_dict(), comp,
+                            veh.c_delta, overrides, len(values))  # fmt: skip
 
 
 def run_factorial(
-    bikes: Sequence[Bicycle],
+    bikes: Sequence[Bicycle | Vehicle],
     design: FactorialDesign,
     speeds: tuple[float, float] = (0.0, 25.0),
     model: str = "extended",
@@ -70,16 +81,18 @@ def run_factorial(
     ofat_levels: int = 21,
     threads: int | None = None,
 ) -> FactorialStudy:
-    """Evaluate every run of ``design`` for every bicycle and analyse it."""
-    if model not in ("extended", "rigid"):
-        raise ValueError(f"model {model!r}: the factorial study uses 'extended' or 'rigid'")
+    """Evaluate every run of ``design`` for every vehicle (a :class:`Bicycle` gets the
+    nominal parts) and analyse it; the factors override the vehicle's own parts."""
+    check_kind(model, "model", FACTORIAL_KINDS)
+    vehicles = [Vehicle.load(b) for b in bikes]
     v_min, v_max = float(min(speeds)), float(max(speeds))
     runs = design.runs()
     rows, events, analyses, curves = [], [], {}, []
     seconds = {"seconds_runs": 0.0, "seconds_ofat": 0.0, "seconds_analysis": 0.0}
-    for bike in bikes:
+    for veh in vehicles:
+        bike = veh.bike
         t0 = time.perf_counter()
-        out = evaluate_points(model, **_parameter_arrays(bike, runs, model), v_min=v_min, v_max=v_max,
+        out = evaluate_points(model, **_parameter_arrays(veh, runs, model), v_min=v_min, v_max=v_max,
                               rtol=rtol, threads=threads, strict=False)  # fmt: skip
         t1 = time.perf_counter()
         table = runs.copy()
@@ -99,7 +112,7 @@ def run_factorial(
         events.append(ev)
         analyses[bike.name] = analyse(design, table[list(INDEX_FIELDS)].astype(float))
         t2 = time.perf_counter()
-        curves.append(_ofat(bike, design, model, v_min, v_max, rtol, ofat_levels, threads))
+        curves.append(_ofat(veh, design, model, v_min, v_max, rtol, ofat_levels, threads))
         t3 = time.perf_counter()
         seconds["seconds_runs"] += t1 - t0
         seconds["seconds_analysis"] += t2 - t1
@@ -113,11 +126,13 @@ def run_factorial(
         v_min=v_min,
         v_max=v_max,
         meta=seconds,
+        vehicles={v.bike.name: v.describe(model) for v in vehicles},
+        model=model,
     )
 
 
 def _ofat(
-    bike: Bicycle, design: FactorialDesign, model: str, v_min: float, v_max: float, rtol: float,
+    veh: Vehicle, design: FactorialDesign, model: str, v_min: float, v_max: float, rtol: float,
     levels: int, threads: int | None,
 ) -> pd.DataFrame:  # fmt: skip
     """One factor at a time between its low and high level, the others nominal.
@@ -136,13 +151,13 @@ def _ofat(
     points = pd.concat(blocks, ignore_index=True)
     unique, inverse = np.unique(points.to_numpy(dtype=float), axis=0, return_inverse=True)
     distinct = pd.DataFrame(unique, columns=points.columns)
-    out = evaluate_points(model, **_parameter_arrays(bike, distinct, model), v_min=v_min, v_max=v_max,
+    out = evaluate_points(model, **_parameter_arrays(veh, distinct, model), v_min=v_min, v_max=v_max,
                           rtol=rtol, threads=threads, strict=False)  # fmt: skip
     frame = pd.DataFrame({name: np.asarray(out[name])[inverse.ravel()] for name in INDEX_FIELDS})
     grids = [b[f.name].to_numpy() for b, f in zip(blocks, design.factors, strict=True)]
     frame.insert(0, "value", np.concatenate(grids))
     frame.insert(0, "factor", np.repeat([f.name for f in design.factors], levels))
-    frame.insert(0, "bike", bike.name)
+    frame.insert(0, "bike", veh.bike.name)
     return frame
 
 
@@ -183,17 +198,17 @@ def _top_effects(a: FactorialAnalysis, index: str, k: int = 3, main: bool = True
     return [(str(t), float(col[t])) for t in order]
 
 
-def write_figures(study: FactorialStudy, out: Path, bikes: Sequence[Bicycle], model: str) -> list[Path]:
+def write_figures(study: FactorialStudy, out: Path, bikes: Sequence[Bicycle | Vehicle], model: str) -> list[Path]:
     """Correlation bar charts (per bicycle, one panel per index), the nominal real-part
     curves with the stability areas shaded, and the one-factor-at-a-time curves."""
-    from bikestab.extended import Extended
     from bikestab.plots import _pyplot
 
     plt = _pyplot()
     out.mkdir(parents=True, exist_ok=True)
     written = []
     indexes = [i for i in INDEX_FIELDS if i != "wobble_unstable"]
-    for bike in bikes:
+    for veh in (Vehicle.load(b) for b in bikes):
+        bike = veh.bike
         corr = study.analyses[bike.name].correlations
         fig, axes = plt.subplots(2, 3, figsize=(12, 6.5), sharey=True)
         for ax, index in zip(axes.ravel(), indexes, strict=True):
@@ -212,11 +227,13 @@ def write_figures(study: FactorialStudy, out: Path, bikes: Sequence[Bicycle], mo
         written.append(path)
 
         nominal = pd.DataFrame([study.design.nominal()])
-        arrays = _parameter_arrays(bike, nominal, model)
-        tyre = Tyre.from_dict(dict(zip(TYRE_NAMES, arrays["front"][0], strict=True)))
-        comp = None if arrays["compliance"] is None else Compliance.from_dict(
-            dict(zip(COMPLIANCE_NAMES, arrays["compliance"][0], strict=True)))  # fmt: skip
-        m = Extended(bike, tyre=tyre, compliance=comp, rigid_front=model == "rigid")
+        arrays = _parameter_arrays(veh, nominal, model)
+        front, rear = (Tyre.from_dict(dict(zip(TYRE_NAMES, arrays[k][0], strict=True))) for k in ("front", "rear"))
+        nominal_veh = veh.with_tyre(front, rear, source="the factors' nominal levels")
+        if arrays["compliance"] is not None:
+            comp = Compliance.from_dict(dict(zip(COMPLIANCE_NAMES, arrays["compliance"][0], strict=True)))
+            nominal_veh = nominal_veh.with_compliance(comp, source="the factors' nominal levels")
+        m = nominal_veh.with_c_delta(float(arrays["c_delta"][0])).model(model)
         sweep = m.sweep(np.linspace(study.v_min, study.v_max, 251))
         fig = sweep.plot(sweep.indexes(study.v_min, study.v_max),
                          title=f"{bike.name}: extended model, nominal tyre and compliance")  # fmt: skip
@@ -254,7 +271,7 @@ def write_report(study: FactorialStudy, out: Path, seconds: float, command: str)
         "# Factorial study of tyre and compliance properties",
         "",
         f"Command: `{command}`. {len(study.analyses)} bicycle(s) x {n_runs} runs (2^{study.design.k}, "
-        f"factors {', '.join(study.design.names)} in Yates order), extended model, speeds "
+        f"factors {', '.join(study.design.names)} in Yates order), {study.model} model, speeds "
         f"{study.v_min:g}-{study.v_max:g} m/s; every index to a relative tolerance of 1e-8 "
         f"(largest estimate reached: {study.runs['tolerance'].max():.2g}); the indexes of all runs took "
         f"{seconds:.2f} s ({int(study.runs['n_solves'].sum())} eigenvalue solves)"
@@ -276,6 +293,8 @@ def write_report(study: FactorialStudy, out: Path, seconds: float, command: str)
             "",
             f"- runs with an unstable wobble somewhere in the range: {unstable} of {n_runs}",
         ]
+        if bike in study.vehicles:
+            lines.append(f"- base vehicle (parts the factors do not vary): {study.vehicles[bike]}")
         ws = runs["weave_speed"]
         lines.append(
             f"- weave speed: {np.nanmin(ws):.3f} to {np.nanmax(ws):.3f} m/s "

@@ -26,9 +26,12 @@ import numpy as np
 import pandas as pd
 
 from bikestab.bicycle import PARAMETER_NAMES, Bicycle
+from bikestab.kinds import MODEL_KINDS, check_kind
 from bikestab.tyres import COMPLIANCE_NAMES, TYRE_NAMES, Compliance, Tyre
+from bikestab.vehicle import Vehicle
 
-MODELS = ("whipple", "extended", "rigid")
+#: The model kinds (kept for ``bikestab.grid.MODELS``; defined in :mod:`bikestab.kinds`).
+MODELS = MODEL_KINDS
 
 
 @dataclass(frozen=True)
@@ -37,7 +40,8 @@ class GridSpec:
 
     model: str
     bike: dict[str, float]
-    tyre: dict[str, float]
+    front_tyre: dict[str, float]
+    rear_tyre: dict[str, float]
     compliance: dict[str, float]
     c_delta: float
     axes: tuple[tuple[str, tuple[float, ...]], ...]
@@ -85,8 +89,9 @@ def evaluate_chunk(spec: GridSpec, i: int, threads: int | None = None) -> dict[s
     from bikestab.studies import evaluate_points, parameter_arrays
 
     flat, values = spec.chunk_points(i)
-    arrays = parameter_arrays(spec.model, spec.bike, spec.tyre, spec.compliance, spec.c_delta, values, len(flat),
-                              sigma_gamma_follows=bool(spec.tyre.get("_sigma_gamma_default")))  # fmt: skip
+    follows = tuple(bool(t.get("_sigma_gamma_default")) for t in (spec.front_tyre, spec.rear_tyre))
+    arrays = parameter_arrays(spec.model, spec.bike, spec.front_tyre, spec.rear_tyre, spec.compliance, spec.c_delta,
+                              values, len(flat), sigma_gamma_follows=follows)  # fmt: skip
     out = evaluate_points(spec.model, **arrays, v_min=spec.v_min, v_max=spec.v_max, rtol=spec.rtol,
                           threads=threads)  # fmt: skip
     out = {k: v for k, v in out.items() if not k.startswith("event_")}  # per point only
@@ -151,22 +156,53 @@ def _progress(total: int, enabled: bool | None) -> Any:
     return tqdm(total=total, unit="chunk", desc="bikestab grid", disable=disable, leave=False)
 
 
-def make_spec(
-    bike: Bicycle,
-    params: Mapping[str, Iterable[float]],
-    model: str = "whipple",
-    tyre: Tyre | None = None,
+def _tyre_dict(tyre: Tyre) -> dict[str, float]:
+    d = tyre.to_dict()
+    assert tyre.sigma_gamma is not None
+    d["_sigma_gamma_default"] = float(abs(tyre.sigma_gamma - 0.1 * tyre.sigma_alpha) <= 1e-15)
+    return d
+
+
+def grid_vehicle(
+    bike: Bicycle | Vehicle | str,
+    model: str | None = None,
+    tyre: Tyre | tuple[Tyre, Tyre] | None = None,
     compliance: Compliance | None = None,
-    c_delta: float = 0.0,
+    c_delta: float | None = None,
+) -> Vehicle:
+    """The vehicle a grid starts from: ``bike`` (a :class:`Vehicle`, a :class:`Bicycle`
+    with the nominal parts, or a name/file for :meth:`Vehicle.load`) with the given
+    parts as overrides (None: the vehicle's own) and model kind ``model``."""
+    if not isinstance(bike, (Bicycle, Vehicle, str, Path)):
+        raise TypeError(f"bike must be a Bicycle or a Vehicle, got {type(bike).__name__}")
+    veh = Vehicle.load(bike)
+    if tyre is not None:
+        front, rear = (tyre, tyre) if isinstance(tyre, Tyre) else tyre
+        veh = veh.with_tyre(front, rear)
+    if compliance is not None:
+        veh = veh.with_compliance(compliance)
+    if c_delta is not None:
+        veh = veh.with_c_delta(c_delta)
+    kind = check_kind(veh.kind if model is None else model, "model")
+    if kind == "extended" and veh.compliance is None:  # as Vehicle.model: no twist joint
+        kind = "rigid"
+    return veh.with_kind(kind)
+
+
+def make_spec(
+    bike: Bicycle | Vehicle,
+    params: Mapping[str, Iterable[float]],
+    model: str | None = None,
+    tyre: Tyre | tuple[Tyre, Tyre] | None = None,
+    compliance: Compliance | None = None,
+    c_delta: float | None = None,
     speeds: tuple[float, float] | Sequence[float] | np.ndarray = (0.0, 25.0),
     rtol: float = 1e-8,
     chunk_size: int = 4096,
 ) -> GridSpec:
     """Validate the arguments of :func:`grid` and build its :class:`GridSpec`."""
-    if model not in MODELS:
-        raise ValueError(f"model {model!r}: expected one of {', '.join(MODELS)}")
-    if not isinstance(bike, Bicycle):
-        raise TypeError(f"bike must be a Bicycle, got {type(bike).__name__}")
+    veh = grid_vehicle(bike, model, tyre, compliance, c_delta)
+    model = veh.kind
     allowed = set(PARAMETER_NAMES) | {"c_delta"}
     if model != "whipple":
         allowed |= set(TYRE_NAMES)
@@ -192,16 +228,14 @@ def make_spec(
         raise ValueError(f"rtol = {rtol}: must lie in (0, 1)")
     if int(chunk_size) < 1:
         raise ValueError(f"chunk_size = {chunk_size}: must be >= 1")
-    tyre = tyre or Tyre.nominal()
-    tyre_d = tyre.to_dict()
-    tyre_d["_sigma_gamma_default"] = float(abs(tyre.sigma_gamma - 0.1 * tyre.sigma_alpha) <= 1e-15)
-    comp = (compliance or Compliance.nominal()).to_dict()
+    comp = (veh.compliance or Compliance.nominal()).to_dict()
     return GridSpec(
         model=model,
-        bike=bike.to_dict(),
-        tyre=tyre_d,
+        bike=veh.bike.to_dict(),
+        front_tyre=_tyre_dict(veh.front_tyre),
+        rear_tyre=_tyre_dict(veh.rear_tyre),
         compliance=comp,
-        c_delta=float(c_delta),
+        c_delta=veh.c_delta,
         axes=tuple(axes),
         v_min=float(v.min()),
         v_max=float(v.max()),
@@ -211,12 +245,12 @@ def make_spec(
 
 
 def grid(
-    bike: Bicycle,
+    bike: Bicycle | Vehicle,
     params: Mapping[str, Iterable[float]],
-    model: str = "whipple",
-    tyre: Tyre | None = None,
+    model: str | None = None,
+    tyre: Tyre | tuple[Tyre, Tyre] | None = None,
     compliance: Compliance | None = None,
-    c_delta: float = 0.0,
+    c_delta: float | None = None,
     speeds: tuple[float, float] | Sequence[float] | np.ndarray = (0.0, 25.0),
     rtol: float = 1e-8,
     chunk_size: int = 4096,
@@ -229,17 +263,23 @@ def grid(
 ) -> Any:
     """Evaluate the stability indexes over a dense grid of parameter values.
 
-    ``params`` maps parameter names (bicycle, tyre, compliance names, or ``c_delta``) to
-    their levels; ``speeds`` gives the range ``[v_min, v_max]`` of the indexes (its min and
-    max). Returns an ``xarray.Dataset`` with one dimension per parameter (or, without
-    xarray or with ``as_frame=True``, a pandas DataFrame with one row per point).
+    ``bike``: a :class:`Vehicle` (its tyres, compliance and damper are the base values)
+    or a :class:`Bicycle` (the nominal ones); ``model`` (default the vehicle's kind),
+    ``tyre`` (one :class:`Tyre` or ``(front, rear)``), ``compliance`` and ``c_delta``
+    override the vehicle's own. ``params`` maps parameter names (bicycle, tyre (both
+    tyres), compliance names, or ``c_delta``) to their levels; ``speeds`` gives the range
+    ``[v_min, v_max]`` of the indexes (its min and max). Returns an ``xarray.Dataset``
+    with one dimension per parameter (or, without xarray or with ``as_frame=True``, a
+    pandas DataFrame with one row per point); its ``attrs["vehicle"]`` says which tyres,
+    compliance and damper were used.
 
     >>> import numpy as np
     >>> ds = grid(Bicycle.benchmark(), {"c": [0.06, 0.08]}, as_frame=True, progress=False)
     >>> [round(x, 6) for x in ds["weave_speed"]]
     [4.044865, 4.292383]
     """
-    spec = make_spec(bike, params, model, tyre, compliance, c_delta, speeds, rtol, chunk_size)
+    veh = grid_vehicle(bike, model, tyre, compliance, c_delta)
+    spec = make_spec(veh, params, None, None, None, None, speeds, rtol, chunk_size)
     store = _Checkpoint(Path(checkpoint), spec) if checkpoint is not None else None
     results: dict[int, dict[str, np.ndarray]] = {}
     todo = []
@@ -272,7 +312,7 @@ def grid(
     finally:
         bar.close()
     merged = {k: np.concatenate([results[i][k] for i in range(spec.n_chunks)]) for k in results[0]}
-    return _assemble(spec, merged, as_frame)
+    return _assemble(spec, merged, as_frame, veh.describe())
 
 
 def grid_from_spec(path: str | Path, checkpoint: str | Path | None = None, threads: int | None = None) -> pd.DataFrame:
@@ -280,8 +320,9 @@ def grid_from_spec(path: str | Path, checkpoint: str | Path | None = None, threa
 
     Layout::
 
-        bike = "benchmark"          # bundled name or parameter file
-        model = "whipple"           # or "extended", "rigid"
+        bike = "benchmark"          # bundled name or vehicle/parameter file: its tyres,
+                                    # compliance and damper are the base values
+        model = "whipple"           # or "extended", "rigid" (default: whipple)
         speeds = [0.0, 25.0]        # index range [m/s]
         rtol = 1e-8
         chunk_size = 4096
@@ -295,8 +336,6 @@ def grid_from_spec(path: str | Path, checkpoint: str | Path | None = None, threa
         import tomllib
     else:  # pragma: no cover
         import tomli as tomllib
-    from bikestab.cli import load_bike
-
     p = Path(path)
     try:
         doc = tomllib.loads(p.read_text(encoding="utf-8"))
@@ -319,9 +358,9 @@ def grid_from_spec(path: str | Path, checkpoint: str | Path | None = None, threa
     if not params:
         raise ValueError(f"{p}: a [params] table with at least one parameter is required")
     return grid(
-        load_bike(str(doc.get("bike", "benchmark"))),
+        Vehicle.load(str(doc.get("bike", "benchmark"))),
         params,
-        model=str(doc.get("model", "whipple")),
+        model=check_kind(doc.get("model", "whipple"), f"{p}: model"),
         speeds=tuple(doc.get("speeds", (0.0, 25.0))),
         rtol=float(doc.get("rtol", 1e-8)),
         chunk_size=int(doc.get("chunk_size", 4096)),
@@ -332,7 +371,7 @@ def grid_from_spec(path: str | Path, checkpoint: str | Path | None = None, threa
     )
 
 
-def _assemble(spec: GridSpec, merged: dict[str, np.ndarray], as_frame: bool | None) -> Any:
+def _assemble(spec: GridSpec, merged: dict[str, np.ndarray], as_frame: bool | None, vehicle: str) -> Any:
     merged.pop("point")
     names = [n for n, _ in spec.axes]
     use_xarray = as_frame is False or as_frame is None
@@ -346,9 +385,12 @@ def _assemble(spec: GridSpec, merged: dict[str, np.ndarray], as_frame: bool | No
     if not use_xarray:
         index = pd.MultiIndex.from_product([list(levels) for _, levels in spec.axes], names=names) if names \
             else pd.RangeIndex(1)  # fmt: skip
-        return pd.DataFrame(merged, index=index)
+        frame = pd.DataFrame(merged, index=index)
+        frame.attrs.update({"model": spec.model, "vehicle": vehicle})
+        return frame
     coords = {n: list(levels) for n, levels in spec.axes}
     data = {k: (names, v.reshape(spec.shape)) for k, v in merged.items()}
     ds = xr.Dataset(data, coords=coords)
-    ds.attrs.update({"model": spec.model, "v_min": spec.v_min, "v_max": spec.v_max, "rtol": spec.rtol})
+    ds.attrs.update({"model": spec.model, "v_min": spec.v_min, "v_max": spec.v_max, "rtol": spec.rtol,
+                     "vehicle": vehicle})  # fmt: skip
     return ds

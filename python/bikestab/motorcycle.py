@@ -8,9 +8,11 @@ eigenvector composition at fixed label speeds, so they do not depend on the spee
 range asked for): weave = the low-frequency roll-steer pair born from two real roots at
 6.1 m/s (1.5-1.95 Hz at 20-45 m/s), wobble = the steer pair (4.2-4.3 Hz there).
 
-Time response (one cycle of a 2 Hz, 100 lbf lateral force at the saddle): needs
-``model.simulate`` (branch ``sim``); :func:`saddle_pulse` is ready for it and reports
-``pending`` otherwise.
+Time response (one cycle of a 2 Hz, 100 lbf lateral force at the saddle):
+:func:`saddle_pulse` (``model.simulate``, linear tyres, exact path) at the marked speeds.
+
+Every model is built from the vehicle by :meth:`Vehicle.model` (``"rigid"`` for the
+primary model, ``"extended"`` for the assumed compliance) with its own tyres and damper.
 """
 
 from __future__ import annotations
@@ -82,9 +84,9 @@ def mode_table(model: Extended, speeds: Any, variant: str) -> pd.DataFrame:
 
 def variants(veh: Vehicle) -> dict[str, Extended]:
     """The models compared: rigid front (primary) and the assumed twist compliance."""
-    out = {"rigid front": veh.extended(rigid_front=True)}
+    out = {"rigid front": veh.model("rigid")}
     if veh.compliance is not None:
-        out["compliant front"] = veh.extended(rigid_front=False)
+        out["compliant front"] = veh.model("extended")
     return out
 
 
@@ -136,16 +138,19 @@ def sensitivity(veh: Vehicle, speeds: Any) -> pd.DataFrame:
     """Rigid-front weave and wobble at ``speeds`` when one assumed input changes: the
     product-of-inertia sign (A3), relaxation length (A11), pneumatic trail (A10), the
     steering damper, and a twisting moment C_Mgamma the data does not give."""
-    assert veh.tyre is not None
     t = veh.tyre
+
+    def tyre(**change: float) -> Any:
+        return veh.with_tyre(t.replace(**change)).model("rigid")
+
     cases = {
-        "as converted": veh.extended(rigid_front=True),
-        "sigma_alpha 0.15 m": Extended(veh.bike, t.replace(sigma_alpha=0.15), None, True, veh.c_delta),
-        "sigma_alpha 0.10 m": Extended(veh.bike, t.replace(sigma_alpha=0.10), None, True, veh.c_delta),
-        "pneumatic trail 0": Extended(veh.bike, t.replace(C_Malpha=0.0), None, True, veh.c_delta),
-        "pneumatic trail 0.05 m": Extended(veh.bike, t.replace(C_Malpha=0.05 * t.C_alpha), None, True, veh.c_delta),
-        "no steering damper": Extended(veh.bike, t, None, True, 0.0),
-        "C_Mgamma 0.02 m/rad": Extended(veh.bike, t.replace(C_Mgamma=0.02), None, True, veh.c_delta),
+        "as converted": veh.model("rigid"),
+        "sigma_alpha 0.15 m": tyre(sigma_alpha=0.15),
+        "sigma_alpha 0.10 m": tyre(sigma_alpha=0.10),
+        "pneumatic trail 0": tyre(C_Malpha=0.0),
+        "pneumatic trail 0.05 m": tyre(C_Malpha=0.05 * t.C_alpha),
+        "no steering damper": veh.with_c_delta(0.0).model("rigid"),
+        "C_Mgamma 0.02 m/rad": tyre(C_Mgamma=0.02),
     }
     frames = [mode_table(m, speeds, k) for k, m in cases.items()]
     try:
@@ -159,7 +164,7 @@ def run(out: str | Path, name: str = "electra_glide", quick: bool = False) -> di
     """The study: CSV tables and a figure in ``out``; returns the tables."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    veh = Vehicle.named(name)
+    veh = Vehicle.load(name)
     speeds = np.linspace(20.0, 45.0, 26 if quick else 251)
     marks = np.array([m * MPH for m in MARKS_MPH])
     models = variants(veh)

@@ -9,23 +9,27 @@ import numpy as np
 
 from bikestab import _core
 from bikestab.bicycle import PARAMETER_NAMES
+from bikestab.kinds import check_kind
 from bikestab.tyres import COMPLIANCE_NAMES, TYRE_NAMES
 
 
 def parameter_arrays(
     model: str,
     bike: Mapping[str, float],
-    tyre: Mapping[str, float],
+    front: Mapping[str, float],
+    rear: Mapping[str, float],
     compliance: Mapping[str, float],
     c_delta: float,
     overrides: Mapping[str, np.ndarray],
     n: int,
-    sigma_gamma_follows: bool = True,
+    sigma_gamma_follows: bool | tuple[bool, bool] = True,
 ) -> dict[str, np.ndarray | None]:
     """Stacked arguments of :func:`evaluate_points` for ``n`` parameter sets: the base
-    values with every parameter named in ``overrides`` replaced by its array. When
+    values (bicycle, ``front`` and ``rear`` tyre, compliance, damper) with every parameter
+    named in ``overrides`` replaced by its array (a tyre parameter on both tyres). When
     ``sigma_alpha`` varies and ``sigma_gamma`` does not, ``sigma_gamma = 0.1 sigma_alpha``
-    (DESIGN.md) if ``sigma_gamma_follows``. Both tyres share the coefficients."""
+    (DESIGN.md) on each tyre whose ``sigma_gamma_follows`` (one flag, or ``(front, rear)``)."""
+    check_kind(model, "model")
 
     def table(names: Sequence[str], base: Mapping[str, float]) -> np.ndarray:
         out = np.empty((n, len(names)))
@@ -33,14 +37,19 @@ def parameter_arrays(
             out[:, j] = overrides[name] if name in overrides else base[name]
         return out
 
-    tyres = table(TYRE_NAMES, tyre)
-    if sigma_gamma_follows and "sigma_alpha" in overrides and "sigma_gamma" not in overrides:
-        tyres[:, TYRE_NAMES.index("sigma_gamma")] = 0.1 * tyres[:, TYRE_NAMES.index("sigma_alpha")]
+    follows = (sigma_gamma_follows, sigma_gamma_follows) if isinstance(sigma_gamma_follows, bool) \
+        else sigma_gamma_follows  # fmt: skip
+    tyres = []
+    for base, follow in zip((front, rear), follows, strict=True):
+        t = table(TYRE_NAMES, base)
+        if follow and "sigma_alpha" in overrides and "sigma_gamma" not in overrides:
+            t[:, TYRE_NAMES.index("sigma_gamma")] = 0.1 * t[:, TYRE_NAMES.index("sigma_alpha")]
+        tyres.append(t)
     c = overrides["c_delta"] if "c_delta" in overrides else np.full(n, float(c_delta))
     return {
         "bikes": table(PARAMETER_NAMES, bike),
-        "front": tyres,
-        "rear": tyres.copy(),
+        "front": tyres[0],
+        "rear": tyres[1],
         "compliance": table(COMPLIANCE_NAMES, compliance) if model == "extended" else None,
         "c_delta": np.ascontiguousarray(c, dtype=float),
     }
@@ -70,8 +79,7 @@ def evaluate_points(
     critical speeds as ``event_*`` arrays). ``strict`` raises if any parameter set failed;
     otherwise its row is NaN with the message in ``error``.
     """
-    if model not in ("whipple", "extended", "rigid"):
-        raise ValueError(f"model {model!r}: expected 'whipple', 'extended' or 'rigid'")
+    check_kind(model, "model")
     bikes = np.ascontiguousarray(bikes, dtype=float)
     if model == "whipple" and not full:
         out = _core.whipple_critical_batch(bikes, v_min, v_max, threads)

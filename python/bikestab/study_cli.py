@@ -7,12 +7,16 @@ import argparse
 import sys
 from typing import Any
 
+from bikestab.factorial import FACTORIAL_KINDS
+
 
 def _ebike(args: argparse.Namespace) -> int:
     from bikestab import ebike
-    from bikestab.cli import load_bike
+    from bikestab.vehicle import Vehicle
 
-    bike = load_bike(args.bike)
+    veh = Vehicle.load(args.bike)
+    bike = veh.bike
+    print(f"{bike.name}: whipple model; {veh.describe('whipple')}", file=sys.stderr)
     tables = ebike.run(bike, args.out, quick=args.quick)
     print(ebike.summary(tables, bike))
     print(f"wrote ebike_*.csv, ebike_bands.png, ebike_battery_map.png to {args.out}", file=sys.stderr)
@@ -21,7 +25,11 @@ def _ebike(args: argparse.Namespace) -> int:
 
 def _motorcycle(args: argparse.Namespace) -> int:
     from bikestab import motorcycle
+    from bikestab.vehicle import Vehicle
 
+    veh = Vehicle.load(args.vehicle)
+    for kind in ("rigid", "extended"):
+        print(f"{veh.bike.name}: {kind} model; {veh.describe(kind)}", file=sys.stderr)
     tables = motorcycle.run(args.out, name=args.vehicle, quick=args.quick)
     print(motorcycle.summary(tables))
     print(f"wrote motorcycle_*.csv, motorcycle_modes.png to {args.out}", file=sys.stderr)
@@ -34,11 +42,13 @@ def _factorial(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from bikestab import factorial
-    from bikestab.cli import load_bike
     from bikestab.doe import FactorialDesign
     from bikestab.speeds import parse_speeds
+    from bikestab.vehicle import Vehicle
 
-    bikes = [load_bike(b) for b in args.bikes.split(",")]
+    bikes = [Vehicle.load(b) for b in args.bikes.split(",")]
+    for v in bikes:
+        print(f"{v.bike.name}: {args.model} model; {v.describe(args.model)}", file=sys.stderr)
     factors = args.factors or str(resources.files("bikestab") / "data" / "factors" / "doria2017.toml")
     design = FactorialDesign.from_file(factors)
     speeds = parse_speeds(args.speeds)
@@ -70,6 +80,7 @@ def _grid(args: argparse.Namespace) -> int:
     from bikestab.grid import grid_from_spec
 
     frame = grid_from_spec(args.spec, checkpoint=args.checkpoint, threads=args.jobs)
+    print(f"{frame.attrs['model']} model; {frame.attrs['vehicle']}", file=sys.stderr)
     frame.to_csv(args.out, float_format="%.12g")
     print(f"{len(frame)} grid points -> {args.out}")
     return 0
@@ -83,7 +94,7 @@ def register(sub: Any) -> None:
     f.add_argument("--bikes", default="benchmark,pista_rider", help="comma-separated names or files")
     f.add_argument("--factors", default=None, help="factor file (default: the bundled Doria & Roa table)")
     f.add_argument("--speeds", default="0:25", help="speed range start:stop [m/s]")
-    f.add_argument("--model", default="extended", choices=["extended", "rigid"])
+    f.add_argument("--model", default="extended", choices=FACTORIAL_KINDS)
     f.add_argument("--out", default="study_factorial", help="output directory")
     f.add_argument("--jobs", type=int, default=None, help="threads (default: all cores)")
     f.set_defaults(func=_factorial)
@@ -99,7 +110,7 @@ def register(sub: Any) -> None:
     e.add_argument("--quick", action="store_true", help="coarse levels (seconds)")
     e.set_defaults(func=_ebike)
     m = kinds.add_parser("motorcycle", help="Electra-Glide weave and wobble (extended model)")
-    m.add_argument("--vehicle", default="electra_glide", help="bundled vehicle with a [tyre] table")
+    m.add_argument("--vehicle", default="electra_glide", help="bundled vehicle or vehicle file with a [tyre] table")
     m.add_argument("--out", default="study_motorcycle", help="output directory")
     m.add_argument("--quick", action="store_true", help="coarse speed grid")
     m.set_defaults(func=_motorcycle)

@@ -136,7 +136,8 @@ class Vehicle:
             return cls.named(spec)
         if Path(spec).exists():
             return cls.from_file(spec)
-        raise ValueError(f"{str(spec)!r} is neither a bundled bicycle or vehicle ({', '.join(bundled_names())}) nor a file")
+        names = ", ".join(bundled_names())
+        raise ValueError(f"{str(spec)!r} is neither a bundled bicycle or vehicle ({names}) nor a file")
 
     @classmethod
     def named(cls, name: str) -> Vehicle:
@@ -228,8 +229,8 @@ class Vehicle:
 
     def with_compliance(self, compliance: Compliance | None, source: str = "given") -> Vehicle:
         """The same vehicle with another twist compliance (None: a rigid front)."""
-        return self.replace(compliance=compliance,
-                            sources={"compliance": source if compliance is not None else "none (rigid front)"})  # fmt: skip
+        said = source if compliance is not None else "none (rigid front)"
+        return self.replace(compliance=compliance, sources={"compliance": said})
 
     def with_c_delta(self, c_delta: float, source: str = "given") -> Vehicle:
         """The same vehicle with steering damper ``c_delta`` [N m s/rad]."""
