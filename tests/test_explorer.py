@@ -12,7 +12,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from bikestab import Bicycle, Compliance, Extended, Tyre, Whipple
+from bikestab import Bicycle, Compliance, Extended, Tyre, Vehicle, Whipple
 from bikestab.explorer import compute as C
 
 DATA = Path(__file__).parent / "data"
@@ -63,18 +63,44 @@ def test_whipple_weave_speed_is_the_api_value(c):
 
 
 def test_whipple_stable_band_is_weave_to_capsize():
+    """The band is the core's self-stable interval (Indexes); its ends are the exact
+    quartic weave and capsize speeds to rounding."""
     r = C.compute(form())
     crit = Whipple(Bicycle.benchmark()).critical_speeds()
-    assert r["stable_intervals"] == [[crit.weave_speed, crit.capsize_speed]]
+    ix = Whipple(Bicycle.benchmark()).indexes(0.0, 25.0)
+    assert r["stable_intervals"] == [list(ix.self_stable_intervals[0])]
+    np.testing.assert_allclose(r["stable_intervals"], [[crit.weave_speed, crit.capsize_speed]], rtol=1e-12)
+    assert [c["mode"] for c in r["changes"]] == ["weave", "capsize"]
 
 
-def test_curves_are_the_api_eigenvalues():
+def test_curves_are_the_api_sweep():
+    """The plotted curves are the tracked curves of ``model.sweep`` with their labels."""
     r = C.compute(form(model="extended"))
     v = f64(r["speeds"])
     re = f64(r["real"]).reshape(r["n_speeds"], r["n_eigenvalues"])
-    ev = Extended(Bicycle.benchmark()).eigenvalues(v)
-    np.testing.assert_array_equal(re, ev.real)
+    sweep = Extended(Bicycle.benchmark()).sweep(v)
+    np.testing.assert_array_equal(re, sweep.eigenvalues.real)
+    assert r["labels"] == list(sweep.curve_labels) and r["labels"][:2] == ["weave", "weave"]
     assert v[0] == 0.0 and v[-1] == 25.0
+    assert r["text"]["vehicle"].startswith("tyres: nominal (Doria & Roa 2017); compliance: nominal")
+
+
+def test_a_vehicle_brings_its_own_tyres():
+    """electra_glide: the extended model with the motorcycle's own tyre, compliance and
+    damper (issue 13: the nominal bicycle tyre gave 6.48 1/s at 20 m/s)."""
+    state = {"bike": {"name": "electra_glide"}, "model": "extended", "v_min": "0", "v_max": "20"}
+    r = C.compute(state)
+    assert r["ok"], r["errors"]
+    re = f64(r["real"]).reshape(r["n_speeds"], r["n_eigenvalues"])
+    assert abs(re[-1].max() - 0.8353743519667203) <= 1e-12
+    assert r["text"]["vehicle"].startswith("tyres: from electra_glide; compliance: from electra_glide")
+    # The page sends the controls it was given by /api/bike: the same numbers.
+    own = C.vehicle_controls(Vehicle.named("electra_glide"))
+    r2 = C.compute({**state, "tyre": own["tyre"], "compliance": own["compliance"], "c_delta": own["c_delta"]})
+    assert r2["real"] == r["real"] and r2["vehicle"] == r["vehicle"]
+    # A changed control overrides the vehicle's part and says so.
+    r3 = C.compute({**state, "tyre": {**own["tyre"], "C_alpha": "12.753"}})
+    assert r3["text"]["vehicle"].startswith("tyres: explorer controls; compliance: from electra_glide")
 
 
 @pytest.mark.parametrize(("model", "speeds"), [("extended", [7.696, 24.487]), ("rigid", [7.455])])
@@ -141,7 +167,7 @@ def test_battery_and_hub_motors_change_the_bicycle():
         (
             {"model": "unicycle"},
             "model",
-            lambda: "model 'unicycle': expected one of whipple, extended, rigid",
+            lambda: "model = 'unicycle': expected one of whipple, extended, rigid",
         ),
         ({"c": "nan"}, "c", lambda: "c = nan: must be a finite number"),
     ],

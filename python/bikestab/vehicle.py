@@ -88,11 +88,9 @@ class Vehicle:
                 raise TypeError(f"{name} must be a Tyre, got {type(getattr(self, name)).__name__}")
         if self.compliance is not None and not isinstance(self.compliance, Compliance):
             raise TypeError(f"compliance must be a Compliance or None, got {type(self.compliance).__name__}")
-        c = self.c_delta
+        c = self.c_delta  # its range is checked by the core when the model is built
         if isinstance(c, bool) or not isinstance(c, (int, float)):
             raise TypeError(f"c_delta must be a real number, got {c!r}")
-        if not (float(c) >= 0 and float(c) < float("inf")):
-            raise ValueError(f"c_delta = {c}: must be a finite number >= 0 N m s/rad")
         object.__setattr__(self, "c_delta", float(c))
         check_kind(self.kind, "kind")
         known = {p: "given" for p in PARTS}
@@ -143,7 +141,7 @@ class Vehicle:
     def named(cls, name: str) -> Vehicle:
         """A bundled vehicle (see :func:`bikestab.bundled_names`)."""
         if name not in bundled_names():
-            raise ValueError(f"no bundled vehicle {name!r}; bundled: {', '.join(bundled_names())}")
+            raise ValueError(f"no bundled bicycle {name!r}; bundled: {', '.join(bundled_names())}")
         path = resources.files("bikestab") / "data" / "vehicles" / f"{name}.toml"
         return cls._from_text(path.read_text(encoding="utf-8"), f"bundled {name}", name, f"from {name}")
 

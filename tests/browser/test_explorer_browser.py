@@ -87,3 +87,17 @@ def test_extended_model(page):
     expect(page.locator("#i-weave_area")).to_have_text(f"{area:.8g}")
     page.fill("#f-k_beta", "-1")
     expect(page.locator("#e-k_beta")).to_have_text("k_beta = -1: must be > 0")
+
+
+def test_a_vehicle_fills_its_own_tyre_and_says_so(page):
+    """Choosing electra_glide puts its own tyre, compliance and damper into the controls
+    (issue 13) and the page names where they came from."""
+    from bikestab import Vehicle
+
+    page.select_option("#f-model", "extended")
+    expect(page.locator("#r-vehicle")).to_contain_text("tyres: nominal (Doria & Roa 2017)")
+    page.select_option("#f-bike", "electra_glide")
+    own = Vehicle.named("electra_glide")
+    expect(page.locator("#f-C_alpha")).to_have_value(str(own.tyre.C_alpha))
+    expect(page.locator("#f-c_delta")).to_have_value(str(own.c_delta))
+    expect(page.locator("#r-vehicle")).to_contain_text("tyres: from electra_glide; compliance: from electra_glide")

@@ -68,13 +68,14 @@ async def api_defaults(request: Request) -> Response:
 
 
 async def api_bike(request: Request) -> Response:
-    """The controls' values of a bundled or uploaded bicycle."""
+    """The controls' values of a bundled or uploaded vehicle: its bicycle, and its own
+    tyre, compliance and damper (``params``, ``tyre``, ``compliance``, ``c_delta``)."""
     try:
         state = await _state(request)
-        bike = C.base_bicycle(state.get("bike"))
+        veh = C.base_vehicle(state.get("bike"))
     except (ValueError, TypeError) as e:
         return JSONResponse({"ok": False, "errors": {"bike": "; ".join(_errors(e).values())}})
-    return JSONResponse({"ok": True, "name": bike.name, "params": C.bike_controls(bike)})
+    return JSONResponse({"ok": True, "name": veh.bike.name, **C.vehicle_controls(veh)})
 
 
 async def api_compute(request: Request) -> Response:

@@ -7,8 +7,12 @@ sends and returns a plain, JSON-ready dict, so it is tested and timed on its own
 Every bad value becomes an entry of ``errors`` (control id -> bikestab's ValueError
 text); nothing a user types raises out of :func:`compute`.
 
-The one function to swap when the ``modes`` branch (``Sweep``, ``Indexes``) is merged is
-:func:`modal_summary`; everything else only formats its result.
+The chosen bicycle is a :class:`bikestab.Vehicle` (:meth:`Vehicle.load`): its own tyres,
+compliance and damper are the defaults of the tyre controls, a control changed in the page
+overrides them, and the model is built by :meth:`Vehicle.model`, as in every other face.
+The numbers are the core's: the tracked, labelled curves of ``model.sweep(speeds)``, the
+self-stable intervals and indexes of ``sweep.indexes(v_min, v_max)`` and the critical
+speeds of :func:`bikestab.tables.critical_speeds`; :func:`modal_summary` only formats them.
 """
 
 from __future__ import annotations
@@ -27,7 +31,10 @@ import numpy as np
 
 from bikestab.bicycle import Bicycle, bundled_names
 from bikestab.extended import Extended
+from bikestab.kinds import MODEL_KINDS, check_kind
+from bikestab.tables import critical_speeds, eigen_table
 from bikestab.tyres import COMPLIANCE_NAMES, TYRE_NAMES, Compliance, Tyre
+from bikestab.vehicle import Vehicle
 from bikestab.whipple import Whipple
 
 #: Bicycle parameters that have a control of their own.
@@ -38,14 +45,11 @@ HUB_FIELDS: dict[str, tuple[str, ...]] = {
     "rear": ("hub_rear_m", "hub_rear_Ixx", "hub_rear_Iyy"),
     "front": ("hub_front_m", "hub_front_Ixx", "hub_front_Iyy"),
 }
-MODELS: tuple[str, ...] = ("whipple", "extended", "rigid")
+#: The model kinds (:data:`bikestab.kinds.MODEL_KINDS`).
+MODELS: tuple[str, ...] = MODEL_KINDS
 #: Largest speed the explorer accepts [m/s] and the number of plotted speeds.
 V_LIMIT = 100.0
 N_SPEEDS = 251
-#: A real part above this counts as unstable [1/s] (DESIGN.md, "Modes and indexes").
-UNSTABLE_TOL = 1e-9
-#: Critical speeds of the extended model are bisected to this width [m/s].
-SPEED_TOL = 1e-10
 #: Most characters accepted for an uploaded parameter file.
 MAX_UPLOAD = 1_000_000
 
@@ -73,17 +77,12 @@ class InputError(ValueError):
 
 # -- defaults -------------------------------------------------------------------------
 def defaults() -> dict[str, Any]:
-    """What the page needs to fill its controls: bundled bicycles, the benchmark's
-    values, nominal tyre and compliance (Doria & Roa 2017, Table 4)."""
-    tyre = Tyre.nominal().to_dict()
-    tyre["sigma_gamma"] = None  # blank = 0.1 sigma_alpha
+    """What the page needs to fill its controls: bundled bicycles, and the benchmark's
+    values with its own (the nominal, Doria & Roa 2017, Table 4) tyre and compliance."""
     return {
         "bikes": bundled_names(),
         "bike": "benchmark",
-        "params": bike_controls(Bicycle.benchmark()),
-        "tyre": tyre,
-        "compliance": Compliance.nominal().to_dict(),
-        "c_delta": 0.0,
+        **vehicle_controls(Vehicle.named("benchmark")),
         "battery": {"battery_m": 0.0, "battery_x": 0.6, "battery_z": -0.5},
         "hubs": {k: 0.0 for ks in HUB_FIELDS.values() for k in ks},
         "model": "whipple",
@@ -97,6 +96,22 @@ def defaults() -> dict[str, Any]:
 def bike_controls(bike: Bicycle) -> dict[str, float]:
     """The values of the bicycle's own controls."""
     return {k: bike[k] for k in BIKE_FIELDS}
+
+
+def vehicle_controls(veh: Vehicle) -> dict[str, Any]:
+    """The values of a vehicle's controls: ``params`` (bicycle), ``tyre`` (the front tyre;
+    ``sigma_gamma`` None = blank when it is 0.1 ``sigma_alpha``), ``compliance`` (nominal
+    when the vehicle has none) and ``c_delta``, and ``sources``."""
+    tyre: dict[str, Any] = veh.front_tyre.to_dict()
+    if Tyre(**{**tyre, "sigma_gamma": None}) == veh.front_tyre:
+        tyre["sigma_gamma"] = None  # blank = 0.1 sigma_alpha
+    return {
+        "params": bike_controls(veh.bike),
+        "tyre": tyre,
+        "compliance": (veh.compliance or Compliance.nominal()).to_dict(),
+        "c_delta": veh.c_delta,
+        "sources": dict(veh.sources),
+    }
 
 
 # -- parsing ----------------------------------------------------------------------------
@@ -134,7 +149,7 @@ def _field_of(message: str, candidates: tuple[str, ...] | list[str], fallback: s
 
 
 @functools.lru_cache(maxsize=16)
-def _parse_upload(filename: str, text: str) -> Bicycle:
+def _parse_upload(filename: str, text: str) -> Vehicle:
     suffix = Path(filename).suffix.lower()
     if suffix not in (".toml", ".yml", ".yaml", ".txt"):
         raise ValueError(f"{filename}: unknown parameter file type {suffix!r} (use .toml, .yml or .txt)")
@@ -145,27 +160,35 @@ def _parse_upload(filename: str, text: str) -> Bicycle:
         path = Path(tmp) / f"{stem}{suffix}"
         path.write_text(text, encoding="utf-8")
         try:
-            return Bicycle.from_file(path)
+            veh = Vehicle.from_file(path)
         except (ValueError, TypeError) as e:
             raise ValueError(str(e).replace(str(path), filename)) from None
+    said = {k: v.replace(str(path), filename) for k, v in veh.sources.items()}
+    return veh.replace(sources=said)
 
 
-def base_bicycle(source: Mapping[str, Any] | None) -> Bicycle:
-    """The bicycle chosen in the page: ``{"name": "benchmark"}`` (bundled) or
-    ``{"filename": "my.toml", "text": "..."}`` (an uploaded TOML, BicycleParameters YAML
-    or ``*Benchmark.txt`` file)."""
+def base_vehicle(source: Mapping[str, Any] | None) -> Vehicle:
+    """The vehicle chosen in the page: ``{"name": "benchmark"}`` (bundled) or
+    ``{"filename": "my.toml", "text": "..."}`` (an uploaded vehicle TOML, BicycleParameters
+    YAML or ``*Benchmark.txt`` file), as :meth:`Vehicle.load` reads it."""
     source = source or {"name": "benchmark"}
     if not isinstance(source, Mapping):
         raise ValueError("bike: expected a bundled name or an uploaded file")
     if "text" in source:
         filename = str(source.get("filename") or "uploaded.toml")
         return _parse_upload(filename, str(source["text"]))
-    return Bicycle.named(str(source.get("name", "benchmark")))
+    return Vehicle.named(str(source.get("name", "benchmark")))
+
+
+def base_bicycle(source: Mapping[str, Any] | None) -> Bicycle:
+    """The bicycle of :func:`base_vehicle`."""
+    return base_vehicle(source).bike
 
 
 @dataclass(frozen=True)
 class Setup:
-    """A validated form: the bicycle after every change, the model and the speeds."""
+    """A validated form: the bicycle after every change, the vehicle (that bicycle with
+    the tyres, compliance and damper used), the model and the speeds."""
 
     bike: Bicycle
     model_name: str
@@ -173,6 +196,7 @@ class Setup:
     v_min: float
     v_max: float
     n_speeds: int
+    vehicle: Vehicle | None = None
 
 
 def parse(state: Mapping[str, Any]) -> Setup:
@@ -200,9 +224,10 @@ def parse(state: Mapping[str, Any]) -> Setup:
 
     # The bicycle and the changes to its own parameters.
     try:
-        bike = base_bicycle(state.get("bike"))
+        veh = base_vehicle(state.get("bike"))
     except (ValueError, TypeError) as e:
         raise InputError({"bike": str(e)}) from None
+    bike = veh.bike
     params = group("params")
     changes = {k: num(params, k) for k in BIKE_FIELDS if k in params}
     if not errors:
@@ -239,161 +264,86 @@ def parse(state: Mapping[str, Any]) -> Setup:
         errors["v_max"] = f"v_max = {v_max:g}: must be <= {V_LIMIT:g} m/s"
     if v_min is not None and v_max is not None and "v_min" not in errors and v_max <= v_min:
         errors["v_max"] = f"v_max = {v_max:g}: must be > v_min = {v_min:g} m/s"
-    # The model.
+    # The model: the vehicle's own parts, overridden by the controls that differ from them.
     model_name = str(state.get("model", "whipple"))
-    if model_name not in MODELS:
-        errors["model"] = f"model {model_name!r}: expected one of {', '.join(MODELS)}"
+    try:
+        check_kind(model_name, "model")
+    except ValueError as e:
+        errors["model"] = str(e)
     model: Whipple | Extended | None = None
-    if model_name != "whipple" and model_name in MODELS:
-        # Absent values are the nominal ones; blank or bad ones are errors.
-        tyre_in = {**Tyre.nominal().to_dict(), "sigma_gamma": None, **group("tyre")}
+    if model_name != "whipple" and model_name in MODEL_KINDS:
+        # Absent values are the vehicle's own; blank or bad ones are errors.
+        own = vehicle_controls(veh)
+        tyre_in = {**own["tyre"], **group("tyre")}
         tyre_vals = {k: num(tyre_in, k) for k in TYRE_NAMES}
-        comp_in = {**Compliance.nominal().to_dict(), **group("compliance")}
+        comp_in = {**own["compliance"], **group("compliance")}
         comp_vals = {k: num(comp_in, k) for k in COMPLIANCE_NAMES} if model_name == "extended" else {}
-        c_delta = num(state, "c_delta", blank=0.0)
-        tyre = compliance = None
+        c_delta = num({"c_delta": veh.c_delta, **state}, "c_delta", blank=veh.c_delta)
         if not any(k in errors for k in TYRE_NAMES):
             try:
                 tyre = Tyre(**tyre_vals)  # type: ignore[arg-type]
+                if tyre != veh.front_tyre or veh.rear_tyre != veh.front_tyre:
+                    veh = veh.with_tyre(tyre, source="explorer controls")
             except (ValueError, TypeError) as e:
                 errors[_field_of(str(e), TYRE_NAMES, "tyre")] = str(e)
         if model_name == "extended" and not any(k in errors for k in COMPLIANCE_NAMES):
             try:
                 compliance = Compliance(**comp_vals)  # type: ignore[arg-type]
+                if compliance != veh.compliance:
+                    veh = veh.with_compliance(compliance, source="explorer controls")
             except (ValueError, TypeError) as e:
                 errors[_field_of(str(e), COMPLIANCE_NAMES, "compliance")] = str(e)
-        if not errors:
+        if "c_delta" not in errors and c_delta != veh.c_delta:
             try:
-                model = Extended(
-                    bike,
-                    tyre=tyre,
-                    compliance=compliance,
-                    rigid_front=model_name == "rigid",
-                    c_delta=c_delta,  # type: ignore[arg-type]
-                )
+                veh = veh.with_c_delta(c_delta, source="explorer controls")  # type: ignore[arg-type]
             except (ValueError, TypeError) as e:
                 errors[_field_of(str(e), ("c_delta",), "model")] = str(e)
-    elif not errors:
-        model = Whipple(bike)
+    if not errors:
+        try:
+            if bike != veh.bike:
+                veh = veh.replace(bike=bike, sources={"bike": f"{veh.sources['bike']}, changed in the explorer"})
+            model = veh.model(model_name)
+        except (ValueError, TypeError) as e:
+            errors[_field_of(str(e), ("c_delta",), "model")] = str(e)
     if errors or model is None:
         raise InputError(errors or {"form": "incomplete input"})
-    return Setup(bike, model_name, model, float(v_min), float(v_max), N_SPEEDS)  # type: ignore[arg-type]
+    return Setup(bike, model_name, model, float(v_min), float(v_max), N_SPEEDS, veh)  # type: ignore[arg-type]
 
 
 # -- analysis ---------------------------------------------------------------------------
-def _max_real(model: Whipple | Extended, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Largest real part at each speed and the eigenvalue that has it."""
-    ev = model.eigenvalues(v)
-    k = np.argmax(ev.real, axis=1)
-    lead = ev[np.arange(len(v)), k]
-    return lead.real, lead
-
-
-def _stability_changes(model: Whipple | Extended, v: np.ndarray, ev: np.ndarray) -> list[dict[str, Any]]:
-    """Speeds where the least-damped eigenvalue crosses zero: grid brackets (unstable:
-    above ``UNSTABLE_TOL``),
-    then bisection (all brackets at once, one eigenvalue call per step) to ``SPEED_TOL``.
-    Two crossings inside one grid step are missed: this is the stand-in until the modes
-    branch's tracked critical speeds replace it."""
-    g = ev.real.max(axis=1)
-    unstable = g > UNSTABLE_TOL
-    idx = np.flatnonzero(unstable[1:] != unstable[:-1])
-    if idx.size == 0:
-        return []
-    lo, hi = v[idx].copy(), v[idx + 1].copy()
-    lo_unstable = unstable[idx].copy()
-    # Bisect on the sign of the real part itself (the critical speed is where it is 0),
-    # unless the stable end sits in the dead band (a root at zero): then on the band.
-    g_stable = np.where(lo_unstable, g[idx + 1], g[idx])
-    threshold = np.where(g_stable < 0.0, 0.0, UNSTABLE_TOL)
-    while np.max(hi - lo) > SPEED_TOL:
-        mid = 0.5 * (lo + hi)
-        mid_unstable = _max_real(model, mid)[0] > threshold
-        same = mid_unstable == lo_unstable
-        lo = np.where(same, mid, lo)
-        hi = np.where(same, hi, mid)
-    speeds = 0.5 * (lo + hi)
-    _, lead = _max_real(model, speeds)
-    return [
-        {
-            "speed": float(s),
-            "crossing": "destabilises" if not was else "stabilises",
-            "frequency_hz": float(abs(z.imag) / (2 * np.pi)),
-            "kind": "oscillatory" if abs(z.imag) > 1e-6 else "real",
-        }
-        for s, was, z in zip(speeds, lo_unstable, lead, strict=True)
-    ]
-
-
-def _stable_intervals(
-    v_min: float, v_max: float, changes: list[dict[str, Any]], stable_at_start: bool
-) -> list[list[float]]:
-    edges = [v_min] + [c["speed"] for c in changes] + [v_max]
-    out, stable = [], stable_at_start
-    for a, b in zip(edges[:-1], edges[1:], strict=True):
-        if stable and b > a:
-            out.append([a, b])
-        stable = not stable
-    return out
-
-
 def modal_summary(setup: Setup) -> dict[str, Any]:
-    """Curves, critical speeds, stable bands and indexes of one setup.
+    """Curves, critical speeds, stable bands and indexes of one setup, all from the core:
 
-    The eigenvalue curves and the stability changes come from the eigenvalues (exact
-    critical speeds for Whipple), the five indexes and the labelled weave, capsize and
-    coalescence speeds of the extended models from ``model.indexes`` (the modes layer).
-    The stability changes are found as follows:
-
-    - Whipple: ``Whipple.critical_speeds(v_min, v_max)`` (exact weave, capsize and
-      coalescence speeds; the stable bands lie between its stability events);
-    - extended / rigid front: the eigenvalue curves, and the speeds where the
-      least-damped eigenvalue changes sign (bisected; unlabelled);
-    - indexes: None (the five indexes need mode labels).
-
-    Once merged, replace the body by (sketch)::
-
-        sweep = setup.model.sweep(speeds)
-        ix = sweep.indexes(setup.v_min, setup.v_max)
-        # curves per mode: sweep.modes / sweep.curve_labels; critical: sweep.critical_speeds
-        # indexes: ix.weave_area, ix.capsize_area, ix.wobble_area,
-        #          ix.self_stability_area, ix.self_stability_range, ix.self_stable_intervals
-
-    and keep the returned keys: ``speeds, eigenvalues, labels, weave_speed,
-    capsize_speed, coalescence_speed, changes, stable_intervals, indexes``.
+    - ``eigenvalues`` (n_speeds, n) and ``labels`` (n): the tracked curves of
+      ``model.sweep(speeds)`` and the mode of each (``Sweep.curve_labels``);
+    - ``stable_intervals``: ``Indexes.self_stable_intervals`` of ``sweep.indexes(v_min,
+      v_max)``; ``changes``: their ends inside the range, each with the mode whose
+      critical speed it is (``Indexes.critical``) and its frequency;
+    - ``weave_speed``, ``capsize_speed``, ``coalescence_speed``:
+      :func:`bikestab.tables.critical_speeds` (exact quartic speeds for Whipple, the
+      labelled speeds of the modes layer otherwise), as every face reports them;
+    - ``indexes``: the five stability indexes.
     """
     speeds = np.linspace(setup.v_min, setup.v_max, setup.n_speeds)
-    model = setup.model
-    ev = model.eigenvalues(speeds)
-    nan = float("nan")
-    weave = capsize = coalescence = nan
-    if isinstance(model, Whipple):
-        crit = model.critical_speeds(setup.v_min, setup.v_max)
-        weave, capsize, coalescence = crit.weave_speed, crit.capsize_speed, crit.coalescence_speed
-        events = [e for e in crit.events if e.crossing in ("stabilises", "destabilises")]
-        # Between two events the number of unstable roots is constant: test midpoints.
-        edges = [setup.v_min] + sorted({e.speed for e in events}) + [setup.v_max]
-        mids = 0.5 * (np.array(edges[:-1]) + np.array(edges[1:]))
-        mid_unstable = _max_real(model, mids)[0] > UNSTABLE_TOL
-        changes = []
-        for k, s in enumerate(edges[1:-1]):
-            if mid_unstable[k] != mid_unstable[k + 1]:
-                z = next(e.eigenvalue for e in events if e.speed == s)
+    sweep = setup.model.sweep(speeds)
+    ix = sweep.indexes(setup.v_min, setup.v_max)
+    crit = critical_speeds(setup.model, setup.v_min, setup.v_max, indexes=ix)
+    intervals = [[float(a), float(b)] for a, b in ix.self_stable_intervals]
+    changes = []
+    for a, b in intervals:
+        for speed, crossing in ((a, "stabilises"), (b, "destabilises")):
+            if setup.v_min < speed < setup.v_max:
+                events = [e for e in ix.critical if e[2] == crossing] or list(ix.critical)
+                mode, _, _, z = min(events, key=lambda e: abs(e[1] - speed))
                 changes.append(
                     {
-                        "speed": s,
-                        "crossing": "stabilises" if mid_unstable[k] else "destabilises",
+                        "speed": speed,
+                        "crossing": crossing,
+                        "mode": mode,
                         "frequency_hz": abs(z.imag) / (2 * np.pi),
                         "kind": "oscillatory" if abs(z.imag) > 1e-6 else "real",
                     }
                 )
-        stable_at_start = not bool(mid_unstable[0])
-    else:
-        changes = _stability_changes(model, speeds, ev)
-        stable_at_start = not bool(ev[0].real.max() > UNSTABLE_TOL)
-    intervals = _stable_intervals(setup.v_min, setup.v_max, changes, stable_at_start)
-    # The five indexes and the labelled critical speeds from the modes layer.
-    ix = model.indexes(setup.v_min, setup.v_max)
     indexes = {
         "weave_area": ix.weave_area,
         "capsize_area": ix.capsize_area,
@@ -401,20 +351,14 @@ def modal_summary(setup: Setup) -> dict[str, Any]:
         "self_stability_area": ix.self_stability_area,
         "self_stability_range": ix.self_stability_range,
     }
-    if not isinstance(model, Whipple):
-
-        def first(mode: str, crossing: str) -> float:
-            return next((e[1] for e in ix.critical if e[0] == mode and e[2] == crossing), nan)
-
-        weave, capsize = first("weave", "stabilises"), first("capsize", "destabilises")
-        coalescence = first("weave", "real_to_complex")
     return {
         "speeds": speeds,
-        "eigenvalues": ev,
-        "labels": None,  # per-curve mode labels: from Sweep once merged
-        "weave_speed": weave,
-        "capsize_speed": capsize,
-        "coalescence_speed": coalescence,
+        "eigenvalues": sweep.eigenvalues,
+        "labels": list(sweep.curve_labels),
+        "weave_speed": crit["weave_speed"],
+        "capsize_speed": crit["capsize_speed"],
+        "coalescence_speed": crit["coalescence_speed"],
+        "events": crit["events"],
         "changes": changes,
         "stable_intervals": intervals,
         "indexes": indexes,
@@ -446,7 +390,7 @@ def compute(state: Mapping[str, Any]) -> dict[str, Any]:
     ev = res["eigenvalues"]
     freq = np.abs(ev.imag) / (2 * np.pi)
     freq[ev.imag <= 1e-9] = np.nan  # one member of a pair, no real roots
-    stable_length = sum(b - a for a, b in res["stable_intervals"])
+    vehicle = setup.vehicle.describe(setup.model_name) if setup.vehicle is not None else ""
     return {
         "ok": True,
         "errors": {},
@@ -460,16 +404,18 @@ def compute(state: Mapping[str, Any]) -> dict[str, Any]:
         "weave_speed": _clean(res["weave_speed"]),
         "capsize_speed": _clean(res["capsize_speed"]),
         "coalescence_speed": _clean(res["coalescence_speed"]),
+        "labels": res["labels"],
+        "critical": [{"mode": m, "speed": s, "crossing": c} for m, s, c in res["events"]],
+        "vehicle": vehicle,
         "text": {
-            "weave_speed": format_speed(res["weave_speed"])
-            if setup.model_name == "whipple"
-            else "needs mode labels (modes branch)",
-            "capsize_speed": format_speed(res["capsize_speed"])
-            if setup.model_name == "whipple"
-            else "needs mode labels (modes branch)",
-            "stable_range": f"{stable_length:.6f} m/s",
+            "weave_speed": format_speed(res["weave_speed"]),
+            "capsize_speed": format_speed(res["capsize_speed"]),
+            "stable_range": f"{res['indexes']['self_stability_range']:.6f} m/s",
+            "vehicle": vehicle,
         },
-        "changes": [{**c, "text": f"{format_speed(c['speed'])} {c['crossing']}"} for c in res["changes"]],
+        "changes": [
+            {**c, "text": f"{format_speed(c['speed'])} {c['crossing']} ({c['mode']})"} for c in res["changes"]
+        ],
         "stable_intervals": res["stable_intervals"],
         "indexes": res["indexes"],
         "params": bike_controls(setup.bike),
@@ -483,6 +429,8 @@ def export_toml(state: Mapping[str, Any]) -> str:
     the model settings are recorded as comments. Raises :class:`InputError`."""
     setup = parse(state)
     head = [f"# bikestab explorer: model {setup.model_name}, speeds {setup.v_min:g}-{setup.v_max:g} m/s"]
+    if setup.vehicle is not None:
+        head.append(f"# {setup.vehicle.describe(setup.model_name)}")
     m = setup.model
     if isinstance(m, Extended):
         head.append("# tyre: " + ", ".join(f"{k} = {v!r}" for k, v in m.front_tyre.to_dict().items()))
@@ -494,13 +442,12 @@ def export_toml(state: Mapping[str, Any]) -> str:
 
 
 def export_csv(state: Mapping[str, Any]) -> str:
-    """The plotted eigenvalues as CSV (``v, re1, im1, ...``, the layout of ``bikestab
-    eig --out``). Raises :class:`InputError`."""
-    from bikestab.cli import eigen_table
-
+    """The eigenvalues at the plotted speeds as CSV, exactly what ``bikestab eig --out``
+    writes (``v, re1, im1, ...``, each row sorted by real part). Raises :class:`InputError`."""
     setup = parse(state)
+    speeds = np.linspace(setup.v_min, setup.v_max, setup.n_speeds)
     try:
-        res = modal_summary(setup)
+        ev = setup.model.eigenvalues(speeds)
     except RuntimeError as e:
         raise InputError({"form": f"could not compute: {e}"}) from None
-    return eigen_table(res["speeds"], res["eigenvalues"])
+    return eigen_table(speeds, ev)

@@ -100,30 +100,35 @@ function f64(b64) {
   return new Float64Array(bytes.buffer);
 }
 
-// Until tracked modes come from Sweep (modes branch), each line is an order statistic:
-// the j-th largest real part, and the j-th highest frequency (pairs are born and die at
-// 0 Hz, so they take the last slots and the other lines do not jump). Lines with fixed
-// axis ranges draw several times faster than thousands of SVG markers.
+// One line per tracked curve of the Sweep, coloured by its mode label (r.labels); the
+// frequency of a complex pair is drawn once (its +Im member). Lines with fixed axis
+// ranges draw several times faster than thousands of SVG markers.
+const MODE_COLOURS = { weave: "#1f77b4", capsize: "#d62728", castering: "#7f7f7f", wobble: "#9467bd" };
+
+function modeColour(label) {
+  return MODE_COLOURS[label] || "#2ca02c";
+}
+
 function draw(r) {
   const v = f64(r.speeds), re = f64(r.real), fr = f64(r.frequency);
   const n = r.n_speeds, k = r.n_eigenvalues;
+  const labels = r.labels || [];
   const reTraces = [], frTraces = [];
-  const reCols = Array.from({ length: k }, () => new Float64Array(n));
-  const frCols = Array.from({ length: k }, () => new Float64Array(n).fill(NaN));
   let fmax = 1;
-  for (let i = 0; i < n; i++) {
-    for (let j = 0; j < k; j++) reCols[k - 1 - j][i] = re[i * k + j];
-    const f = [];
-    for (let j = 0; j < k; j++) if (Number.isFinite(fr[i * k + j])) f.push(fr[i * k + j]);
-    f.sort((a, b) => b - a);
-    f.forEach((x, j) => { frCols[j][i] = x; if (x > fmax) fmax = x; });
-  }
   for (let j = 0; j < k; j++) {
-    reTraces.push({ x: v, y: reCols[j], type: "scatter", mode: "lines", line: { width: 1.6, color: "#222" },
-      hovertemplate: "v=%{x:.3f} m/s<br>Re=%{y:.4f} 1/s<extra></extra>" });
-    if (frCols[j].some(Number.isFinite)) {
-      frTraces.push({ x: v, y: frCols[j], type: "scatter", mode: "lines", connectgaps: false,
-        line: { width: 1.6, color: "#1f77b4" }, hovertemplate: "v=%{x:.3f} m/s<br>f=%{y:.3f} Hz<extra></extra>" });
+    const reCol = new Float64Array(n), frCol = new Float64Array(n);
+    for (let i = 0; i < n; i++) {
+      reCol[i] = re[i * k + j];
+      frCol[i] = fr[i * k + j];
+      if (Number.isFinite(frCol[i]) && frCol[i] > fmax) fmax = frCol[i];
+    }
+    const label = labels[j] || "";
+    const colour = modeColour(label);
+    reTraces.push({ x: v, y: reCol, type: "scatter", mode: "lines", name: label, line: { width: 1.6, color: colour },
+      hovertemplate: `${label}<br>v=%{x:.3f} m/s<br>Re=%{y:.4f} 1/s<extra></extra>` });
+    if (frCol.some(Number.isFinite)) {
+      frTraces.push({ x: v, y: frCol, type: "scatter", mode: "lines", connectgaps: false, name: label,
+        line: { width: 1.6, color: colour }, hovertemplate: `${label}<br>v=%{x:.3f} m/s<br>f=%{y:.3f} Hz<extra></extra>` });
     }
   }
   const bands = r.stable_intervals.map(([a, b]) => ({
@@ -156,14 +161,10 @@ function showNumbers(r) {
     ? r.changes.map((c) => `${c.text} (${c.kind}${c.kind === "oscillatory" ? ", " + c.frequency_hz.toFixed(3) + " Hz" : ""})`).join("; ")
     : "none in range";
   $("r-stable-range").textContent = r.text.stable_range;
+  $("r-vehicle").textContent = r.text.vehicle;
   for (const key of ["weave_area", "capsize_area", "wobble_area", "self_stability_area", "self_stability_range"]) {
-    const el = $("i-" + key);
-    if (r.indexes === null) {
-      el.innerHTML = '<span class="pending">pending: needs Sweep.indexes (modes branch)</span>';
-    } else {
-      const x = r.indexes[key];
-      el.textContent = x === null || x === undefined ? "no such mode" : x.toPrecision(8);
-    }
+    const x = r.indexes[key];
+    $("i-" + key).textContent = x === null || x === undefined ? "no such mode" : x.toPrecision(8);
   }
 }
 
@@ -203,7 +204,8 @@ async function loadBike(source) {
   const r = await resp.json();
   if (!r.ok) { showErrors(r.errors); return false; }
   bikeSource = source;
-  setValues(r.params);
+  // The vehicle's own tyre, compliance and damper become the controls' values.
+  setValues({ ...r.params, ...r.tyre, ...r.compliance, c_delta: r.c_delta });
   return r;
 }
 
