@@ -20,13 +20,13 @@ import pandas as pd
 
 from bikestab.bicycle import Bicycle
 from bikestab.doe import FactorialAnalysis, FactorialDesign, analyse
-from bikestab.kinds import check_kind
+from bikestab.kinds import TYRE_KINDS, check_kind
 from bikestab.studies import evaluate_points, parameter_arrays
 from bikestab.tyres import COMPLIANCE_NAMES, TYRE_NAMES, Compliance, Tyre
 from bikestab.vehicle import Vehicle
 
 #: The model kinds of the factorial study (its factors are tyre and compliance properties).
-FACTORIAL_KINDS = ("extended", "rigid")
+FACTORIAL_KINDS = TYRE_KINDS
 
 #: The index fields of every run, in report order.
 INDEX_FIELDS = (

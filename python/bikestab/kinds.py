@@ -12,6 +12,8 @@ ValueError: model = 'bicycle': expected one of whipple, extended, rigid
 from __future__ import annotations
 
 MODEL_KINDS: tuple[str, ...] = ("whipple", "extended", "rigid")
+#: The kinds with tyres (what the factorial study of tyre and compliance factors accepts).
+TYRE_KINDS: tuple[str, ...] = tuple(k for k in MODEL_KINDS if k != "whipple")
 
 
 def check_kind(value: object, argument: str = "kind", allowed: tuple[str, ...] = MODEL_KINDS) -> str:

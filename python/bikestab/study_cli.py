@@ -7,7 +7,7 @@ import argparse
 import sys
 from typing import Any
 
-from bikestab.factorial import FACTORIAL_KINDS
+from bikestab.kinds import TYRE_KINDS
 
 
 def _ebike(args: argparse.Namespace) -> int:
@@ -94,7 +94,7 @@ def register(sub: Any) -> None:
     f.add_argument("--bikes", default="benchmark,pista_rider", help="comma-separated names or files")
     f.add_argument("--factors", default=None, help="factor file (default: the bundled Doria & Roa table)")
     f.add_argument("--speeds", default="0:25", help="speed range start:stop [m/s]")
-    f.add_argument("--model", default="extended", choices=FACTORIAL_KINDS)
+    f.add_argument("--model", default="extended", choices=TYRE_KINDS)
     f.add_argument("--out", default="study_factorial", help="output directory")
     f.add_argument("--jobs", type=int, default=None, help="threads (default: all cores)")
     f.set_defaults(func=_factorial)
