@@ -123,6 +123,10 @@ def test_cli_writes_the_output_directory(tmp_path, capsys) -> None:
     report = (out / "report.md").read_text()
     assert "## benchmark" in report and "C_Mgamma" in report
     assert "one-factor-at-a-time curves" in report
-    line = capsys.readouterr().out
+    # The parts the factors do not vary are the vehicle's own, and the report names them.
+    assert "- base vehicle (parts the factors do not vary): tyres: nominal (Doria & Roa 2017); " in report
+    captured = capsys.readouterr()
+    assert "benchmark: extended model; tyres: nominal (Doria & Roa 2017)" in captured.err
+    line = captured.out
     for part in ("1 x 8 runs: compute", "indexes", "one-factor curves", "writing", "figures", "10 files"):
         assert part in line, (part, line)
