@@ -151,6 +151,30 @@ def test_extended_model_cli_writes_all_modes(tmp_path):
     assert read_eigenvalue_csv(out)[1].shape == (1, 10)
 
 
+def test_vehicle_options_are_overrides(tmp_path, capsys):
+    """--model rigid is --rigid-front; --tyre/--compliance/--c-delta replace the vehicle's own
+    parts (left out: its own), and stderr names what was used."""
+    from bikestab import Compliance, Tyre, Vehicle
+
+    a, b, c = (tmp_path / f"{k}.csv" for k in "abc")
+    assert main(["eig", "electra_glide", "--model", "rigid", "--speeds", "10:30:10", "--out", str(a)]) == 0
+    assert main(["eig", "electra_glide", "--rigid-front", "--speeds", "10:30:10", "--out", str(b)]) == 0
+    assert a.read_text() == b.read_text()
+    eg = Vehicle.named("electra_glide")
+    np.testing.assert_array_equal(read_eigenvalue_csv(a)[1], eg.model("rigid").eigenvalues([10.0, 20.0, 30.0]))
+    assert "electra_glide: rigid model; tyres: from electra_glide; compliance: none (rigid front)" in \
+        capsys.readouterr().err  # fmt: skip
+    assert main(["eig", "electra_glide", "--model", "extended", "--tyre", "low", "--compliance", "high",
+                 "--c-delta", "1.5", "--speeds", "10:30:10", "--out", str(c)]) == 0  # fmt: skip
+    want = eg.with_tyre(Tyre.level("low")).with_compliance(Compliance.level("high")).with_c_delta(1.5)
+    np.testing.assert_array_equal(read_eigenvalue_csv(c)[1], want.model("extended").eigenvalues([10.0, 20.0, 30.0]))
+    err = capsys.readouterr().err
+    assert "tyres: Doria & Roa 2017 low (--tyre); compliance: Doria & Roa 2017 high (--compliance); " \
+        "c_delta: 1.5 N m s/rad (--c-delta)" in err  # fmt: skip
+    assert main(["eig", "benchmark", "--model", "whipple", "--rigid-front"]) == 2
+    assert "--rigid-front: the Whipple model has no front frame" in capsys.readouterr().err
+
+
 def test_bad_input_subprocess_exits_2():
     proc = subprocess.run(
         [sys.executable, "-m", "bikestab.cli", "eig", "benchmark", "--speeds", "1:0"],

@@ -118,6 +118,15 @@ def test_legacy_tuple_view() -> None:
     assert saddle == eg.saddle == (0.406146, -1.01854) and len(eg) == 5
 
 
+def test_pickle_and_copy() -> None:
+    import copy
+    import pickle
+
+    eg = Vehicle.named("electra_glide").with_kind("rigid")
+    for other in (pickle.loads(pickle.dumps(eg)), copy.deepcopy(eg)):
+        assert other == eg and dict(other.sources) == dict(eg.sources) and other.kind == "rigid"
+
+
 def test_grid_starts_from_the_vehicle() -> None:
     """grid(Vehicle): its own tyres, compliance and damper are the base values of every point."""
     from bikestab.grid import grid

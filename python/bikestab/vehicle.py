@@ -99,6 +99,10 @@ class Vehicle:
             raise ValueError(f"sources: unknown part(s) {unknown}; parts: {', '.join(PARTS)}")
         object.__setattr__(self, "sources", MappingProxyType({**known, **self.sources}))
 
+    def __reduce__(self) -> tuple[Any, ...]:  # pickle / copy (the read-only sources mapping cannot be pickled)
+        args = (self.bike, self.front_tyre, self.rear_tyre, self.compliance, self.c_delta, self.saddle, self.kind)
+        return (type(self), (*args, dict(self.sources)))
+
     # -- the legacy tuple view -----------------------------------------------------------
     @property
     def tyre(self) -> Tyre:
