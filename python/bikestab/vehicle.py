@@ -25,6 +25,7 @@ steering damper (``c_delta = 0``), no saddle point; :attr:`Vehicle.sources` then
 
 from __future__ import annotations
 
+import functools
 import sys
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field, replace
@@ -146,8 +147,8 @@ class Vehicle:
         """A bundled vehicle (see :func:`bikestab.bundled_names`)."""
         if name not in bundled_names():
             raise ValueError(f"no bundled bicycle {name!r}; bundled: {', '.join(bundled_names())}")
-        path = resources.files("bikestab") / "data" / "vehicles" / f"{name}.toml"
-        return cls._from_text(path.read_text(encoding="utf-8"), f"bundled {name}", name, f"from {name}")
+        veh = _bundled(name)  # immutable: one parse per process
+        return veh if cls is Vehicle else cls(*veh.__reduce__()[1])
 
     @classmethod
     def from_file(cls, path: str | Path) -> Vehicle:
@@ -279,6 +280,12 @@ class Vehicle:
 
     def __repr__(self) -> str:
         return f"Vehicle({self.bike.name!r}, kind={self.kind!r}, {self.describe('extended')})"
+
+
+@functools.cache
+def _bundled(name: str) -> Vehicle:
+    path = resources.files("bikestab") / "data" / "vehicles" / f"{name}.toml"
+    return Vehicle._from_text(path.read_text(encoding="utf-8"), f"bundled {name}", name, f"from {name}")
 
 
 def _table(doc: dict[str, Any], name: str) -> dict[str, Any]:
