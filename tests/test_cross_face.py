@@ -16,10 +16,11 @@ import pandas as pd
 import pytest
 
 import bikestab
-from bikestab import MODEL_KINDS, Vehicle, bundled_names
+from bikestab import Vehicle, bundled_names
 from bikestab.cli import main
 from bikestab.explorer import compute as C
 from bikestab.grid import grid_from_spec
+from bikestab.kinds import MODEL_KINDS
 from bikestab.tables import critical_speeds
 
 SPEEDS = (5.0, 12.5, 20.0)  # the CLI speed range 5:20:7.5

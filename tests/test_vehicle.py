@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 import bikestab
-from bikestab import MODEL_KINDS, Bicycle, Compliance, Extended, Tyre, Vehicle, Whipple
-from bikestab.kinds import check_kind
+from bikestab import Bicycle, Compliance, Extended, Tyre, Vehicle, Whipple
+from bikestab.kinds import MODEL_KINDS, check_kind
 
 DATA = Path(__file__).parent / "data"
 NOMINAL = "nominal (Doria & Roa 2017)"

@@ -7,7 +7,6 @@ tables, plots and a command line.
 from bikestab._core import __version__
 from bikestab.bicycle import PARAMETER_NAMES, Bicycle, bundled_names
 from bikestab.extended import Extended
-from bikestab.kinds import MODEL_KINDS
 from bikestab.modes import FrequencyResponse, Indexes, ModalAnalysis, ModeShape, Sweep
 from bikestab.sim import Disturbance, Response, Saturation, response_metrics, simulate
 from bikestab.speeds import parse_speeds, speed_range
@@ -16,7 +15,6 @@ from bikestab.vehicle import Vehicle, vehicle
 from bikestab.whipple import CriticalSpeeds, Whipple, eigenvalues
 
 __all__ = [
-    "MODEL_KINDS",
     "PARAMETER_NAMES",
     "Tyre",
     "Bicycle",

@@ -17,8 +17,32 @@ TYRE_KINDS: tuple[str, ...] = tuple(k for k in MODEL_KINDS if k != "whipple")
 
 
 def check_kind(value: object, argument: str = "kind", allowed: tuple[str, ...] = MODEL_KINDS) -> str:
-    """``value`` if it is one of ``allowed`` (default :data:`MODEL_KINDS`), else
-    ValueError naming ``argument``, the value and the allowed kinds."""
+    """Check a model kind.
+
+    Parameters
+    ----------
+    value : object
+        The kind given.
+    argument : str, default "kind"
+        The name of the argument (or option) that gave it, for the message.
+    allowed : tuple of str, default MODEL_KINDS
+        The kinds accepted here.
+
+    Returns
+    -------
+    str
+        ``value``.
+
+    Raises
+    ------
+    ValueError
+        ``value`` is not one of ``allowed``: ``"{argument} = {value!r}: expected one of ..."``.
+
+    Examples
+    --------
+    >>> check_kind("whipple", "model")
+    'whipple'
+    """
     if not isinstance(value, str) or value not in allowed:
         raise ValueError(f"{argument} = {value!r}: expected one of {', '.join(allowed)}")
     return value

@@ -58,7 +58,39 @@ class Vehicle:
     Immutable; change a part with :meth:`with_tyre`, :meth:`with_compliance`,
     :meth:`with_c_delta`, :meth:`with_kind` or :meth:`replace`. For compatibility it
     unpacks as ``bike, tyre, compliance, c_delta, saddle`` (``tyre`` is the front tyre).
+    Usually made by :meth:`load`; the constructor checks types, the core checks ranges
+    when :meth:`model` builds the model.
 
+    Parameters
+    ----------
+    bike : Bicycle
+        The benchmark parameters.
+    front_tyre, rear_tyre : Tyre
+        The tyres (coefficients normalised by each tyre's static load, Doria & Roa 2017).
+    compliance : Compliance or None
+        The front-frame twist joint (``k_beta`` [N m/rad], ``c_beta`` [N m s/rad],
+        ``h_beta`` [m]); None: a rigid front.
+    c_delta : float, default 0.0
+        Steering damper [N m s/rad], >= 0.
+    saddle : (float, float) or None, default None
+        ``(x, z)`` [m] where a saddle force acts (rear-contact origin, z down).
+    kind : str, default "whipple"
+        The model :meth:`model` builds without an argument: one of
+        :data:`bikestab.kinds.MODEL_KINDS`.
+    sources : mapping of str to str, default {}
+        Where each part came from, for the parts ``bike``, ``tyres``, ``compliance``,
+        ``c_delta``, ``saddle`` (missing ones: ``"given"``); e.g. ``"from electra_glide"``,
+        ``"nominal (Doria & Roa 2017)"``. Not compared by ``==``.
+
+    Raises
+    ------
+    TypeError
+        A part of the wrong type.
+    ValueError
+        An unknown ``kind`` or ``sources`` part.
+
+    Examples
+    --------
     >>> v = Vehicle.named("electra_glide")
     >>> round(v.bike["lam"] * 180 / 3.141592653589793, 2), round(v.c_delta, 4)
     (30.7, 3.8194)
@@ -107,7 +139,8 @@ class Vehicle:
     # -- the legacy tuple view -----------------------------------------------------------
     @property
     def tyre(self) -> Tyre:
-        """The front tyre (both tyres unless the vehicle gives them separately)."""
+        """The front tyre (both tyres unless the vehicle gives them separately): the field
+        ``tyre`` of the former ``Vehicle`` tuple."""
         return self.front_tyre
 
     def _legacy(self) -> tuple[Any, ...]:
@@ -125,10 +158,37 @@ class Vehicle:
     # -- loading ---------------------------------------------------------------------
     @classmethod
     def load(cls, spec: str | Path | Vehicle | Bicycle) -> Vehicle:
-        """A bundled vehicle by name (``bikestab.bundled_names()``), or one read from a
-        vehicle or bicycle file (``.toml``, ``.yml``/``.yaml``, BicycleParameters
-        ``*Benchmark.txt``). A :class:`Vehicle` is returned as is, a :class:`Bicycle` gets
-        the nominal parts (:meth:`from_bicycle`)."""
+        """The vehicle every face analyses: a bundled one or one read from a file.
+
+        Parameters
+        ----------
+        spec : str, Path, Vehicle or Bicycle
+            A bundled name (``bikestab.bundled_names()``), or a vehicle or bicycle file
+            (``.toml`` with the optional tables of the module docstring, ``.yml``/``.yaml``,
+            BicycleParameters ``*Benchmark.txt``). A :class:`Vehicle` is returned as is, a
+            :class:`Bicycle` gets the nominal parts (:meth:`from_bicycle`).
+
+        Returns
+        -------
+        Vehicle
+            With its own tyres, compliance and damper, or the nominal ones where the file
+            gives none (:attr:`sources` says which).
+
+        Raises
+        ------
+        ValueError
+            Neither a bundled name nor an existing file, or a malformed file (the message
+            names the file and the key).
+        TypeError
+            ``spec`` of another type.
+
+        Examples
+        --------
+        >>> Vehicle.load("electra_glide").sources["tyres"]
+        'from electra_glide'
+        >>> Vehicle.load("pista_rider").describe("rigid")
+        'tyres: nominal (Doria & Roa 2017); compliance: none (rigid front); c_delta: 0 N m s/rad (none)'
+        """
         if isinstance(spec, Vehicle):
             return spec
         if isinstance(spec, Bicycle):
@@ -144,7 +204,27 @@ class Vehicle:
 
     @classmethod
     def named(cls, name: str) -> Vehicle:
-        """A bundled vehicle (see :func:`bikestab.bundled_names`)."""
+        """A bundled vehicle (parsed once per process).
+
+        Parameters
+        ----------
+        name : str
+            One of :func:`bikestab.bundled_names`.
+
+        Returns
+        -------
+        Vehicle
+
+        Raises
+        ------
+        ValueError
+            An unknown name (the message lists the bundled ones).
+
+        Examples
+        --------
+        >>> Vehicle.named("benchmark").bike["w"]
+        1.02
+        """
         if name not in bundled_names():
             raise ValueError(f"no bundled bicycle {name!r}; bundled: {', '.join(bundled_names())}")
         veh = _bundled(name)  # immutable: one parse per process
@@ -152,8 +232,34 @@ class Vehicle:
 
     @classmethod
     def from_file(cls, path: str | Path) -> Vehicle:
-        """Read a vehicle (or plain bicycle) file: TOML with the optional tables of the
-        module docstring, or a YAML / ``*Benchmark.txt`` bicycle (nominal parts)."""
+        """Read a vehicle (or plain bicycle) file.
+
+        Parameters
+        ----------
+        path : str or Path
+            TOML with the optional tables of the module docstring, or a YAML /
+            ``*Benchmark.txt`` bicycle (which gets the nominal parts).
+
+        Returns
+        -------
+        Vehicle
+            Its :attr:`sources` say ``"from PATH"`` for what the file gives.
+
+        Raises
+        ------
+        ValueError
+            No such file, or a malformed one (the message names the file and the key).
+
+        Examples
+        --------
+        >>> import tempfile, pathlib
+        >>> with tempfile.TemporaryDirectory() as d:
+        ...     p = pathlib.Path(d) / "mine.toml"
+        ...     _ = p.write_text(Bicycle.benchmark().to_toml() + "[steering]\\nc_delta = 0.5\\n")
+        ...     v = Vehicle.from_file(p)
+        >>> v.c_delta, v.sources["tyres"]
+        (0.5, 'nominal (Doria & Roa 2017)')
+        """
         p = Path(path)
         if not p.is_file():
             raise ValueError(f"no such vehicle file: {p}")
@@ -163,7 +269,26 @@ class Vehicle:
 
     @classmethod
     def from_bicycle(cls, bike: Bicycle, source: str = "given") -> Vehicle:
-        """``bike`` with the nominal tyres and compliance, no damper, no saddle point."""
+        """``bike`` with the nominal tyres and compliance, no damper, no saddle point.
+
+        Parameters
+        ----------
+        bike : Bicycle
+            The bicycle.
+        source : str, default "given"
+            What :attr:`sources` says of the bicycle.
+
+        Returns
+        -------
+        Vehicle
+            Tyres and compliance ``Tyre.nominal()``, ``Compliance.nominal()`` (Doria & Roa
+            2017, Table 4), ``c_delta = 0``, kind ``"whipple"``.
+
+        Examples
+        --------
+        >>> Vehicle.from_bicycle(Bicycle.benchmark()) == Vehicle.named("benchmark")
+        True
+        """
         tyre = Tyre.nominal()
         return cls(bike, tyre, tyre, Compliance.nominal(), 0.0, None, "whipple",
                    {"bike": source, "tyres": NOMINAL, "compliance": NOMINAL, "c_delta": "none",
@@ -215,8 +340,25 @@ class Vehicle:
 
     # -- overrides -------------------------------------------------------------------
     def replace(self, **changes: Any) -> Vehicle:
-        """A copy with fields changed (``dataclasses.replace``); ``sources`` of the
-        changed parts become ``"given"`` unless ``sources`` is passed too."""
+        """A copy with fields changed (``dataclasses.replace``).
+
+        Parameters
+        ----------
+        **changes
+            New values of fields (``bike``, ``front_tyre``, ``rear_tyre``, ``compliance``,
+            ``c_delta``, ``saddle``, ``kind``); the :attr:`sources` of the changed parts
+            become ``"given"`` unless ``sources`` (a mapping of parts) is passed too.
+
+        Returns
+        -------
+        Vehicle
+
+        Examples
+        --------
+        >>> v = Vehicle.named("benchmark").replace(saddle=(0.3, -1.0))
+        >>> v.saddle, v.sources["saddle"]
+        ((0.3, -1.0), 'given')
+        """
         part = {"bike": "bike", "front_tyre": "tyres", "rear_tyre": "tyres", "compliance": "compliance",
                 "c_delta": "c_delta", "saddle": "saddle"}  # fmt: skip
         sources = dict(self.sources)
@@ -227,27 +369,127 @@ class Vehicle:
         return replace(self, **changes, sources=sources)
 
     def with_tyre(self, front: Tyre, rear: Tyre | None = None, source: str = "given") -> Vehicle:
-        """The same vehicle on tyre ``front`` (and ``rear``, default the same)."""
+        """The same vehicle on other tyres.
+
+        Parameters
+        ----------
+        front : Tyre
+            The front tyre (and the rear one unless ``rear`` is given).
+        rear : Tyre or None, default None
+            The rear tyre; None: ``front``.
+        source : str, default "given"
+            What :attr:`sources` says of the tyres.
+
+        Returns
+        -------
+        Vehicle
+
+        Examples
+        --------
+        >>> v = Vehicle.named("electra_glide").with_tyre(Tyre.level("low"), source="low level")
+        >>> v.tyre.C_alpha, v.rear_tyre.C_alpha, v.sources["tyres"]
+        (9.565, 9.565, 'low level')
+        """
         return self.replace(front_tyre=front, rear_tyre=front if rear is None else rear, sources={"tyres": source})
 
     def with_compliance(self, compliance: Compliance | None, source: str = "given") -> Vehicle:
-        """The same vehicle with another twist compliance (None: a rigid front)."""
+        """The same vehicle with another twist compliance.
+
+        Parameters
+        ----------
+        compliance : Compliance or None
+            The twist joint; None: a rigid front (``model("extended")`` then builds the
+            rigid-front model).
+        source : str, default "given"
+            What :attr:`sources` says of the compliance.
+
+        Returns
+        -------
+        Vehicle
+
+        Examples
+        --------
+        >>> Vehicle.named("benchmark").with_compliance(None).model("extended").n_states
+        10
+        """
         said = source if compliance is not None else "none (rigid front)"
         return self.replace(compliance=compliance, sources={"compliance": said})
 
     def with_c_delta(self, c_delta: float, source: str = "given") -> Vehicle:
-        """The same vehicle with steering damper ``c_delta`` [N m s/rad]."""
+        """The same vehicle with another steering damper.
+
+        Parameters
+        ----------
+        c_delta : float
+            Steering damper [N m s/rad], >= 0 (checked by the core when the model is built).
+        source : str, default "given"
+            What :attr:`sources` says of the damper.
+
+        Returns
+        -------
+        Vehicle
+
+        Examples
+        --------
+        >>> Vehicle.named("electra_glide").with_c_delta(0.0).model("rigid").c_delta
+        0.0
+        """
         return self.replace(c_delta=c_delta, sources={"c_delta": source})
 
     def with_kind(self, kind: str) -> Vehicle:
-        """The same vehicle analysed with model ``kind`` (see :mod:`bikestab.kinds`)."""
+        """The same vehicle whose :meth:`model` builds another kind by default.
+
+        Parameters
+        ----------
+        kind : str
+            One of :data:`bikestab.kinds.MODEL_KINDS`.
+
+        Returns
+        -------
+        Vehicle
+
+        Raises
+        ------
+        ValueError
+            An unknown kind.
+
+        Examples
+        --------
+        >>> type(Vehicle.named("benchmark").with_kind("rigid").model()).__name__
+        'Extended'
+        """
         return replace(self, kind=check_kind(kind, "kind"))
 
     # -- the model -------------------------------------------------------------------
     def model(self, kind: str | None = None) -> Whipple | Extended:
-        """The model of this vehicle: ``kind`` (default :attr:`kind`) ``"whipple"`` (the
-        bicycle only), ``"extended"`` (tyres, twist compliance, damper; a rigid front when
-        :attr:`compliance` is None) or ``"rigid"`` (tyres and damper, rigid front)."""
+        """The model of this vehicle: the one function every face builds its model with.
+
+        Parameters
+        ----------
+        kind : str or None, default None
+            ``"whipple"`` (the bicycle only), ``"extended"`` (both tyres, the twist
+            compliance and the damper; a rigid front when :attr:`compliance` is None) or
+            ``"rigid"`` (tyres and damper, rigid front); None: :attr:`kind`.
+
+        Returns
+        -------
+        Whipple or Extended
+            ``Whipple(bike)``, or ``Extended(bike, tyre=(front_tyre, rear_tyre),
+            compliance=..., rigid_front=..., c_delta=c_delta)``.
+
+        Raises
+        ------
+        ValueError
+            An unknown kind, or a part out of range (the core's message naming it).
+
+        Examples
+        --------
+        >>> eg = Vehicle.named("electra_glide")
+        >>> round(float(eg.model("extended").eigenvalues([20.0]).real.max()), 6)
+        0.835374
+        >>> eg.model("rigid").n_states, type(eg.model()).__name__
+        (10, 'Whipple')
+        """
         kind = check_kind(self.kind if kind is None else kind, "kind")
         if kind == "whipple":
             return Whipple(self.bike)
@@ -261,15 +503,46 @@ class Vehicle:
         )
 
     def extended(self, rigid_front: bool = False) -> Extended:
-        """The extended model (``model("rigid")`` with ``rigid_front=True``)."""
+        """The extended model: ``model("extended")``, or ``model("rigid")``.
+
+        Parameters
+        ----------
+        rigid_front : bool, default False
+            Without the twist joint.
+
+        Returns
+        -------
+        Extended
+
+        Examples
+        --------
+        >>> Vehicle.named("electra_glide").extended(rigid_front=True).n_states
+        10
+        """
         m = self.model("rigid" if rigid_front else "extended")
         assert isinstance(m, Extended)
         return m
 
     def describe(self, kind: str | None = None) -> str:
-        """Which parts the model of ``kind`` uses and where they came from, e.g.
-        ``'tyres: from electra_glide; compliance: from electra_glide; c_delta: 3.8194 N m s/rad
-        (from electra_glide)'``; every face prints it."""
+        """Which parts the model of ``kind`` uses and where they came from (every face
+        prints it: the CLI on stderr, the explorer's page, report.md, grids' ``attrs``).
+
+        Parameters
+        ----------
+        kind : str or None, default None
+            The model kind; None: :attr:`kind`.
+
+        Returns
+        -------
+        str
+
+        Examples
+        --------
+        >>> Vehicle.named("electra_glide").describe("extended")
+        'tyres: from electra_glide; compliance: from electra_glide; c_delta: 3.8194 N m s/rad (from electra_glide)'
+        >>> Vehicle.named("benchmark").describe("whipple")
+        'bike: from benchmark; Whipple model (no tyres, compliance or damper)'
+        """
         kind = check_kind(self.kind if kind is None else kind, "kind")
         s = self.sources
         if kind == "whipple":
@@ -302,10 +575,41 @@ def _only(t: dict[str, Any], name: str, allowed: tuple[str, ...]) -> None:
 
 
 def vehicle(name: str) -> Vehicle:
-    """``Vehicle.load(name)``: a bundled vehicle or a vehicle file."""
+    """``Vehicle.load(name)``: a bundled vehicle or a vehicle file.
+
+    Parameters
+    ----------
+    name : str
+        A bundled name or a vehicle/bicycle file.
+
+    Returns
+    -------
+    Vehicle
+
+    Examples
+    --------
+    >>> bike, tyre, compliance, c_delta = vehicle("electra_glide")[:4]
+    >>> round(tyre.C_alpha, 4), compliance.k_beta
+    (5.7869, 100000.0)
+    """
     return Vehicle.load(name)
 
 
 def load_bike(spec: str) -> Bicycle:
-    """The bicycle of ``Vehicle.load(spec)`` (kept for ``bikestab.cli.load_bike``)."""
+    """The bicycle of ``Vehicle.load(spec)`` (kept for ``bikestab.cli.load_bike``).
+
+    Parameters
+    ----------
+    spec : str
+        A bundled name or a vehicle/bicycle file.
+
+    Returns
+    -------
+    Bicycle
+
+    Examples
+    --------
+    >>> load_bike("benchmark") == Bicycle.benchmark()
+    True
+    """
     return Vehicle.load(spec).bike
