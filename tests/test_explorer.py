@@ -214,6 +214,13 @@ def test_export_toml_round_trip(tmp_path):
     want = Bicycle.benchmark().replace(c=0.1).add_mass("rear_frame", m=4, x=0.6, z=-0.5)
     want = want.add_hub_motor("front", m=2.5, Ixx=0.02)
     assert Bicycle.from_file(path) == want
+    # It is a vehicle file: the tyres, compliance and damper used read back too.
+    back = Vehicle.from_file(path)
+    assert back.bike == want and back.tyre == Tyre.nominal() and back.compliance == Compliance.nominal()
+    own = Vehicle.named("electra_glide")
+    state = {"bike": {"name": "electra_glide"}, "model": "rigid", "c_delta": "2.5"}
+    path.write_text(C.export_toml(state))
+    assert Vehicle.from_file(path) == own.with_c_delta(2.5)
 
 
 def test_export_csv():

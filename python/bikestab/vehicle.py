@@ -551,6 +551,45 @@ class Vehicle:
         comp = "none (rigid front)" if rigid else s["compliance"]
         return f"tyres: {s['tyres']}; compliance: {comp}; c_delta: {self.c_delta:.5g} N m s/rad ({s['c_delta']})"
 
+    def to_toml(self) -> str:
+        """This vehicle as a vehicle file that :meth:`from_file` reads back.
+
+        The bicycle (:meth:`Bicycle.to_toml`) followed by ``[tyre]`` (or ``[front_tyre]``
+        and ``[rear_tyre]`` when they differ), ``[compliance]``, ``[steering]`` and
+        ``[saddle]``. A rigid front (compliance None) has no ``[compliance]`` table, so it
+        reads back with the nominal one; the model kind is not stored.
+
+        Returns
+        -------
+        str
+
+        Examples
+        --------
+        >>> import tempfile, pathlib
+        >>> eg = Vehicle.named("electra_glide")
+        >>> with tempfile.TemporaryDirectory() as d:
+        ...     p = pathlib.Path(d) / "eg.toml"
+        ...     _ = p.write_text(eg.to_toml())
+        ...     back = Vehicle.from_file(p)
+        >>> back == eg, back.sources["tyres"] == "from " + str(p)
+        (True, True)
+        """
+
+        def table(name: str, values: Mapping[str, float]) -> str:
+            return f"[{name}]\n" + "".join(f"{k} = {float(v)!r}\n" for k, v in values.items())
+
+        parts = [self.bike.to_toml()]
+        if self.front_tyre == self.rear_tyre:
+            parts.append(table("tyre", self.front_tyre.to_dict()))
+        else:
+            parts += [table("front_tyre", self.front_tyre.to_dict()), table("rear_tyre", self.rear_tyre.to_dict())]
+        if self.compliance is not None:
+            parts.append(table("compliance", self.compliance.to_dict()))
+        parts.append(table("steering", {"c_delta": self.c_delta}))
+        if self.saddle is not None:
+            parts.append(table("saddle", {"x": self.saddle[0], "z": self.saddle[1]}))
+        return "".join(parts)
+
     def __repr__(self) -> str:
         return f"Vehicle({self.bike.name!r}, kind={self.kind!r}, {self.describe('extended')})"
 

@@ -425,20 +425,17 @@ def compute(state: Mapping[str, Any]) -> dict[str, Any]:
 
 # -- downloads --------------------------------------------------------------------------
 def export_toml(state: Mapping[str, Any]) -> str:
-    """The current bicycle (after every change) as TOML that ``Bicycle.from_file`` reads;
-    the model settings are recorded as comments. Raises :class:`InputError`."""
+    """The current vehicle (the bicycle after every change, with the tyres, compliance and
+    damper used) as a vehicle file: ``Vehicle.from_file`` reads it back as the same vehicle,
+    ``Bicycle.from_file`` as the same bicycle; the model and speeds are recorded as
+    comments. Raises :class:`InputError`."""
     setup = parse(state)
-    head = [f"# bikestab explorer: model {setup.model_name}, speeds {setup.v_min:g}-{setup.v_max:g} m/s"]
-    if setup.vehicle is not None:
-        head.append(f"# {setup.vehicle.describe(setup.model_name)}")
-    m = setup.model
-    if isinstance(m, Extended):
-        head.append("# tyre: " + ", ".join(f"{k} = {v!r}" for k, v in m.front_tyre.to_dict().items()))
-        if m.compliance is not None:
-            items = m.compliance.to_dict().items()
-            head.append("# compliance: " + ", ".join(f"{k} = {v!r}" for k, v in items))
-        head.append(f"# c_delta = {m.c_delta!r}")
-    return "\n".join(head) + "\n" + setup.bike.to_toml()
+    veh = setup.vehicle if setup.vehicle is not None else Vehicle.from_bicycle(setup.bike)
+    head = [
+        f"# bikestab explorer: model {setup.model_name}, speeds {setup.v_min:g}-{setup.v_max:g} m/s",
+        f"# {veh.describe(setup.model_name)}",
+    ]
+    return "\n".join(head) + "\n" + veh.to_toml()
 
 
 def export_csv(state: Mapping[str, Any]) -> str:
