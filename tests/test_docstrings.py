@@ -22,13 +22,10 @@ import pytest
 import bikestab
 
 #: Library modules whose public names must all be documented (besides ``bikestab.__all__``).
-MODULES = ("bicycle", "whipple", "tyres", "speeds", "modes", "sim", "extended", "plots", "doe")
+MODULES = (
+    "bicycle", "whipple", "tyres", "speeds", "modes", "sim", "extended", "plots", "doe", "vehicle", "kinds", "tables",
+)
 
-#: Exports whose module is being rewritten on another branch (the single vehicle
-#: specification of issue 13 item 1, ``vehicle.py``): their checks are expected to fail
-#: (non-strict xfail, so an entry point documented there shows as XPASS) until that
-#: rewrite lands with numpydoc docstrings; then empty this set.
-PENDING = {"Vehicle", "vehicle"}
 
 _HEADER = re.compile(r"^[ \t]*([A-Z][A-Za-z ]+)[ \t]*\n[ \t]*-{3,}[ \t]*$", re.M)
 #: A parameter line of a numpydoc section: ``name : type``, ``a, b : type``, ``**kw``.
@@ -147,11 +144,7 @@ def entry_points() -> Iterator[tuple[str, Any, str]]:
 def _params() -> list[Any]:
     out = []
     for dotted, obj, kind in entry_points():
-        parts = dotted.split(".")
-        marks = []
-        if parts[1] in PENDING:
-            marks = [pytest.mark.xfail(strict=False, reason="vehicle.py is rewritten on the vehicle branch")]
-        out.append(pytest.param(obj, kind, id=dotted, marks=marks))
+        out.append(pytest.param(obj, kind, id=dotted))
     return out
 
 
