@@ -26,6 +26,7 @@ pub mod modes;
 pub mod parallel;
 pub mod params;
 pub mod sim;
+pub mod study;
 pub mod whipple;
 
 pub use error::{BikestabError, Result};
