@@ -154,7 +154,7 @@ class Bike:
         self.idx = subset(self.n_runs, n)
         self.sub = {k: (None if a is None else a[self.idx]) for k, a in self.arrays.items()}
         self.spaces = [
-            _core.extended_state_space(*(None if a is None else a[i : i + 1] for a in self.arrays.values()))
+            _core.ExtendedModel(*(None if a is None else a[i] for a in self.arrays.values())).state_space()
             for i in self.idx
         ]
 

@@ -1,12 +1,26 @@
 //! Array conversion between numpy and bikecore's parameter types.
+//!
+//! One extended model is built from its parts in [`extended_model`]; a batch of parameter
+//! sets arrives as one [`ParameterSets`] (a dict of stacked arrays) instead of five loose
+//! arguments, and becomes bicycles, extended models or the state spaces of a
+//! [`ModelKind`] here.
 
-use bikecore::{Bicycle, BikestabError};
-use numpy::ndarray::Array2;
-use numpy::PyReadonlyArray2;
+use bikecore::model::StateSpace;
+use bikecore::study::ModelKind;
+use bikecore::whipple::Canonical;
+use bikecore::{Bicycle, BikestabError, Compliance, Extended, Tyre};
+use numpy::ndarray::{Array2, ArrayView2};
+use numpy::{PyReadonlyArray1, PyReadonlyArray2};
+use pyo3::exceptions::{PyKeyError, PyTypeError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 /// Bicycles from a `(n, 26)` float array in the order of `Bicycle::NAMES`, validated.
 pub fn bicycles(params: &PyReadonlyArray2<'_, f64>) -> bikecore::Result<Vec<Bicycle>> {
-    let a = params.as_array();
+    bicycles_of(params.as_array())
+}
+
+fn bicycles_of(a: ArrayView2<'_, f64>) -> bikecore::Result<Vec<Bicycle>> {
     if a.ncols() != Bicycle::NAMES.len() {
         return Err(BikestabError::Shape(format!(
             "bicycle parameters must have shape (n, {}) in the order {}, got {:?}",
@@ -26,44 +40,20 @@ pub fn mat<const R: usize, const C: usize>(m: &[[f64; C]; R]) -> Array2<f64> {
     Array2::from_shape_fn((R, C), |(i, j)| m[i][j])
 }
 
-/// Extended models from stacked parameter arrays: bicycles `(n, 26)`, front and rear tyres
-/// `(n, 7)`, compliances `(n, 3)` or None (rigid front), steering dampers `(n,)`.
-pub fn extended_models(
-    bikes: &PyReadonlyArray2<'_, f64>,
-    front: &PyReadonlyArray2<'_, f64>,
-    rear: &PyReadonlyArray2<'_, f64>,
-    compliance: Option<&PyReadonlyArray2<'_, f64>>,
-    c_delta: &numpy::PyReadonlyArray1<'_, f64>,
-) -> bikecore::Result<Vec<bikecore::Extended>> {
-    use bikecore::{Compliance, Extended, Tyre};
-    let b = bicycles(bikes)?;
-    let n = b.len();
-    let (f, r, c) = (front.as_array(), rear.as_array(), c_delta.as_array());
-    let k = compliance.map(|k| k.as_array());
-    let rows_ok = f.nrows() == n
-        && r.nrows() == n
-        && c.len() == n
-        && k.as_ref().is_none_or(|k| k.nrows() == n);
-    if !rows_ok || f.ncols() != Tyre::NAMES.len() || r.ncols() != Tyre::NAMES.len() {
-        return Err(BikestabError::Shape(format!(
-            "extended model batch of {n} bicycles needs front and rear tyres ({n}, {}), compliance ({n}, {}) \
-             or None and c_delta ({n},)",
-            Tyre::NAMES.len(),
-            Compliance::NAMES.len()
-        )));
-    }
-    (0..n)
-        .map(|i| {
-            let front =
-                Tyre::from_slice(&f.row(i).to_vec()).map_err(|e| prefix(e, "front tyre"))?;
-            let rear = Tyre::from_slice(&r.row(i).to_vec()).map_err(|e| prefix(e, "rear tyre"))?;
-            let comp = match &k {
-                Some(k) => Some(Compliance::from_slice(&k.row(i).to_vec())?),
-                None => None,
-            };
-            Extended::new(&b[i], &front, &rear, comp.as_ref(), c[i])
-        })
-        .collect()
+/// The extended model of a validated bicycle, front and rear tyre values (order
+/// `Tyre::NAMES`), compliance values (order `Compliance::NAMES`, None: rigid front) and a
+/// steering damper; tyre errors are prefixed `front tyre` / `rear tyre`.
+pub fn extended_model(
+    bike: &Bicycle,
+    front: &[f64],
+    rear: &[f64],
+    compliance: Option<&[f64]>,
+    c_delta: f64,
+) -> bikecore::Result<Extended> {
+    let front = Tyre::from_slice(front).map_err(|e| prefix(e, "front tyre"))?;
+    let rear = Tyre::from_slice(rear).map_err(|e| prefix(e, "rear tyre"))?;
+    let comp = compliance.map(Compliance::from_slice).transpose()?;
+    Extended::new(bike, &front, &rear, comp.as_ref(), c_delta)
 }
 
 fn prefix(e: BikestabError, p: &str) -> BikestabError {
@@ -96,16 +86,142 @@ pub fn one_bicycle(params: &PyReadonlyArray2<'_, f64>) -> bikecore::Result<Bicyc
     exactly_one(bicycles(params)?, "bicycle")
 }
 
-/// The one extended model of single-row parameter arrays (see [`extended_models`]).
-pub fn one_extended(
-    bikes: &PyReadonlyArray2<'_, f64>,
-    front: &PyReadonlyArray2<'_, f64>,
-    rear: &PyReadonlyArray2<'_, f64>,
-    compliance: Option<&PyReadonlyArray2<'_, f64>>,
-    c_delta: &numpy::PyReadonlyArray1<'_, f64>,
-) -> bikecore::Result<bikecore::Extended> {
-    exactly_one(
-        extended_models(bikes, front, rear, compliance, c_delta)?,
-        "parameter set",
-    )
+/// The keys of a [`ParameterSets`] dict.
+pub const PARAMETER_SET_KEYS: [&str; 5] = ["bikes", "front", "rear", "compliance", "c_delta"];
+
+/// Stacked parameter sets, row `i` of every array being set `i`: a dict with `bikes`
+/// `(n, 26)` and, for the models with tyres, `front` and `rear` `(n, 7)`, `compliance`
+/// `(n, 3)` or None (rigid front) and `c_delta` `(n,)` (the dict of
+/// `bikestab.studies.parameter_arrays`). Absent keys count as None.
+pub struct ParameterSets<'py> {
+    bikes: PyReadonlyArray2<'py, f64>,
+    front: Option<PyReadonlyArray2<'py, f64>>,
+    rear: Option<PyReadonlyArray2<'py, f64>>,
+    compliance: Option<PyReadonlyArray2<'py, f64>>,
+    c_delta: Option<PyReadonlyArray1<'py, f64>>,
+}
+
+fn item<'py, T: for<'a> FromPyObject<'a, 'py, Error = PyErr>>(
+    d: &Bound<'py, PyDict>,
+    key: &str,
+) -> PyResult<Option<T>> {
+    match d.get_item(key)? {
+        Some(v) if !v.is_none() => v.extract::<T>().map(Some).map_err(|e| {
+            PyTypeError::new_err(format!("parameter sets {key:?}: {}", e.value(d.py())))
+        }),
+        _ => Ok(None),
+    }
+}
+
+impl<'a, 'py> FromPyObject<'a, 'py> for ParameterSets<'py> {
+    type Error = PyErr;
+
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        let d = obj.cast::<PyDict>().map_err(|_| {
+            PyTypeError::new_err(format!(
+                "parameter sets must be a dict with keys {}",
+                PARAMETER_SET_KEYS.join(", ")
+            ))
+        })?;
+        if let Some(k) = d.keys().iter().find(|k| {
+            !k.extract::<&str>()
+                .is_ok_and(|k| PARAMETER_SET_KEYS.contains(&k))
+        }) {
+            return Err(PyKeyError::new_err(format!(
+                "parameter sets: unknown key {k}; allowed: {}",
+                PARAMETER_SET_KEYS.join(", ")
+            )));
+        }
+        let bikes = item(&d, "bikes")?
+            .ok_or_else(|| PyKeyError::new_err("parameter sets need 'bikes' (n, 26)"))?;
+        Ok(ParameterSets {
+            bikes,
+            front: item(&d, "front")?,
+            rear: item(&d, "rear")?,
+            compliance: item(&d, "compliance")?,
+            c_delta: item(&d, "c_delta")?,
+        })
+    }
+}
+
+impl ParameterSets<'_> {
+    /// The validated bicycles.
+    pub fn bicycles(&self) -> bikecore::Result<Vec<Bicycle>> {
+        bicycles(&self.bikes)
+    }
+
+    /// The extended models (rigid front where `compliance` is None).
+    pub fn extended(&self) -> bikecore::Result<Vec<Extended>> {
+        self.extended_with(self.compliance.as_ref())
+    }
+
+    fn extended_with(
+        &self,
+        compliance: Option<&PyReadonlyArray2<'_, f64>>,
+    ) -> bikecore::Result<Vec<Extended>> {
+        let b = self.bicycles()?;
+        let n = b.len();
+        let shape_error = || {
+            BikestabError::Shape(format!(
+                "extended model batch of {n} bicycles needs front and rear tyres ({n}, {}), compliance ({n}, {}) \
+                 or None and c_delta ({n},)",
+                Tyre::NAMES.len(),
+                Compliance::NAMES.len()
+            ))
+        };
+        let (Some(f), Some(r), Some(c)) = (&self.front, &self.rear, &self.c_delta) else {
+            return Err(shape_error());
+        };
+        let (f, r, c) = (f.as_array(), r.as_array(), c.as_array());
+        let k = compliance.map(|k| k.as_array());
+        let rows_ok = f.nrows() == n
+            && r.nrows() == n
+            && c.len() == n
+            && k.as_ref().is_none_or(|k| k.nrows() == n);
+        if !rows_ok || f.ncols() != Tyre::NAMES.len() || r.ncols() != Tyre::NAMES.len() {
+            return Err(shape_error());
+        }
+        (0..n)
+            .map(|i| {
+                let comp = k.as_ref().map(|k| k.row(i).to_vec());
+                extended_model(
+                    &b[i],
+                    &f.row(i).to_vec(),
+                    &r.row(i).to_vec(),
+                    comp.as_deref(),
+                    c[i],
+                )
+            })
+            .collect()
+    }
+
+    /// The state spaces of every set under the model `kind`: the Whipple model of the
+    /// bicycles, the extended model (which needs a compliance), or the extended model with
+    /// a rigid front (any compliance is ignored).
+    pub fn state_spaces(&self, kind: ModelKind) -> bikecore::Result<Vec<StateSpace>> {
+        match kind {
+            ModelKind::Whipple => self
+                .bicycles()?
+                .iter()
+                .map(|b| Ok(Canonical::new(b)?.state_space()))
+                .collect(),
+            ModelKind::Extended | ModelKind::Rigid => {
+                let comp = if kind.has_compliance() {
+                    self.compliance.as_ref()
+                } else {
+                    None
+                };
+                if kind.has_compliance() && comp.is_none() {
+                    return Err(BikestabError::Shape(
+                        "the extended model needs a compliance array".into(),
+                    ));
+                }
+                Ok(self
+                    .extended_with(comp)?
+                    .iter()
+                    .map(|m| m.state_space())
+                    .collect())
+            }
+        }
+    }
 }

@@ -2,8 +2,8 @@
 
 use crate::boundary::attached;
 use crate::convert::one_bicycle;
+use crate::options::Wrap;
 use bikecore::design::{Frame, LumpedMass, Wheel};
-use bikecore::BikestabError;
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
@@ -14,23 +14,13 @@ use pyo3::prelude::*;
 fn design_add_mass<'py>(
     py: Python<'py>,
     params: PyReadonlyArray2<'py, f64>,
-    frame: &str,
+    frame: Wrap<Frame>,
     m: f64,
     x: f64,
     z: f64,
     inertia: (f64, f64, f64, f64),
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let out = attached(|| {
-        let frame = match frame {
-            "rear_frame" => Frame::Rear,
-            "front_frame" => Frame::Front,
-            other => {
-                return Err(BikestabError::UnknownParameter {
-                    name: other.to_string(),
-                    allowed: "rear_frame, front_frame".into(),
-                })
-            }
-        };
         let (ixx, iyy, izz, ixz) = inertia;
         let add = LumpedMass {
             m,
@@ -41,7 +31,7 @@ fn design_add_mass<'py>(
             izz,
             ixz,
         };
-        one_bicycle(&params)?.with_mass(frame, &add)
+        one_bicycle(&params)?.with_mass(frame.0, &add)
     })?;
     Ok(out.to_vec().into_pyarray(py))
 }
@@ -52,24 +42,12 @@ fn design_add_mass<'py>(
 fn design_add_hub_motor<'py>(
     py: Python<'py>,
     params: PyReadonlyArray2<'py, f64>,
-    wheel: &str,
+    wheel: Wrap<Wheel>,
     m: f64,
     ixx: f64,
     iyy: f64,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let out = attached(|| {
-        let wheel = match wheel {
-            "rear" => Wheel::Rear,
-            "front" => Wheel::Front,
-            other => {
-                return Err(BikestabError::UnknownParameter {
-                    name: other.to_string(),
-                    allowed: "front, rear".into(),
-                })
-            }
-        };
-        one_bicycle(&params)?.with_hub_motor(wheel, m, ixx, iyy)
-    })?;
+    let out = attached(|| one_bicycle(&params)?.with_hub_motor(wheel.0, m, ixx, iyy))?;
     Ok(out.to_vec().into_pyarray(py))
 }
 

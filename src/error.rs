@@ -1,17 +1,81 @@
 //! The one place where bikecore errors become Python exceptions.
 //!
-//! `InvalidParameter`, `UnknownParameter` and `Shape` become `ValueError` (the message
-//! names the parameter, its value and the allowed range); `Numerical` becomes
-//! `RuntimeError` (a solver failure is not the caller's fault).
+//! `InvalidParameter` and `UnknownParameter` become [`InvalidParameterError`], a
+//! `ValueError` subclass that carries which field failed (`.field`), the value it had
+//! (`.value`) and what is allowed (`.allowed`: a statement of the range, or the tuple of
+//! known names), after pydantic-core's `ValidationError`; the message names the same three.
+//! `Shape` becomes `ValueError`; `Numerical` becomes `RuntimeError` (a solver failure is
+//! not the caller's fault).
 
 use bikecore::BikestabError;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyFloat, PyString, PyTuple};
 use pyo3::PyErr;
+
+pyo3::create_exception!(
+    bikestab._core,
+    InvalidParameterError,
+    PyValueError,
+    "A parameter or option with a value outside what is allowed (a ValueError).\n\n\
+     Attributes: ``field`` (the parameter's name), ``value`` (the value given, None if \
+     unknown) and ``allowed`` (a statement of the allowed range, or the tuple of allowed \
+     names)."
+);
+
+/// An [`InvalidParameterError`] with message `message` and its three attributes set.
+pub fn invalid_error<'py>(
+    py: Python<'py>,
+    message: String,
+    field: &str,
+    value: Bound<'py, PyAny>,
+    allowed: Bound<'py, PyAny>,
+) -> PyErr {
+    let err = InvalidParameterError::new_err(message);
+    let e = err.value(py);
+    let set = e
+        .setattr("field", field)
+        .and_then(|_| e.setattr("value", value))
+        .and_then(|_| e.setattr("allowed", allowed));
+    match set {
+        Ok(()) => err,
+        Err(other) => other,
+    }
+}
+
+/// The error of an option string that is not one of `allowed` (`field = 'value': allowed
+/// 'a', 'b'`), the allowed names as a tuple.
+pub fn invalid_choice(py: Python<'_>, field: &str, value: &str, allowed: &[&str]) -> PyErr {
+    let names: Vec<String> = allowed.iter().map(|a| format!("'{a}'")).collect();
+    let message = format!("{field} = '{value}': allowed {}", names.join(", "));
+    let value = PyString::new(py, value).into_any();
+    match PyTuple::new(py, allowed) {
+        Ok(a) => invalid_error(py, message, field, value, a.into_any()),
+        Err(e) => e,
+    }
+}
 
 /// Convert a bikecore error into the matching Python exception.
 pub fn to_py(e: BikestabError) -> PyErr {
+    let message = e.to_string();
     match e {
-        BikestabError::Numerical(_) => PyRuntimeError::new_err(e.to_string()),
-        _ => PyValueError::new_err(e.to_string()),
+        BikestabError::Numerical(_) => PyRuntimeError::new_err(message),
+        BikestabError::Shape(_) => PyValueError::new_err(message),
+        BikestabError::InvalidParameter {
+            name,
+            value,
+            allowed,
+        } => Python::attach(|py| {
+            let value = PyFloat::new(py, value).into_any();
+            let allowed = PyString::new(py, &allowed).into_any();
+            invalid_error(py, message, &name, value, allowed)
+        }),
+        BikestabError::UnknownParameter { name, allowed } => Python::attach(|py| {
+            let names: Vec<&str> = allowed.split(", ").collect();
+            match PyTuple::new(py, names) {
+                Ok(t) => invalid_error(py, message, &name, py.None().into_bound(py), t.into_any()),
+                Err(e) => e,
+            }
+        }),
     }
 }

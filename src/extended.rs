@@ -1,18 +1,19 @@
-//! Bindings of the extended model (tyre slip, relaxation, twist compliance).
-//!
-//! Parameter arrays: bicycles `(n, 26)`, front and rear tyres `(n, 7)`, compliance
-//! `(n, 3)` or None (rigid front), steering dampers `(n,)`.
+//! Bindings of the extended model (tyre slip, relaxation, twist compliance): one handle,
+//! [`PyExtendedModel`], built and validated once, whose methods are every per-model call,
+//! and the batched eigenvalues of stacked parameter sets ([`ParameterSets`]).
 
 use crate::boundary::{attached, detached};
-use crate::convert::{extended_models, one_extended};
+use crate::convert::{extended_model, ParameterSets};
+use crate::modes::PyStateSpace;
 use bikecore::eig::state_space_eigenvalues_batch;
-use bikecore::BikestabError;
+use bikecore::model::StateSpace;
+use bikecore::{Bicycle, BikestabError, Extended};
 use num_complex::Complex64;
 use numpy::ndarray::{Array1, Array2, Array3};
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyReadonlyArray1};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
-type P<'py> = PyReadonlyArray2<'py, f64>;
 type Pair<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<f64>>);
 
 /// State names of the extended model (12, or 10 with a rigid front).
@@ -25,133 +26,209 @@ fn extended_state_names(rigid_front: bool) -> Vec<&'static str> {
     }
 }
 
-/// State matrices `A(v)` of one parameter set at each speed: shape (n_speeds, n, n).
-#[pyfunction]
-#[pyo3(signature = (bikes, front, rear, compliance, c_delta, speeds))]
-fn extended_state_matrices<'py>(
-    py: Python<'py>,
-    bikes: P<'py>,
-    front: P<'py>,
-    rear: P<'py>,
-    compliance: Option<P<'py>>,
-    c_delta: PyReadonlyArray1<'py, f64>,
-    speeds: PyReadonlyArray1<'py, f64>,
-) -> PyResult<Bound<'py, PyArray3<f64>>> {
-    let model = attached(|| one_extended(&bikes, &front, &rear, compliance.as_ref(), &c_delta))?;
-    let v = speeds.as_array().to_vec();
-    let n = model.n_states();
-    let out = attached(|| {
-        if let Some(x) = v.iter().find(|x| !x.is_finite()) {
-            return Err(BikestabError::invalid(
-                "speeds",
-                *x,
-                "every speed must be finite",
-            ));
-        }
-        let mut buf = vec![0.0; v.len() * n * n];
-        for (k, &s) in v.iter().enumerate() {
-            model.state_matrix_into(s, &mut buf[k * n * n..(k + 1) * n * n]);
-        }
-        Array3::from_shape_vec((v.len(), n, n), buf)
-            .map_err(|e| BikestabError::Shape(e.to_string()))
-    })?;
-    Ok(out.into_pyarray(py))
+fn finite_speeds(v: &[f64]) -> bikecore::Result<()> {
+    match v.iter().find(|x| !x.is_finite()) {
+        Some(x) => Err(BikestabError::invalid(
+            "speeds",
+            *x,
+            "every speed must be finite",
+        )),
+        None => Ok(()),
+    }
 }
 
-/// Input matrix (n x 2) for `[Tphi, Tdelta]`.
-#[pyfunction]
-fn extended_input_matrix<'py>(
+/// Eigenvalues of state spaces at speeds: (n_models, n_speeds, n_states), GIL released.
+fn eigenvalues_of<'py>(
     py: Python<'py>,
-    bikes: P<'py>,
-    front: P<'py>,
-    rear: P<'py>,
-    compliance: Option<P<'py>>,
-    c_delta: PyReadonlyArray1<'py, f64>,
-) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let model = attached(|| one_extended(&bikes, &front, &rear, compliance.as_ref(), &c_delta))?;
-    let ss = model.state_space();
-    Ok(Array2::from_shape_fn((ss.n, 2), |(i, j)| ss.b[2 * i + j]).into_pyarray(py))
-}
-
-/// Input column (n,) of a lateral force at `(x, z)` on the rear frame.
-#[pyfunction]
-#[allow(clippy::too_many_arguments)]
-fn extended_lateral_force_input<'py>(
-    py: Python<'py>,
-    bikes: P<'py>,
-    front: P<'py>,
-    rear: P<'py>,
-    compliance: Option<P<'py>>,
-    c_delta: PyReadonlyArray1<'py, f64>,
-    x: f64,
-    z: f64,
-) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let model = attached(|| {
-        if !(x.is_finite() && z.is_finite()) {
-            return Err(BikestabError::invalid(
-                "force point",
-                if x.is_finite() { z } else { x },
-                "x and z must be finite",
-            ));
-        }
-        one_extended(&bikes, &front, &rear, compliance.as_ref(), &c_delta)
-    })?;
-    Ok(Array1::from(model.lateral_force_input(x, z)).into_pyarray(py))
-}
-
-/// `(mass_matrix, gravity_stiffness)` of the mechanics of one parameter set.
-#[pyfunction]
-fn extended_mechanics<'py>(
-    py: Python<'py>,
-    bikes: P<'py>,
-    front: P<'py>,
-    rear: P<'py>,
-    compliance: Option<P<'py>>,
-    c_delta: PyReadonlyArray1<'py, f64>,
-) -> PyResult<Pair<'py>> {
-    let model = attached(|| one_extended(&bikes, &front, &rear, compliance.as_ref(), &c_delta))?;
-    let (m, g) = (model.mass_matrix(), model.gravity_stiffness());
-    let to = |d: &nalgebra::DMatrix<f64>| {
-        Array2::from_shape_fn((d.nrows(), d.ncols()), |(i, j)| d[(i, j)])
-    };
-    Ok((to(&m).into_pyarray(py), to(&g).into_pyarray(py)))
-}
-
-/// Eigenvalues for every parameter set (rows) and speed: (n_sets, n_speeds, n_states),
-/// each row sorted by real part. GIL released; identical for any thread count.
-#[pyfunction]
-#[pyo3(signature = (bikes, front, rear, compliance, c_delta, speeds, threads=None))]
-#[allow(clippy::too_many_arguments)]
-fn extended_eigenvalues<'py>(
-    py: Python<'py>,
-    bikes: P<'py>,
-    front: P<'py>,
-    rear: P<'py>,
-    compliance: Option<P<'py>>,
-    c_delta: PyReadonlyArray1<'py, f64>,
-    speeds: PyReadonlyArray1<'py, f64>,
+    ss: Vec<StateSpace>,
+    v: Vec<f64>,
     threads: Option<i64>,
-) -> PyResult<Bound<'py, PyArray3<Complex64>>> {
-    let models =
-        attached(|| extended_models(&bikes, &front, &rear, compliance.as_ref(), &c_delta))?;
-    let v = speeds.as_array().to_vec();
-    let out = detached(py, threads, move || {
-        let ss: Vec<_> = models.iter().map(|m| m.state_space()).collect();
+) -> PyResult<Array3<Complex64>> {
+    detached(py, threads, move || {
         let n = ss.first().map_or(0, |s| s.n);
         let mut out = vec![Complex64::new(0.0, 0.0); ss.len() * v.len() * n];
         state_space_eigenvalues_batch(&ss, &v, &mut out)?;
         Array3::from_shape_vec((ss.len(), v.len(), n), out)
             .map_err(|e| BikestabError::Shape(e.to_string()))
-    })?;
-    Ok(out.into_pyarray(py))
+    })
+}
+
+/// The extended model of one parameter set, validated once when built.
+///
+/// Built from the bicycle's 26 values (order `bicycle_names()`), the front and rear
+/// tyre's 7 (`parameter_names()["tyre"]`), the compliance's 3 or None (rigid front) and
+/// the steering damper `c_delta` [N m s/rad].
+#[pyclass(name = "ExtendedModel", module = "bikestab._core", frozen)]
+pub struct PyExtendedModel {
+    pub(crate) inner: Extended,
+}
+
+#[pymethods]
+impl PyExtendedModel {
+    #[new]
+    #[pyo3(signature = (bike, front, rear, compliance, c_delta))]
+    fn new(
+        bike: PyReadonlyArray1<'_, f64>,
+        front: PyReadonlyArray1<'_, f64>,
+        rear: PyReadonlyArray1<'_, f64>,
+        compliance: Option<PyReadonlyArray1<'_, f64>>,
+        c_delta: f64,
+    ) -> PyResult<Self> {
+        let vec = |a: &PyReadonlyArray1<'_, f64>| a.as_array().to_vec();
+        let (bike, front, rear) = (vec(&bike), vec(&front), vec(&rear));
+        let compliance = compliance.as_ref().map(vec);
+        attached(|| {
+            let b = Bicycle::from_slice(&bike)?;
+            let inner = extended_model(&b, &front, &rear, compliance.as_deref(), c_delta)?;
+            Ok(Self { inner })
+        })
+    }
+
+    /// Number of states: 12, or 10 with a rigid front.
+    #[getter]
+    fn n_states(&self) -> usize {
+        self.inner.n_states()
+    }
+
+    /// Whether the front frame is rigid (no twist joint).
+    #[getter]
+    fn rigid_front(&self) -> bool {
+        self.inner.is_rigid_front()
+    }
+
+    /// State names in state order.
+    #[getter]
+    fn state_names(&self) -> Vec<&'static str> {
+        self.inner.state_names().to_vec()
+    }
+
+    /// State matrices `A(v)` at each speed: shape (n_speeds, n, n).
+    fn state_matrices<'py>(
+        &self,
+        py: Python<'py>,
+        speeds: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyArray3<f64>>> {
+        let v = speeds.as_array().to_vec();
+        let model = &self.inner;
+        let n = model.n_states();
+        let out = attached(|| {
+            finite_speeds(&v)?;
+            let mut buf = vec![0.0; v.len() * n * n];
+            for (k, &s) in v.iter().enumerate() {
+                model.state_matrix_into(s, &mut buf[k * n * n..(k + 1) * n * n]);
+            }
+            Array3::from_shape_vec((v.len(), n, n), buf)
+                .map_err(|e| BikestabError::Shape(e.to_string()))
+        })?;
+        Ok(out.into_pyarray(py))
+    }
+
+    /// Input matrix `B` (n x 2) for `[Tphi, Tdelta]`.
+    fn input_matrix<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let ss = attached(|| Ok(self.inner.state_space()))?;
+        Ok(Array2::from_shape_fn((ss.n, 2), |(i, j)| ss.b[2 * i + j]).into_pyarray(py))
+    }
+
+    /// Input column (n,) of a lateral force at `(x, z)` [m] on the rear frame.
+    fn lateral_force_input<'py>(
+        &self,
+        py: Python<'py>,
+        x: f64,
+        z: f64,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let col = attached(|| {
+            if !(x.is_finite() && z.is_finite()) {
+                return Err(BikestabError::invalid(
+                    "force point",
+                    if x.is_finite() { z } else { x },
+                    "x and z must be finite",
+                ));
+            }
+            Ok(self.inner.lateral_force_input(x, z))
+        })?;
+        Ok(Array1::from(col).into_pyarray(py))
+    }
+
+    /// `(mass_matrix, gravity_stiffness)` of the mechanics.
+    fn mechanics<'py>(&self, py: Python<'py>) -> PyResult<Pair<'py>> {
+        let (m, g) = attached(|| Ok((self.inner.mass_matrix(), self.inner.gravity_stiffness())))?;
+        let to = |d: &nalgebra::DMatrix<f64>| {
+            Array2::from_shape_fn((d.nrows(), d.ncols()), |(i, j)| d[(i, j)])
+        };
+        Ok((to(&m).into_pyarray(py), to(&g).into_pyarray(py)))
+    }
+
+    /// Eigenvalues at each speed: (n_speeds, n), each row sorted by real part. GIL
+    /// released; identical for any thread count.
+    #[pyo3(signature = (speeds, threads=None))]
+    fn eigenvalues<'py>(
+        &self,
+        py: Python<'py>,
+        speeds: PyReadonlyArray1<'py, f64>,
+        threads: Option<i64>,
+    ) -> PyResult<Bound<'py, PyArray2<Complex64>>> {
+        let v = speeds.as_array().to_vec();
+        let ss = attached(|| Ok(vec![self.inner.state_space()]))?;
+        let out = eigenvalues_of(py, ss, v, threads)?;
+        let (_, k, n) = out.dim();
+        let out = attached(|| {
+            out.into_shape_with_order((k, n))
+                .map_err(|e| BikestabError::Shape(e.to_string()))
+        })?;
+        Ok(out.into_pyarray(py))
+    }
+
+    /// The model as a `StateSpace` (inputs `Tphi`, `Tdelta`).
+    fn state_space(&self) -> PyResult<PyStateSpace> {
+        attached(|| {
+            Ok(PyStateSpace {
+                inner: self.inner.state_space(),
+            })
+        })
+    }
+
+    /// One time response (spec keys: `src/sim.rs`); returns a dict of arrays.
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        spec: Bound<'py, PyDict>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let model = attached(|| Ok(bikecore::sim::SimModel::extended(&self.inner)))?;
+        crate::sim::run(py, model, &spec)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "ExtendedModel({} states{})",
+            self.inner.n_states(),
+            if self.inner.is_rigid_front() {
+                ", rigid front"
+            } else {
+                ""
+            }
+        )
+    }
+}
+
+/// Eigenvalues of the extended model of every parameter set (see `ParameterSets`) and
+/// speed: (n_sets, n_speeds, n_states), each row sorted by real part. GIL released;
+/// identical for any thread count.
+#[pyfunction]
+#[pyo3(signature = (sets, speeds, threads=None))]
+fn extended_eigenvalues<'py>(
+    py: Python<'py>,
+    sets: ParameterSets<'py>,
+    speeds: PyReadonlyArray1<'py, f64>,
+    threads: Option<i64>,
+) -> PyResult<Bound<'py, PyArray3<Complex64>>> {
+    let ss = attached(|| Ok(sets.extended()?.iter().map(|m| m.state_space()).collect()))?;
+    let v = speeds.as_array().to_vec();
+    Ok(eigenvalues_of(py, ss, v, threads)?.into_pyarray(py))
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyExtendedModel>()?;
     m.add_function(wrap_pyfunction!(extended_state_names, m)?)?;
-    m.add_function(wrap_pyfunction!(extended_state_matrices, m)?)?;
-    m.add_function(wrap_pyfunction!(extended_input_matrix, m)?)?;
-    m.add_function(wrap_pyfunction!(extended_lateral_force_input, m)?)?;
-    m.add_function(wrap_pyfunction!(extended_mechanics, m)?)?;
     m.add_function(wrap_pyfunction!(extended_eigenvalues, m)?)?;
     Ok(())
 }

@@ -1,8 +1,11 @@
 //! pyo3 bindings of bikecore: conversion and error mapping only, no physics.
 //!
 //! Every function takes validated-on-entry parameter arrays (order: `bicycle_names()`),
-//! hands them to bikecore, and returns numpy arrays. Long calls release the GIL through
-//! [`boundary::detached`].
+//! hands them to bikecore, and returns numpy arrays. A model is one handle built and
+//! validated once (`ExtendedModel`, `StateSpace`); batches of parameter sets arrive as one
+//! `ParameterSets` ([`convert`]); option strings become enums in one place each
+//! ([`options`]); errors become exceptions in one place ([`error`]). Long calls release the
+//! GIL, and every call turns a panic into `RuntimeError`, through [`boundary`].
 
 mod boundary;
 mod convert;
@@ -11,6 +14,7 @@ mod doe;
 mod error;
 mod extended;
 mod modes;
+mod options;
 mod sim;
 mod whipple;
 
@@ -20,6 +24,10 @@ use pyo3::prelude::*;
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add(
+        "InvalidParameterError",
+        m.py().get_type::<error::InvalidParameterError>(),
+    )?;
     whipple::register(m)?;
     design::register(m)?;
     doe::register(m)?;

@@ -3,18 +3,19 @@
 //! error mapping only.
 
 use crate::boundary::{attached, detached};
-use crate::convert::bicycles;
-use bikecore::critical::Crossing;
+use crate::convert::ParameterSets;
+use crate::options::Wrap;
 use bikecore::indexes::{indexes, indexes_batch, IndexOptions, Indexes, ModeEvent};
 use bikecore::model::StateSpace;
 use bikecore::modes::{frequency_response, mode_shape, sweep, ModeOptions};
+use bikecore::study::{ModelKind, StudyTable, INDEX_COLUMNS, STUDY_COLUMNS};
 use bikecore::whipple::Canonical;
 use bikecore::BikestabError;
 use num_complex::Complex64;
 use numpy::ndarray::{Array1, Array2};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyDict, PyList, PyTuple};
 use std::collections::HashMap;
 use std::sync::{Mutex, OnceLock};
 
@@ -268,57 +269,22 @@ fn state_space_indexes<'py>(
     Ok(l)
 }
 
-/// Indexes of many parameter sets of one model kind (`"whipple"`, `"extended"` or
-/// `"rigid"`), evaluated in parallel: a dict of 1-D arrays (`weave_area`, `capsize_area`,
-/// `wobble_area` (NaN where the model has no such mode), `self_stability_area`,
-/// `self_stability_range`, `weave_speed` (first speed where weave stabilises, NaN if none),
-/// `wobble_unstable` (1.0/0.0, NaN without wobble), `tolerance`, `n_solves`, `error` (message
-/// or empty)) plus the critical speeds in long form (`event_run`, `event_mode`,
-/// `event_speed`, `event_direction`).
+/// Indexes of many parameter sets (see `ParameterSets`) of one model kind (an element of
+/// `MODEL_KINDS`), evaluated in parallel: a dict of 1-D arrays, one per name of
+/// `STUDY_COLUMNS` (see `bikecore::study`), `error` (message or empty) and the critical
+/// speeds in long form (`event_run`, `event_mode`, `event_speed`, `event_direction`).
 #[pyfunction]
-#[pyo3(signature = (kind, bikes, front, rear, compliance, c_delta, v_min, v_max, rtol, threads=None))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (kind, sets, v_min, v_max, rtol, threads=None))]
 fn study_indexes<'py>(
     py: Python<'py>,
-    kind: &str,
-    bikes: PyReadonlyArray2<'py, f64>,
-    front: PyReadonlyArray2<'py, f64>,
-    rear: PyReadonlyArray2<'py, f64>,
-    compliance: Option<PyReadonlyArray2<'py, f64>>,
-    c_delta: numpy::PyReadonlyArray1<'py, f64>,
+    kind: Wrap<ModelKind>,
+    sets: ParameterSets<'py>,
     v_min: f64,
     v_max: f64,
     rtol: f64,
     threads: Option<i64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let models: Vec<StateSpace> = attached(|| match kind {
-        "whipple" => bicycles(&bikes)?
-            .iter()
-            .map(|b| Ok(Canonical::new(b)?.state_space()))
-            .collect(),
-        "extended" | "rigid" => {
-            let comp = if kind == "rigid" {
-                None
-            } else {
-                compliance.as_ref()
-            };
-            if kind == "extended" && comp.is_none() {
-                return Err(BikestabError::Shape(
-                    "the extended model needs a compliance array".into(),
-                ));
-            }
-            Ok(
-                crate::convert::extended_models(&bikes, &front, &rear, comp, &c_delta)?
-                    .iter()
-                    .map(|m| m.state_space())
-                    .collect(),
-            )
-        }
-        other => Err(BikestabError::UnknownParameter {
-            name: other.to_string(),
-            allowed: "whipple, extended, rigid".into(),
-        }),
-    })?;
+    let models = attached(|| sets.state_spaces(kind.0))?;
     let opts = attached(|| {
         if !(v_min.is_finite() && v_max.is_finite() && v_min < v_max) {
             return Err(BikestabError::invalid(
@@ -332,96 +298,28 @@ fn study_indexes<'py>(
         }
         Ok(index_options(v_min, v_max, rtol))
     })?;
-    let results = detached(py, threads, move || Ok(indexes_batch(&models, &opts)))?;
-    let n = results.len();
-    let nan = f64::NAN;
-    let mut cols: Vec<Vec<f64>> = (0..9).map(|_| Vec::with_capacity(n)).collect();
-    let mut errors = Vec::with_capacity(n);
-    let (mut er, mut em, mut es, mut ed) = (vec![], vec![], vec![], vec![]);
-    for (run, r) in results.iter().enumerate() {
-        match r {
-            Ok(ix) => {
-                let weave_speed = ix
-                    .critical
-                    .iter()
-                    .find(|e| e.name == "weave" && e.crossing == Crossing::Stabilises)
-                    .map_or(nan, |e| e.speed);
-                let vals = [
-                    ix.weave_area.unwrap_or(nan),
-                    ix.capsize_area.unwrap_or(nan),
-                    ix.wobble_area.unwrap_or(nan),
-                    ix.self_stability_area,
-                    ix.self_stability_range,
-                    weave_speed,
-                    ix.wobble_unstable
-                        .map_or(nan, |u| if u { 1.0 } else { 0.0 }),
-                    ix.tolerance,
-                    ix.solves as f64,
-                ];
-                for (c, v) in cols.iter_mut().zip(vals) {
-                    c.push(v);
-                }
-                errors.push(String::new());
-                for e in &ix.critical {
-                    er.push(run as i64);
-                    em.push(e.name.clone());
-                    es.push(e.speed);
-                    ed.push(e.crossing.as_str());
-                }
-            }
-            Err(e) => {
-                for c in cols.iter_mut() {
-                    c.push(nan);
-                }
-                errors.push(e.to_string());
-            }
-        }
-    }
+    let table = detached(py, threads, move || {
+        Ok(StudyTable::new(&indexes_batch(&models, &opts)))
+    })?;
     let d = PyDict::new(py);
-    let names = [
-        "weave_area",
-        "capsize_area",
-        "wobble_area",
-        "self_stability_area",
-        "self_stability_range",
-        "weave_speed",
-        "wobble_unstable",
-        "tolerance",
-        "n_solves",
-    ];
-    for (name, c) in names.iter().zip(cols) {
+    for (name, c) in STUDY_COLUMNS.iter().zip(table.columns) {
         d.set_item(name, c.into_pyarray(py))?;
     }
-    d.set_item("error", errors)?;
-    d.set_item("event_run", er.into_pyarray(py))?;
-    d.set_item("event_mode", em)?;
-    d.set_item("event_speed", es.into_pyarray(py))?;
-    d.set_item("event_direction", ed)?;
+    d.set_item("error", table.errors)?;
+    let ev = table.events;
+    d.set_item("event_run", ev.run.into_pyarray(py))?;
+    d.set_item("event_mode", ev.mode)?;
+    d.set_item("event_speed", ev.speed.into_pyarray(py))?;
+    d.set_item("event_direction", ev.direction)?;
     Ok(d)
-}
-
-/// The extended model of one parameter set as a `StateSpace` (inputs `Tphi`, `Tdelta`).
-#[pyfunction]
-#[pyo3(signature = (bikes, front, rear, compliance, c_delta))]
-fn extended_state_space(
-    bikes: PyReadonlyArray2<'_, f64>,
-    front: PyReadonlyArray2<'_, f64>,
-    rear: PyReadonlyArray2<'_, f64>,
-    compliance: Option<PyReadonlyArray2<'_, f64>>,
-    c_delta: numpy::PyReadonlyArray1<'_, f64>,
-) -> PyResult<PyStateSpace> {
-    attached(|| {
-        let m = crate::convert::one_extended(&bikes, &front, &rear, compliance.as_ref(), &c_delta)?;
-        Ok(PyStateSpace {
-            inner: m.state_space(),
-        })
-    })
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyStateSpace>()?;
+    m.add("MODEL_KINDS", PyTuple::new(m.py(), ModelKind::NAMES)?)?;
+    m.add("STUDY_COLUMNS", PyTuple::new(m.py(), STUDY_COLUMNS)?)?;
+    m.add("STUDY_INDEX_COLUMNS", PyTuple::new(m.py(), INDEX_COLUMNS)?)?;
     m.add_function(wrap_pyfunction!(study_indexes, m)?)?;
-    m.add_function(wrap_pyfunction!(extended_state_space, m)?)?;
     m.add_function(wrap_pyfunction!(whipple_state_space, m)?)?;
     m.add_function(wrap_pyfunction!(state_space_indexes, m)?)?;
     Ok(())

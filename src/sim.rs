@@ -9,7 +9,8 @@
 //! `x0` (list or None); `method` ("auto" | "exact" | "adaptive"); `rtol, atol`.
 
 use crate::boundary::{attached, detached};
-use crate::convert::extended_models;
+use crate::extended::PyExtendedModel;
+use crate::options::{InputKind, SignalKind, TyreLaw, Wrap};
 use bikecore::sim::{
     envelope_metrics, metrics_batch, simulate, EnvelopeMetrics, Input, MagicFormula, Method,
     Response, Saturation, Signal, SimModel, SimSetup, Speed, Tyres,
@@ -31,19 +32,13 @@ fn get<'py, T: FromPyObjectOwned<'py>>(spec: &Bound<'py, PyDict>, key: &str) -> 
     }
 }
 
-fn unknown(name: &str, value: &str, allowed: &str) -> BikestabError {
-    BikestabError::UnknownParameter {
-        name: format!("{name} {value}"),
-        allowed: allowed.to_string(),
-    }
-}
-
-/// The `SimSetup` of a spec dict (string choices checked here, values in bikecore).
+/// The `SimSetup` of a spec dict (the option strings become enums on extraction, the
+/// values are checked in bikecore).
 fn setup_from(spec: &Bound<'_, PyDict>) -> PyResult<bikecore::Result<SimSetup>> {
-    let input: String = get(spec, "input")?;
-    let signal: String = get(spec, "signal")?;
-    let tyres: String = get(spec, "tyres")?;
-    let method: String = get(spec, "method")?;
+    let Wrap(input): Wrap<InputKind> = get(spec, "input")?;
+    let Wrap(signal): Wrap<SignalKind> = get(spec, "signal")?;
+    let Wrap(tyres): Wrap<TyreLaw> = get(spec, "tyres")?;
+    let Wrap(method): Wrap<Method> = get(spec, "method")?;
     let (x, z): (f64, f64) = (get(spec, "x")?, get(spec, "z")?);
     let (amplitude, frequency): (f64, f64) = (get(spec, "amplitude")?, get(spec, "frequency")?);
     let (start, cycles, duration): (f64, f64, f64) = (
@@ -62,25 +57,24 @@ fn setup_from(spec: &Bound<'_, PyDict>) -> PyResult<bikecore::Result<SimSetup>> 
         get(spec, "atol")?,
     );
     Ok((|| {
-        let input = match input.as_str() {
-            "Tphi" => Input::RollTorque,
-            "Tdelta" => Input::SteerTorque,
-            "lateral" => Input::LateralForce { x, z },
-            other => return Err(unknown("input", other, "Tphi, Tdelta, lateral")),
+        let input = match input {
+            InputKind::RollTorque => Input::RollTorque,
+            InputKind::SteerTorque => Input::SteerTorque,
+            InputKind::LateralForce => Input::LateralForce { x, z },
         };
-        let signal = match signal.as_str() {
-            "none" => Signal::Zero,
-            "sine" => Signal::Sine {
+        let signal = match signal {
+            SignalKind::Zero => Signal::Zero,
+            SignalKind::Sine => Signal::Sine {
                 amplitude,
                 frequency,
                 start,
                 cycles,
             },
-            "impulse" => Signal::Impulse {
+            SignalKind::Impulse => Signal::Impulse {
                 magnitude: amplitude,
                 time: start,
             },
-            "pulse" => {
+            SignalKind::Pulse => {
                 if !(duration.is_finite() && duration > 0.0) {
                     return Err(BikestabError::invalid(
                         "duration",
@@ -90,17 +84,10 @@ fn setup_from(spec: &Bound<'_, PyDict>) -> PyResult<bikecore::Result<SimSetup>> 
                 }
                 Signal::pulse(amplitude, start, duration)
             }
-            "table" => Signal::Table {
+            SignalKind::Table => Signal::Table {
                 t: table_t,
                 u: table_u,
             },
-            other => {
-                return Err(unknown(
-                    "disturbance",
-                    other,
-                    "none, sine, impulse, pulse, table",
-                ))
-            }
         };
         let speed = match speed_v.len() {
             1 if speed_t.len() <= 1 => Speed::Constant(speed_v[0]),
@@ -109,9 +96,9 @@ fn setup_from(spec: &Bound<'_, PyDict>) -> PyResult<bikecore::Result<SimSetup>> 
                 v: speed_v,
             },
         };
-        let tyres = match tyres.as_str() {
-            "linear" => Tyres::Linear,
-            "saturating" => {
+        let tyres = match tyres {
+            TyreLaw::Linear => Tyres::Linear,
+            TyreLaw::Saturating => {
                 let f = MagicFormula {
                     d: sat[0],
                     c: sat[1],
@@ -125,13 +112,6 @@ fn setup_from(spec: &Bound<'_, PyDict>) -> PyResult<bikecore::Result<SimSetup>> 
                     moment: [m; 2],
                 })
             }
-            other => return Err(unknown("tyres", other, "linear, saturating")),
-        };
-        let method = match method.as_str() {
-            "auto" => Method::Auto,
-            "exact" => Method::Exact,
-            "adaptive" => Method::Adaptive,
-            other => return Err(unknown("method", other, "auto, exact, adaptive")),
         };
         Ok(SimSetup {
             t_end,
@@ -172,7 +152,7 @@ fn to_dict<'py>(py: Python<'py>, r: Response) -> PyResult<Bound<'py, PyDict>> {
     Ok(d)
 }
 
-fn run<'py>(
+pub(crate) fn run<'py>(
     py: Python<'py>,
     model: SimModel,
     spec: &Bound<'py, PyDict>,
@@ -190,42 +170,6 @@ fn whipple_simulate<'py>(
     spec: Bound<'py, PyDict>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let model = attached(|| SimModel::whipple(&crate::convert::one_bicycle(&params)?))?;
-    run(py, model, &spec)
-}
-
-fn extended_sim_models(
-    bikes: &P<'_>,
-    front: &P<'_>,
-    rear: &P<'_>,
-    compliance: Option<&P<'_>>,
-    c_delta: &PyReadonlyArray1<'_, f64>,
-) -> bikecore::Result<Vec<SimModel>> {
-    Ok(extended_models(bikes, front, rear, compliance, c_delta)?
-        .iter()
-        .map(SimModel::extended)
-        .collect())
-}
-
-/// One response of the extended model; returns a dict of arrays.
-#[pyfunction]
-fn extended_simulate<'py>(
-    py: Python<'py>,
-    bikes: P<'py>,
-    front: P<'py>,
-    rear: P<'py>,
-    compliance: Option<P<'py>>,
-    c_delta: PyReadonlyArray1<'py, f64>,
-    spec: Bound<'py, PyDict>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let model = attached(|| {
-        Ok(SimModel::extended(&crate::convert::one_extended(
-            &bikes,
-            &front,
-            &rear,
-            compliance.as_ref(),
-            &c_delta,
-        )?))
-    })?;
     run(py, model, &spec)
 }
 
@@ -281,25 +225,23 @@ fn sim_envelope_metrics(
     })
 }
 
-/// Envelope metrics of state `state` of many extended-model responses (one per parameter
-/// set, same spec), in parallel (GIL released; identical for any thread count):
-/// shape (n_sets, 8).
+/// Envelope metrics of state `state` of the responses of many extended models (same
+/// spec), in parallel (GIL released; identical for any thread count): shape (n_models, 8).
 #[pyfunction]
-#[pyo3(signature = (bikes, front, rear, compliance, c_delta, spec, state, threads=None))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (models, spec, state, threads=None))]
 fn extended_simulate_metrics<'py>(
     py: Python<'py>,
-    bikes: P<'py>,
-    front: P<'py>,
-    rear: P<'py>,
-    compliance: Option<P<'py>>,
-    c_delta: PyReadonlyArray1<'py, f64>,
+    models: Vec<PyRef<'py, PyExtendedModel>>,
     spec: Bound<'py, PyDict>,
     state: usize,
     threads: Option<i64>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let models =
-        attached(|| extended_sim_models(&bikes, &front, &rear, compliance.as_ref(), &c_delta))?;
+    let models: Vec<SimModel> = attached(|| {
+        Ok(models
+            .iter()
+            .map(|m| SimModel::extended(&m.inner))
+            .collect())
+    })?;
     let setup = setup_from(&spec)?;
     let out = detached(py, threads, move || {
         let ms = metrics_batch(&models, &setup?, state)?;
@@ -311,7 +253,6 @@ fn extended_simulate_metrics<'py>(
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(whipple_simulate, m)?)?;
-    m.add_function(wrap_pyfunction!(extended_simulate, m)?)?;
     m.add_function(wrap_pyfunction!(extended_simulate_metrics, m)?)?;
     m.add_function(wrap_pyfunction!(sim_envelope_metrics, m)?)?;
     m.add_function(wrap_pyfunction!(sim_metric_names, m)?)?;

@@ -86,16 +86,15 @@ class Extended(ModalAnalysis):
         self.compliance = compliance
         self.rigid_front = bool(rigid_front)
         self.c_delta = float(c_delta)
-        self._args = (
-            bike.values.reshape(1, -1),
-            front.values.reshape(1, -1),
-            rear.values.reshape(1, -1),
-            None if compliance is None else compliance.values.reshape(1, -1),
-            np.array([self.c_delta]),
+        # Built and validated once (ValueError naming the field), before any computation.
+        self._model = _core.ExtendedModel(
+            bike.values,
+            front.values,
+            rear.values,
+            None if compliance is None else compliance.values,
+            self.c_delta,
         )
-        # Validate everything now (ValueError naming the field), before any computation.
-        _core.extended_input_matrix(*self._args)
-        self.state_names: tuple[str, ...] = tuple(_core.extended_state_names(self.rigid_front))
+        self.state_names: tuple[str, ...] = tuple(self._model.state_names)
 
     @property
     def n_states(self) -> int:
@@ -104,34 +103,34 @@ class Extended(ModalAnalysis):
 
     def state_matrix(self, v: float | Any) -> np.ndarray:
         """``A(v)``: shape (n, n) for a scalar speed, (k, n, n) for an array."""
-        a = _core.extended_state_matrices(*self._args, _speeds(v))
+        a = self._model.state_matrices(_speeds(v))
         return a[0] if np.ndim(v) == 0 else a
 
     def input_matrix(self) -> np.ndarray:
         """``B`` (n x 2) for ``[Tphi, Tdelta]`` [N m]."""
-        return _core.extended_input_matrix(*self._args)
+        return self._model.input_matrix()
 
     def lateral_force_input(self, x: float, z: float) -> np.ndarray:
         """Input column (n,) of a lateral force [N] (positive right) on the rear frame at
         ``(x, z)`` [m], e.g. the saddle."""
-        return _core.extended_lateral_force_input(*self._args, float(x), float(z))
+        return self._model.lateral_force_input(float(x), float(z))
 
     def mass_matrix(self) -> np.ndarray:
         """Mechanical mass matrix on the speeds ``v_y, r, phidot, deltadot[, betadot]``."""
-        return _core.extended_mechanics(*self._args)[0]
+        return self._model.mechanics()[0]
 
     def gravity_stiffness(self) -> np.ndarray:
         """Gravity stiffness ``g K0`` on ``phi, delta[, beta]``."""
-        return _core.extended_mechanics(*self._args)[1]
+        return self._model.mechanics()[1]
 
     def eigenvalues(self, speeds: Any, threads: int | None = None) -> np.ndarray:
         """Eigenvalues of ``A(v)``, shape (n_speeds, n), each row sorted by real part
         (a complex pair with ``+im`` first) [1/s]."""
-        return _core.extended_eigenvalues(*self._args, _speeds(speeds), threads)[0]
+        return self._model.eigenvalues(_speeds(speeds), threads)
 
     def _core_state_space(self) -> Any:
         """The model as a ``bikestab._core.StateSpace`` (for sweeps, indexes, responses)."""
-        return _core.extended_state_space(*self._args)
+        return self._model.state_space()
 
     def simulate(self, t_end: float, dt_out: float = 0.001, **kw: Any) -> Any:
         """Time response: see :func:`bikestab.sim.simulate` (``speed=`` is required;

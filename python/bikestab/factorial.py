@@ -18,21 +18,14 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from bikestab import _core
 from bikestab.bicycle import Bicycle
 from bikestab.doe import FactorialAnalysis, FactorialDesign, analyse
 from bikestab.studies import evaluate_points, parameter_arrays
 from bikestab.tyres import COMPLIANCE_NAMES, TYRE_NAMES, Compliance, Tyre
 
 #: The index fields of every run, in report order.
-INDEX_FIELDS = (
-    "weave_area",
-    "capsize_area",
-    "wobble_area",
-    "self_stability_area",
-    "self_stability_range",
-    "weave_speed",
-    "wobble_unstable",
-)
+INDEX_FIELDS: tuple[str, ...] = _core.STUDY_INDEX_COLUMNS
 
 
 @dataclass(frozen=True)

@@ -414,7 +414,7 @@ def simulate(
     d = _disturbance(disturbance)
     spec = _spec(model, t_end, dt_out, d, speed, tyres, x0, saturation, method, rtol, atol)
     if hasattr(model, "front_tyre"):
-        out = _core.extended_simulate(*model._args, spec)
+        out = model._model.simulate(spec)
     else:
         out = _core.whipple_simulate(model._params, spec)
     t = pd.Index(out["t"], name="t")
@@ -458,8 +458,7 @@ def response_metrics(
         raise ValueError(f"state {state!r}: allowed {', '.join(m0.state_names)}")
     d = _disturbance(disturbance)
     spec = _spec(m0, t_end, dt_out, d, speed, tyres, None, saturation, "auto", rtol, atol)
-    stack = [np.concatenate([m._args[k] for m in models]) if m0._args[k] is not None else None for k in range(5)]
-    out = _core.extended_simulate_metrics(*stack, spec, m0.state_names.index(state), threads)
+    out = _core.extended_simulate_metrics([m._model for m in models], spec, m0.state_names.index(state), threads)
     frame = pd.DataFrame(out, columns=list(METRIC_NAMES))
     frame["peaks"] = frame["peaks"].astype(int)
     return frame

@@ -76,19 +76,14 @@ def evaluate_points(
     if model == "whipple" and not full:
         out = _core.whipple_critical_batch(bikes, v_min, v_max, threads)
         return {k: np.asarray(v) for k, v in out.items()}
-    comp = None if compliance is None else np.ascontiguousarray(compliance, dtype=float)
-    raw = _core.study_indexes(
-        model,
-        bikes,
-        np.ascontiguousarray(front, dtype=float),
-        np.ascontiguousarray(rear, dtype=float),
-        comp,
-        np.ascontiguousarray(c_delta, dtype=float),
-        float(v_min),
-        float(v_max),
-        float(rtol),
-        threads,
-    )
+    sets = {
+        "bikes": bikes,
+        "front": np.ascontiguousarray(front, dtype=float),
+        "rear": np.ascontiguousarray(rear, dtype=float),
+        "compliance": None if compliance is None else np.ascontiguousarray(compliance, dtype=float),
+        "c_delta": np.ascontiguousarray(c_delta, dtype=float),
+    }
+    raw = _core.study_indexes(model, sets, float(v_min), float(v_max), float(rtol), threads)
     out = {k: (np.asarray(v, dtype=str) if isinstance(v, list) else np.asarray(v)) for k, v in raw.items()}
     failed = [(i, e) for i, e in enumerate(raw["error"]) if e]
     if failed and strict:
