@@ -6,6 +6,7 @@ tables, plots and a command line.
 
 from bikestab._core import __version__
 from bikestab.bicycle import PARAMETER_NAMES, Bicycle, bundled_names
+from bikestab.errors import InvalidParameterError
 from bikestab.extended import Extended
 from bikestab.modes import FrequencyResponse, Indexes, ModalAnalysis, ModeShape, Sweep
 from bikestab.sim import Disturbance, Response, Saturation, response_metrics, simulate
@@ -25,6 +26,7 @@ __all__ = [
     "CriticalSpeeds",
     "Extended",
     "FrequencyResponse",
+    "InvalidParameterError",
     "Indexes",
     "ModalAnalysis",
     "ModeShape",

@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from bikestab import _core
+from bikestab.errors import invalid
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -63,6 +64,12 @@ _IGNORED_KEYS = {"name", "v", "units", "description", "source"}
 VEHICLE_TABLES = ("tyre", "compliance", "steering", "saddle")
 
 
+def _unknown(unknown: list[str], given: Mapping[str, Any], allowed: tuple[str, ...]) -> ValueError:
+    """The error of unknown parameter names (the first one is the field)."""
+    message = f"unknown parameter(s) {', '.join(map(repr, unknown))}; allowed names: {', '.join(allowed)}"
+    return invalid(unknown[0], given[unknown[0]], allowed, message)
+
+
 def _as_float(name: str, value: Any) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
         raise TypeError(f"{name} must be a real number, got {type(value).__name__}: {value!r}")
@@ -87,11 +94,9 @@ class Bicycle:
         missing = [k for k in PARAMETER_NAMES if k not in values]
         unknown = [k for k in values if k not in PARAMETER_NAMES]
         if unknown:
-            raise ValueError(
-                f"unknown parameter(s) {', '.join(map(repr, unknown))}; allowed names: {', '.join(PARAMETER_NAMES)}"
-            )
+            raise _unknown(unknown, values, PARAMETER_NAMES)
         if missing:
-            raise ValueError(f"missing parameter(s): {', '.join(missing)}")
+            raise invalid(missing[0], None, "required", f"missing parameter(s): {', '.join(missing)}")
         vals = np.array([_as_float(k, values[k]) for k in PARAMETER_NAMES], dtype=float)
         _core.validate_bicycles(vals.reshape(1, -1))
         vals.flags.writeable = False
@@ -215,9 +220,7 @@ class Bicycle:
         d = self.to_dict()
         unknown = [k for k in changes if k not in d]
         if unknown:
-            raise ValueError(
-                f"unknown parameter(s) {', '.join(map(repr, unknown))}; allowed names: {', '.join(PARAMETER_NAMES)}"
-            )
+            raise _unknown(unknown, changes, PARAMETER_NAMES)
         d.update(changes)
         return Bicycle(d, name=self.name)
 
@@ -328,7 +331,12 @@ def _flatten(params: Mapping[str, Any]) -> dict[str, Any]:
             allowed = _BODY_KEYS[_BODIES[key]]
             for sub, v in value.items():
                 if sub not in allowed:
-                    raise ValueError(f"unknown parameter {key}.{sub}; allowed in [{key}]: {', '.join(allowed)}")
+                    raise invalid(
+                        f"{key}.{sub}",
+                        v,
+                        tuple(allowed),
+                        f"unknown parameter {key}.{sub}; allowed in [{key}]: {', '.join(allowed)}",
+                    )
                 flat[allowed[sub]] = v
         elif key in _IGNORED_KEYS or (key in VEHICLE_TABLES and isinstance(value, Mapping)):
             continue
@@ -355,7 +363,12 @@ def as_parameter_array(bikes: Any) -> np.ndarray:
     if isinstance(bikes, Mapping):
         unknown = [k for k in bikes if k not in PARAMETER_NAMES]
         if unknown:
-            raise ValueError(f"unknown parameter(s) {unknown}; allowed: {', '.join(PARAMETER_NAMES)}")
+            raise invalid(
+                unknown[0],
+                bikes[unknown[0]],
+                PARAMETER_NAMES,
+                f"unknown parameter(s) {unknown}; allowed: {', '.join(PARAMETER_NAMES)}",
+            )
         base = Bicycle.benchmark().to_dict()
         cols = np.broadcast_arrays(*[np.asarray(bikes.get(k, base[k]), float) for k in PARAMETER_NAMES])
         return np.ascontiguousarray(np.stack([c.ravel() for c in cols], axis=1))

@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from bikestab import _core
+from bikestab.errors import invalid
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -36,6 +37,8 @@ else:  # pragma: no cover
 _NAMES = _core.parameter_names()
 TYRE_NAMES: tuple[str, ...] = tuple(_NAMES["tyre"])
 COMPLIANCE_NAMES: tuple[str, ...] = tuple(_NAMES["compliance"])
+#: The levels of the factor table (Doria & Roa 2017, Table 4).
+LEVELS: tuple[str, ...] = ("nominal", "low", "high")
 
 
 def _factor_table() -> dict[str, Any]:
@@ -44,15 +47,16 @@ def _factor_table() -> dict[str, Any]:
 
 
 def _level(which: str) -> dict[str, float]:
-    if which not in ("nominal", "low", "high"):
-        raise ValueError(f"level {which!r}: expected 'nominal', 'low' or 'high'")
+    if which not in LEVELS:
+        raise invalid("level", which, LEVELS, f"level {which!r}: expected 'nominal', 'low' or 'high'")
     return {name: float(spec[which]) for name, spec in _factor_table()["factors"].items()}
 
 
 def _check_keys(kind: str, given: Mapping[str, Any], allowed: tuple[str, ...]) -> None:
     unknown = [k for k in given if k not in allowed]
     if unknown:
-        raise ValueError(f"unknown {kind} parameter(s) {unknown}; allowed: {', '.join(allowed)}")
+        message = f"unknown {kind} parameter(s) {unknown}; allowed: {', '.join(allowed)}"
+        raise invalid(unknown[0], given[unknown[0]], allowed, message)
 
 
 @dataclass(frozen=True)
@@ -99,7 +103,7 @@ class Tyre:
         _check_keys("tyre", {k: v for k, v in d.items() if k not in COMPLIANCE_NAMES}, TYRE_NAMES)
         missing = [k for k in TYRE_NAMES if k not in d and k != "sigma_gamma"]
         if missing:
-            raise ValueError(f"missing tyre parameter(s): {', '.join(missing)}")
+            raise invalid(missing[0], None, "required", f"missing tyre parameter(s): {', '.join(missing)}")
         return cls(**{k: d[k] for k in TYRE_NAMES if k in d})
 
     @property
@@ -157,7 +161,7 @@ class Compliance:
         _check_keys("compliance", {k: v for k, v in d.items() if k not in TYRE_NAMES}, COMPLIANCE_NAMES)
         missing = [k for k in COMPLIANCE_NAMES if k not in d]
         if missing:
-            raise ValueError(f"missing compliance parameter(s): {', '.join(missing)}")
+            raise invalid(missing[0], None, "required", f"missing compliance parameter(s): {', '.join(missing)}")
         return cls(**{k: d[k] for k in COMPLIANCE_NAMES})
 
     @property

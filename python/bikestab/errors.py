@@ -1,0 +1,53 @@
+"""Structured errors: :class:`InvalidParameterError` and the helper that builds it.
+
+The class is created in the compiled core (``src/error.rs``), which raises it for every
+invalid or unknown parameter and option; Python-side validation raises the same class
+through :func:`invalid`, so a caller can read which field failed without parsing the
+message (after pydantic-core's ``ValidationError``). It subclasses ``ValueError``.
+
+Examples
+--------
+>>> from bikestab import Bicycle
+>>> try:
+...     Bicycle.benchmark().replace(mB=-1.0)
+... except InvalidParameterError as e:
+...     print(e.field, e.value)
+mB -1.0
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from typing import Any
+
+from bikestab._core import InvalidParameterError
+
+__all__ = ["InvalidParameterError", "invalid"]
+
+
+def invalid(
+    field: str,
+    value: Any,
+    allowed: str | Iterable[str],
+    message: str | None = None,
+) -> InvalidParameterError:
+    """An :class:`InvalidParameterError` for ``field`` with ``value``, to raise.
+
+    ``allowed``: a statement of the allowed range (a str) or the allowed names (any other
+    iterable of str, stored as a tuple). ``message`` defaults to
+    ``"{field} = {value!r}: {allowed}"`` (the names quoted and comma-separated).
+
+    >>> e = invalid("tyres", "sticky", ("linear", "saturating"))
+    >>> str(e), e.allowed
+    ("tyres = 'sticky': allowed 'linear', 'saturating'", ('linear', 'saturating'))
+    """
+    if not isinstance(allowed, str):
+        allowed = tuple(allowed)
+    if message is None:
+        what = allowed if isinstance(allowed, str) else "allowed " + ", ".join(repr(a) for a in allowed)
+        message = f"{field} = {value!r}: {what}"
+    err = InvalidParameterError(message)
+    err.field = field
+    err.value = value
+    err.allowed = allowed
+    return err
