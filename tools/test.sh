@@ -8,3 +8,4 @@ python3 -m pip install -q -e ".[${BIKESTAB_EXTRAS:-test}]"
 cargo test --workspace --exclude bikestab --release
 cargo clippy --workspace --all-targets -- -D warnings
 python3 -m pytest -q
+python3 -m mypy.stubtest bikestab._core

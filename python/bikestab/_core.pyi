@@ -1,81 +1,202 @@
 """Type stubs of the compiled core (``src/``): conversion and error mapping only.
 
 Parameter arrays have shape ``(n, 26)`` in the order of :func:`bicycle_names`. Invalid
-values raise ``ValueError`` naming the field and its allowed range; solver failures raise
-``RuntimeError``. ``threads=None`` uses all cores (``RAYON_NUM_THREADS``); results do not
-depend on the thread count.
+values and option strings raise :class:`InvalidParameterError` (a ``ValueError``) naming
+the field, its value and what is allowed; bad shapes raise ``ValueError``; solver
+failures and internal errors raise ``RuntimeError``. ``threads=None`` uses all cores
+(``RAYON_NUM_THREADS``); results do not depend on the thread count.
+
+Batches of parameter sets (``sets``) are a dict of stacked arrays, row ``i`` being set
+``i``: ``bikes`` (n, 26) and, for the models with tyres, ``front`` and ``rear`` (n, 7),
+``compliance`` (n, 3) or None (rigid front) and ``c_delta`` (n,).
 """
 
-from typing import Any
+from typing import Any, final
 
 import numpy as np
 import numpy.typing as npt
 
 _F = npt.NDArray[np.float64]
+_C = npt.NDArray[np.complex128]
+_Sets = dict[str, npt.NDArray[np.float64] | None]
+
+__all__ = [
+    "__version__",
+    "bicycle_names",
+    "design_add_hub_motor",
+    "design_add_mass",
+    "design_box_inertia",
+    "doe_analyse",
+    "doe_correlations",
+    "doe_design_matrix",
+    "doe_term_orders",
+    "extended_eigenvalues",
+    "extended_simulate_metrics",
+    "extended_state_names",
+    "ExtendedModel",
+    "InvalidParameterError",
+    "MODEL_KINDS",
+    "parameter_names",
+    "sim_envelope_metrics",
+    "sim_metric_names",
+    "sim_saturation_defaults",
+    "state_space_indexes",
+    "StateSpace",
+    "STUDY_COLUMNS",
+    "STUDY_INDEX_COLUMNS",
+    "study_indexes",
+    "validate_bicycles",
+    "validate_compliances",
+    "validate_tyres",
+    "whipple_canonical",
+    "whipple_char_poly",
+    "whipple_critical_batch",
+    "whipple_critical_speeds",
+    "whipple_eigenvalues",
+    "whipple_input_matrix",
+    "whipple_simulate",
+    "whipple_state_matrices",
+    "whipple_state_space",
+]
 
 __version__: str
+#: The model kinds, in order (``bikecore::study::ModelKind``).
+MODEL_KINDS: tuple[str, ...]
+#: Every numeric column of :func:`study_indexes`, in order.
+STUDY_COLUMNS: tuple[str, ...]
+#: The index columns of a study row (the leading part of ``STUDY_COLUMNS``).
+STUDY_INDEX_COLUMNS: tuple[str, ...]
+
+class InvalidParameterError(ValueError):
+    """A parameter or option with a value outside what is allowed (a ValueError)."""
+
+    #: The parameter's or option's name.
+    field: str | None
+    #: The value given (None if unknown).
+    value: Any
+    #: A statement of the allowed range, or the tuple of allowed names.
+    allowed: str | tuple[str, ...] | None
+
+# --- parameters (src/whipple.rs) ---
 
 def bicycle_names() -> list[str]:
     """Benchmark parameter names in array order."""
 
-def validate_bicycles(params: npt.NDArray[np.float64]) -> None:
-    """Raise ValueError naming the first invalid field of any row."""
+def parameter_names() -> dict[str, list[str]]:
+    """Names of every parameter family: ``bicycle``, ``tyre`` and ``compliance``."""
 
-def whipple_canonical(
-    params: npt.NDArray[np.float64],
-) -> tuple[_F, _F, _F, _F]:
+def validate_bicycles(params: _F) -> None:
+    """Raise InvalidParameterError naming the first invalid field of any row."""
+
+def validate_tyres(params: _F) -> None:
+    """Raise InvalidParameterError naming the first invalid tyre coefficient of any row."""
+
+def validate_compliances(params: _F) -> None:
+    """Raise InvalidParameterError naming the first invalid compliance field of any row."""
+
+# --- the Whipple model (src/whipple.rs) ---
+
+def whipple_canonical(params: _F) -> tuple[_F, _F, _F, _F]:
     """``(M, C1, K0, K2)`` of one bicycle (params of shape (1, 26))."""
 
-def whipple_state_matrices(params: npt.NDArray[np.float64], speeds: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+def whipple_state_matrices(params: _F, speeds: _F) -> _F:
     """``A(v)`` for each speed: shape (n_speeds, 4, 4)."""
 
-def whipple_input_matrix(params: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+def whipple_input_matrix(params: _F) -> _F:
     """``B`` (4 x 2) for the inputs ``[Tphi, Tdelta]``."""
 
-def whipple_eigenvalues(
-    params: npt.NDArray[np.float64], speeds: npt.NDArray[np.float64], threads: int | None = None
-) -> npt.NDArray[np.complex128]:
+def whipple_eigenvalues(params: _F, speeds: _F, threads: int | None = None) -> _C:
     """Eigenvalues, shape (n_bikes, n_speeds, 4), each row sorted by real part."""
 
-def whipple_critical_speeds(
-    params: npt.NDArray[np.float64], v_min: float, v_max: float
-) -> dict[str, list[tuple[float, complex, str]]]:
+def whipple_critical_speeds(params: _F, v_min: float, v_max: float) -> dict[str, list[tuple[float, complex, str]]]:
     """``hopf``, ``real_crossings`` and ``coalescences`` as (speed, eigenvalue, crossing)."""
 
-def whipple_char_poly(params: npt.NDArray[np.float64], speeds: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+def whipple_critical_batch(params: _F, v_min: float, v_max: float, threads: int | None = None) -> dict[str, Any]:
+    """Exact stability summary per bicycle: weave/capsize speed, self-stable range and first interval."""
+
+def whipple_char_poly(params: _F, speeds: _F) -> _F:
     """Monic characteristic-polynomial coefficients ``[a3, a2, a1, a0]`` per speed."""
 
+def whipple_state_space(params: _F) -> StateSpace:
+    """The Whipple model of one bicycle (params (1, 26)) as a StateSpace."""
+
+# --- the extended model (src/extended.rs) ---
+
+def extended_state_names(rigid_front: bool) -> list[str]:
+    """State names of the extended model (12, or 10 with a rigid front)."""
+
+@final
+class ExtendedModel:
+    """The extended model of one parameter set, built and validated once."""
+
+    def __new__(
+        cls,
+        bike: _F,
+        front: _F,
+        rear: _F,
+        compliance: _F | None,
+        c_delta: float,
+    ) -> ExtendedModel:
+        """From the bicycle's 26 values, each tyre's 7, the compliance's 3 (or None) and ``c_delta``."""
+    @property
+    def n_states(self) -> int:
+        """Number of states: 12, or 10 with a rigid front."""
+    @property
+    def rigid_front(self) -> bool:
+        """Whether the front frame is rigid (no twist joint)."""
+    @property
+    def state_names(self) -> list[str]:
+        """State names in state order."""
+    def state_matrices(self, speeds: _F) -> _F:
+        """``A(v)`` for each speed: shape (n_speeds, n, n)."""
+    def input_matrix(self) -> _F:
+        """``B`` (n x 2) for ``[Tphi, Tdelta]``."""
+    def lateral_force_input(self, x: float, z: float) -> _F:
+        """Input column (n,) of a lateral force at ``(x, z)`` on the rear frame."""
+    def mechanics(self) -> tuple[_F, _F]:
+        """``(mass_matrix, gravity_stiffness)`` of the mechanics."""
+    def eigenvalues(self, speeds: _F, threads: int | None = None) -> _C:
+        """Eigenvalues, shape (n_speeds, n), each row sorted by real part."""
+    def state_space(self) -> StateSpace:
+        """The model as a StateSpace (inputs ``Tphi``, ``Tdelta``)."""
+    def simulate(self, spec: dict[str, Any]) -> dict[str, Any]:
+        """One response: ``t, x, tyre_loads (n, 4), input, speed, steps, rejected, exact``."""
+
+def extended_eigenvalues(sets: _Sets, speeds: _F, threads: int | None = None) -> _C:
+    """Eigenvalues of every parameter set's extended model: (n_sets, n_speeds, n_states)."""
+
+# --- any state space: modes, indexes, responses (src/modes.rs) ---
+
+@final
 class StateSpace:
     """``x' = (A0 + v A1 + v**2 A2) x + B u`` with named states and inputs."""
 
-    def __init__(
-        self,
-        a0: npt.NDArray[np.float64],
-        a1: npt.NDArray[np.float64],
-        a2: npt.NDArray[np.float64],
-        b: npt.NDArray[np.float64],
+    def __new__(
+        cls,
+        a0: _F,
+        a1: _F,
+        a2: _F,
+        b: _F,
         state_names: list[str],
         input_names: list[str],
-    ) -> None: ...
+    ) -> StateSpace:
+        """From the matrices and the state and input names (every entry finite)."""
     @property
-    def state_names(self) -> list[str]: ...
+    def state_names(self) -> list[str]:
+        """State names in state order."""
     @property
-    def input_names(self) -> list[str]: ...
+    def input_names(self) -> list[str]:
+        """Input names in input order."""
     def matrices(self) -> tuple[_F, _F, _F, _F]:
         """``(A0, A1, A2, B)``."""
-    def sweep(self, speeds: npt.NDArray[np.float64]) -> dict:
+    def sweep(self, speeds: _F) -> dict[str, Any]:
         """Tracked eigenvalues (n_speeds, n), modes, curve_mode, critical, n_solves."""
-    def indexes(self, v_min: float = 0.0, v_max: float = 25.0, rtol: float = 1e-8) -> dict:
+    def indexes(self, v_min: float = 0.0, v_max: float = 25.0, rtol: float = 1e-8) -> dict[str, Any]:
         """Stability areas, self-stability range and intervals, critical speeds, tolerance, n_solves."""
-    def mode_shape(self, name: str, v: float) -> tuple[complex, npt.NDArray[np.complex128]]:
+    def mode_shape(self, name: str, v: float) -> tuple[complex, _C]:
         """Eigenvalue and eigenvector (largest component 1) of a named mode."""
-    def frequency_response(
-        self, v: float, input: int, output: int, freqs: npt.NDArray[np.float64]
-    ) -> npt.NDArray[np.complex128]:
+    def frequency_response(self, v: float, input: int, output: int, freqs: _F) -> _C:
         """``e_out^T (i 2 pi f I - A(v))^-1 B e_in`` per frequency [Hz]."""
-
-def whipple_state_space(params: npt.NDArray[np.float64]) -> StateSpace:
-    """The Whipple model of one bicycle (params (1, 26)) as a StateSpace."""
 
 def state_space_indexes(
     models: list[StateSpace],
@@ -83,37 +204,33 @@ def state_space_indexes(
     v_max: float = 25.0,
     rtol: float = 1e-8,
     threads: int | None = None,
-) -> list[dict]:
+) -> list[dict[str, Any]]:
     """Indexes of many models in parallel; identical for any thread count."""
+
+def study_indexes(
+    kind: str,
+    sets: _Sets,
+    v_min: float,
+    v_max: float,
+    rtol: float,
+    threads: int | None = None,
+) -> dict[str, Any]:
+    """Study table of many parameter sets of one kind: STUDY_COLUMNS, ``error`` and ``event_*``."""
 
 # --- time-domain responses (src/sim.rs; spec keys documented there) ---
 
-def whipple_simulate(params: npt.NDArray[np.float64], spec: dict[str, Any]) -> dict[str, Any]:
+def whipple_simulate(params: _F, spec: dict[str, Any]) -> dict[str, Any]:
     """One Whipple response: ``t, x, tyre_loads (None), input, speed, steps, rejected, exact``."""
 
-def extended_simulate(
-    bikes: npt.NDArray[np.float64],
-    front: npt.NDArray[np.float64],
-    rear: npt.NDArray[np.float64],
-    compliance: npt.NDArray[np.float64] | None,
-    c_delta: npt.NDArray[np.float64],
-    spec: dict[str, Any],
-) -> dict[str, Any]:
-    """One extended-model response: ``t, x, tyre_loads (n, 4), input, speed, steps, ...``."""
-
 def extended_simulate_metrics(
-    bikes: npt.NDArray[np.float64],
-    front: npt.NDArray[np.float64],
-    rear: npt.NDArray[np.float64],
-    compliance: npt.NDArray[np.float64] | None,
-    c_delta: npt.NDArray[np.float64],
+    models: list[ExtendedModel],
     spec: dict[str, Any],
     state: int,
     threads: int | None = None,
-) -> npt.NDArray[np.float64]:
-    """Envelope metrics of state ``state`` per parameter set: shape (n_sets, 8)."""
+) -> _F:
+    """Envelope metrics of state ``state`` per model: shape (n_models, 8)."""
 
-def sim_envelope_metrics(t: npt.NDArray[np.float64], y: npt.NDArray[np.float64], t_free: float) -> list[float]:
+def sim_envelope_metrics(t: _F, y: _F, t_free: float) -> list[float]:
     """Envelope metrics of ``y(t)`` in the order of :func:`sim_metric_names`."""
 
 def sim_metric_names() -> list[str]:
@@ -121,3 +238,35 @@ def sim_metric_names() -> list[str]:
 
 def sim_saturation_defaults() -> list[float]:
     """Default saturation ``[D_F, C_F, D_M, C_M]``."""
+
+# --- design changes (src/design.rs) ---
+
+def design_add_mass(
+    params: _F,
+    frame: str,
+    m: float,
+    x: float,
+    z: float,
+    inertia: tuple[float, float, float, float],
+) -> _F:
+    """The 26 parameters after attaching a lumped mass to ``rear_frame`` or ``front_frame``."""
+
+def design_add_hub_motor(params: _F, wheel: str, m: float, ixx: float, iyy: float) -> _F:
+    """The 26 parameters after adding a hub motor to the ``front`` or ``rear`` wheel."""
+
+def design_box_inertia(m: float, lx: float, ly: float, lz: float, pitch: float) -> tuple[float, float, float, float]:
+    """``(Ixx, Iyy, Izz, Ixz)`` of a uniform box about its centre, pitched about y."""
+
+# --- factorial analysis (src/doe.rs) ---
+
+def doe_design_matrix(k: int) -> _F:
+    """Coded design matrix (2^k x k, entries -1/+1) in Yates standard order."""
+
+def doe_analyse(y: _F) -> tuple[_F, _F, _F]:
+    """``(effects, sum_squares, summary)`` of responses ``y`` (runs x responses)."""
+
+def doe_correlations(x: _F, y: _F) -> _F:
+    """Pearson correlation of every factor column with every response column."""
+
+def doe_term_orders(k: int) -> npt.NDArray[np.uint32]:
+    """The interaction order of every term mask in Yates order: shape (2^k,)."""
