@@ -24,10 +24,12 @@ use pyo3::prelude::*;
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    m.add(
-        "InvalidParameterError",
-        m.py().get_type::<error::InvalidParameterError>(),
-    )?;
+    let invalid = m.py().get_type::<error::InvalidParameterError>();
+    // Class-level defaults: every instance raised by bikestab sets all three.
+    for attr in ["field", "value", "allowed"] {
+        invalid.setattr(attr, m.py().None())?;
+    }
+    m.add("InvalidParameterError", invalid)?;
     whipple::register(m)?;
     design::register(m)?;
     doe::register(m)?;

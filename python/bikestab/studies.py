@@ -76,12 +76,9 @@ def evaluate_points(
     if model == "whipple" and not full:
         out = _core.whipple_critical_batch(bikes, v_min, v_max, threads)
         return {k: np.asarray(v) for k, v in out.items()}
-    sets = {
-        "bikes": bikes,
-        "front": np.ascontiguousarray(front, dtype=float),
-        "rear": np.ascontiguousarray(rear, dtype=float),
-        "compliance": None if compliance is None else np.ascontiguousarray(compliance, dtype=float),
-        "c_delta": np.ascontiguousarray(c_delta, dtype=float),
+    sets = {"bikes": bikes} | {
+        k: None if a is None else np.ascontiguousarray(a, dtype=float)
+        for k, a in (("front", front), ("rear", rear), ("compliance", compliance), ("c_delta", c_delta))
     }
     raw = _core.study_indexes(model, sets, float(v_min), float(v_max), float(rtol), threads)
     out = {k: (np.asarray(v, dtype=str) if isinstance(v, list) else np.asarray(v)) for k, v in raw.items()}
