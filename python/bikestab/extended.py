@@ -110,16 +110,15 @@ class Extended(ModalAnalysis):
         self.compliance = compliance
         self.rigid_front = bool(rigid_front)
         self.c_delta = float(c_delta)
-        self._args = (
-            bike.values.reshape(1, -1),
-            front.values.reshape(1, -1),
-            rear.values.reshape(1, -1),
-            None if compliance is None else compliance.values.reshape(1, -1),
-            np.array([self.c_delta]),
+        # Built and validated once (ValueError naming the field), before any computation.
+        self._model = _core.ExtendedModel(
+            bike.values,
+            front.values,
+            rear.values,
+            None if compliance is None else compliance.values,
+            self.c_delta,
         )
-        # Validate everything now (ValueError naming the field), before any computation.
-        _core.extended_input_matrix(*self._args)
-        self.state_names: tuple[str, ...] = tuple(_core.extended_state_names(self.rigid_front))
+        self.state_names: tuple[str, ...] = tuple(self._model.state_names)
 
     @property
     def n_states(self) -> int:
@@ -150,7 +149,7 @@ class Extended(ModalAnalysis):
         >>> model.state_matrix(5.0).shape, model.state_matrix([1.0, 2.0]).shape
         ((12, 12), (2, 12, 12))
         """
-        a = _core.extended_state_matrices(*self._args, _speeds(v))
+        a = self._model.state_matrices(_speeds(v))
         return a[0] if np.ndim(v) == 0 else a
 
     def input_matrix(self) -> np.ndarray:
@@ -166,7 +165,7 @@ class Extended(ModalAnalysis):
         >>> Extended(Bicycle.benchmark()).input_matrix().shape
         (12, 2)
         """
-        return _core.extended_input_matrix(*self._args)
+        return self._model.input_matrix()
 
     def lateral_force_input(self, x: float, z: float) -> np.ndarray:
         """The input column of a lateral force on the rear frame, e.g. at the saddle.
@@ -187,7 +186,7 @@ class Extended(ModalAnalysis):
         >>> b.shape, round(float(b[3]), 4)
         ((12,), 0.0097)
         """
-        return _core.extended_lateral_force_input(*self._args, float(x), float(z))
+        return self._model.lateral_force_input(float(x), float(z))
 
     def mass_matrix(self) -> np.ndarray:
         """The mechanical mass matrix on the speeds ``v_y, r, phidot, deltadot[, betadot]``.
@@ -204,7 +203,7 @@ class Extended(ModalAnalysis):
         >>> mm.shape, round(float(mm[0, 0]), 3)
         ((5, 5), 94.0)
         """
-        return _core.extended_mechanics(*self._args)[0]
+        return self._model.mechanics()[0]
 
     def gravity_stiffness(self) -> np.ndarray:
         """The gravity stiffness ``g K0`` on ``phi, delta[, beta]``.
@@ -221,7 +220,7 @@ class Extended(ModalAnalysis):
         >>> (k / 9.81).round(6).tolist()
         [[-80.95, -2.599517], [-2.599517, -0.803295]]
         """
-        return _core.extended_mechanics(*self._args)[1]
+        return self._model.mechanics()[1]
 
     def eigenvalues(self, speeds: Any, threads: int | None = None) -> np.ndarray:
         """Eigenvalues of ``A(v) = A0 + v A1 + v^2 A2`` at many speeds.
@@ -250,11 +249,11 @@ class Extended(ModalAnalysis):
         >>> ev.shape, ev.real.max(axis=1).round(4).tolist()
         ((2, 12), [1.8122, -1.3443])
         """
-        return _core.extended_eigenvalues(*self._args, _speeds(speeds), threads)[0]
+        return self._model.eigenvalues(_speeds(speeds), threads)
 
     def _core_state_space(self) -> Any:
         """The model as a ``bikestab._core.StateSpace`` (for sweeps, indexes, responses)."""
-        return _core.extended_state_space(*self._args)
+        return self._model.state_space()
 
     def simulate(self, t_end: float, dt_out: float = 0.001, **kw: Any) -> Any:
         """Time response of this model: ``simulate(self, t_end, dt_out, **kw)``.

@@ -6,12 +6,16 @@ and ``rigid`` (the extended model with a rigid front frame).
 >>> check_kind("bicycle", "model")
 Traceback (most recent call last):
 ...
-ValueError: model = 'bicycle': expected one of whipple, extended, rigid
+bikestab._core.InvalidParameterError: model = 'bicycle': expected one of whipple, extended, rigid
 """
 
 from __future__ import annotations
 
-MODEL_KINDS: tuple[str, ...] = ("whipple", "extended", "rigid")
+from bikestab import _core
+from bikestab.errors import invalid
+
+#: The model kinds, as the core defines them (``bikecore::study::ModelKind``).
+MODEL_KINDS: tuple[str, ...] = tuple(_core.MODEL_KINDS)
 #: The kinds with tyres (what the factorial study of tyre and compliance factors accepts).
 TYRE_KINDS: tuple[str, ...] = tuple(k for k in MODEL_KINDS if k != "whipple")
 
@@ -44,5 +48,5 @@ def check_kind(value: object, argument: str = "kind", allowed: tuple[str, ...] =
     'whipple'
     """
     if not isinstance(value, str) or value not in allowed:
-        raise ValueError(f"{argument} = {value!r}: expected one of {', '.join(allowed)}")
+        raise invalid(argument, value, allowed, f"{argument} = {value!r}: expected one of {', '.join(allowed)}")
     return value

@@ -20,7 +20,6 @@ from __future__ import annotations
 import base64
 import functools
 import math
-import re
 import tempfile
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -137,15 +136,11 @@ def _finite(value: float, key: str) -> float:
     return value
 
 
-_NAMED = re.compile(r"^(?:.*: )?([A-Za-z_][A-Za-z_0-9]*) = ")
-
-
-def _field_of(message: str, candidates: tuple[str, ...] | list[str], fallback: str) -> str:
-    """The control a bikestab message names (``'mB = -5: must be > 0'`` -> ``mB``)."""
-    m = _NAMED.match(message)
-    if m and m[1] in candidates:
-        return m[1]
-    return fallback
+def _field_of(error: Exception, candidates: tuple[str, ...] | list[str], fallback: str) -> str:
+    """The control an error names: its ``field`` (:class:`bikestab.InvalidParameterError`)
+    when that is one of ``candidates``, else ``fallback``."""
+    field = getattr(error, "field", None)
+    return field if field in candidates else fallback
 
 
 @functools.lru_cache(maxsize=16)
@@ -234,7 +229,7 @@ def parse(state: Mapping[str, Any]) -> Setup:
         try:
             bike = bike.replace(**changes)  # type: ignore[arg-type]
         except (ValueError, TypeError) as e:
-            errors[_field_of(str(e), BIKE_FIELDS, "bicycle")] = str(e)
+            errors[_field_of(e, BIKE_FIELDS, "bicycle")] = str(e)
     # A battery on the rear frame and hub motors (explorer controls add mass only).
     battery = group("battery")
     bm, bx, bz = (num(battery, k, blank=0.0) for k in BATTERY_FIELDS)
@@ -285,26 +280,26 @@ def parse(state: Mapping[str, Any]) -> Setup:
                 if tyre != veh.front_tyre or veh.rear_tyre != veh.front_tyre:
                     veh = veh.with_tyre(tyre, source="explorer controls")
             except (ValueError, TypeError) as e:
-                errors[_field_of(str(e), TYRE_NAMES, "tyre")] = str(e)
+                errors[_field_of(e, TYRE_NAMES, "tyre")] = str(e)
         if model_name == "extended" and not any(k in errors for k in COMPLIANCE_NAMES):
             try:
                 compliance = Compliance(**comp_vals)  # type: ignore[arg-type]
                 if compliance != veh.compliance:
                     veh = veh.with_compliance(compliance, source="explorer controls")
             except (ValueError, TypeError) as e:
-                errors[_field_of(str(e), COMPLIANCE_NAMES, "compliance")] = str(e)
+                errors[_field_of(e, COMPLIANCE_NAMES, "compliance")] = str(e)
         if "c_delta" not in errors and c_delta != veh.c_delta:
             try:
                 veh = veh.with_c_delta(c_delta, source="explorer controls")  # type: ignore[arg-type]
             except (ValueError, TypeError) as e:
-                errors[_field_of(str(e), ("c_delta",), "model")] = str(e)
+                errors[_field_of(e, ("c_delta",), "model")] = str(e)
     if not errors:
         try:
             if bike != veh.bike:
                 veh = veh.replace(bike=bike, sources={"bike": f"{veh.sources['bike']}, changed in the explorer"})
             model = veh.model(model_name)
         except (ValueError, TypeError) as e:
-            errors[_field_of(str(e), ("c_delta",), "model")] = str(e)
+            errors[_field_of(e, ("c_delta",), "model")] = str(e)
     if errors or model is None:
         raise InputError(errors or {"form": "incomplete input"})
     return Setup(bike, model_name, model, float(v_min), float(v_max), N_SPEEDS, veh)  # type: ignore[arg-type]
