@@ -20,7 +20,7 @@ def main() -> None:
     p.add_argument("--chunk-size", type=int, default=4096)
     args = p.parse_args()
     from bikestab import Bicycle
-    from bikestab.grid import grid
+    from bikestab.studies.grid import grid
 
     n_c = 100
     n_lam = 100

@@ -8,7 +8,7 @@ The study is the main job, ``bikestab study factorial``: the Doria & Roa (2017) 
 0-25 m/s.
 
 bikestab
-    ``bikestab.factorial.run_factorial``'s engine, ``studies.evaluate_points``: every
+    ``bikestab.studies.factorial.run_factorial``'s engine, ``studies.evaluate_points``: every
     index of every run (weave, capsize and wobble areas, self-stability area and range,
     critical speeds) adaptively to a relative tolerance of 1e-8, on one thread and on
     all threads.
@@ -60,10 +60,10 @@ import numpy as np
 import bikestab
 from bikestab import _core
 from bikestab.cli import load_bike
-from bikestab.doe import FactorialDesign
-from bikestab.factorial import _parameter_arrays
 from bikestab.modes import Sweep
 from bikestab.studies import evaluate_points
+from bikestab.studies.doe import FactorialDesign
+from bikestab.studies.factorial import _parameter_arrays
 
 MODEL = "extended"
 V_MIN, V_MAX, DV = 0.0, 25.0, 0.01

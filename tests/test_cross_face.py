@@ -19,8 +19,8 @@ import bikestab
 from bikestab import Vehicle, bundled_names
 from bikestab.cli import main
 from bikestab.explorer import compute as C
-from bikestab.grid import grid_from_spec
 from bikestab.kinds import MODEL_KINDS
+from bikestab.studies.grid import grid_from_spec
 from bikestab.tables import critical_speeds
 
 SPEEDS = (5.0, 12.5, 20.0)  # the CLI speed range 5:20:7.5
@@ -168,7 +168,7 @@ def test_electra_glide_at_20_m_s_through_every_face(tmp_path, capsys):
                  "--out", str(tmp_path / "sim.csv")]) == 0  # fmt: skip
     assert "tyres: from electra_glide" in capsys.readouterr().err
     # A grid over the damper around the vehicle's own value.
-    from bikestab.grid import grid
+    from bikestab.studies.grid import grid
 
     veh = Vehicle.named("electra_glide")
     ds = grid(veh, {"c_delta": [veh.c_delta]}, model="extended", speeds=(0.0, 20.0), as_frame=True, progress=False)

@@ -23,7 +23,8 @@ import bikestab
 
 #: Library modules whose public names must all be documented (besides ``bikestab.__all__``).
 MODULES = (
-    "bicycle", "whipple", "tyres", "speeds", "modes", "sim", "extended", "plots", "doe", "vehicle", "kinds", "tables",
+    "bicycle", "whipple", "tyres", "speeds", "modes", "sim", "extended", "plots", "vehicle", "kinds", "tables",
+    "studies.doe",
 )
 
 
@@ -164,7 +165,7 @@ def test_walk_finds_the_entry_points() -> None:
         "bikestab.Sweep.modes",
         "bikestab.Response.metrics",
         "bikestab.simulate",
-        "bikestab.doe.analyse",
+        "bikestab.studies.doe.analyse",
         "bikestab.plots.plot_sweep",
     ):
         assert expected in names

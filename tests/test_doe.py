@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from bikestab.doe import FactorialDesign, analyse
+from bikestab.studies.doe import FactorialDesign, analyse
 
 from conftest import reference_dir
 

@@ -7,8 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from bikestab import Bicycle, Whipple, ebike
+from bikestab import Bicycle, Whipple
 from bikestab.cli import main
+from bikestab.studies import ebike
 
 
 @pytest.fixture(scope="module")

@@ -12,8 +12,8 @@ import pytest
 
 from bikestab import Bicycle, Compliance, Extended, Tyre
 from bikestab.cli import main
-from bikestab.doe import FactorialDesign
-from bikestab.factorial import INDEX_FIELDS, run_factorial
+from bikestab.studies.doe import FactorialDesign
+from bikestab.studies.factorial import INDEX_FIELDS, run_factorial
 
 SMALL = {"C_Mgamma": {"low": 0.039, "high": 0.065, "nominal": 0.052},
          "k_beta": {"low": 2100.0, "high": 3500.0, "nominal": 2800.0},

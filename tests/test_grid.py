@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from bikestab import Bicycle, Whipple
-from bikestab.grid import grid
+from bikestab.studies.grid import grid
 
 AXES = {"c": np.linspace(0.02, 0.12, 6), "lam": np.deg2rad([12.0, 18.0, 24.0]), "mB": [70.0, 85.0, 100.0]}
 
@@ -44,7 +44,7 @@ KILLER = textwrap.dedent(
     import os, signal, sys
     import numpy as np
     from bikestab import Bicycle
-    from bikestab.grid import grid
+    from bikestab.studies.grid import grid
     axes = {"c": np.linspace(0.02, 0.12, 6), "lam": np.deg2rad([12.0, 18.0, 24.0]), "mB": [70.0, 85.0, 100.0]}
     def die(i):
         if i == 3:

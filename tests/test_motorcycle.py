@@ -12,8 +12,9 @@ import numpy as np
 import pytest
 import tomllib
 
-from bikestab import Bicycle, Compliance, Extended, Tyre, Vehicle, Whipple, motorcycle, vehicle
+from bikestab import Bicycle, Compliance, Extended, Tyre, Vehicle, Whipple, vehicle
 from bikestab.cli import main
+from bikestab.studies import motorcycle
 
 ROOT = Path(__file__).resolve().parents[1]
 IN, LB, LBIN2 = 0.0254, 0.45359237, 0.112984829

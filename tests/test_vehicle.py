@@ -18,8 +18,9 @@ NOMINAL = "nominal (Doria & Roa 2017)"
 
 
 def test_kinds_are_defined_once() -> None:
-    from bikestab import grid, studies
+    from bikestab import studies
     from bikestab.explorer import compute
+    from bikestab.studies import grid
 
     assert MODEL_KINDS == ("whipple", "extended", "rigid")
     assert grid.MODELS is MODEL_KINDS and compute.MODELS is MODEL_KINDS
@@ -28,7 +29,7 @@ def test_kinds_are_defined_once() -> None:
     with pytest.raises(ValueError, match=r"^model = 3: expected one of"):
         studies.evaluate_points(3, np.zeros((1, 26)), None, None, None, np.zeros(1), 0.0, 1.0)  # type: ignore[arg-type]
     with pytest.raises(ValueError, match="model = 'whipple': expected one of extended, rigid"):
-        from bikestab.factorial import run_factorial
+        from bikestab.studies.factorial import run_factorial
 
         run_factorial([Bicycle.benchmark()], None, model="whipple")  # type: ignore[arg-type]
 
@@ -129,7 +130,7 @@ def test_pickle_and_copy() -> None:
 
 def test_grid_starts_from_the_vehicle() -> None:
     """grid(Vehicle): its own tyres, compliance and damper are the base values of every point."""
-    from bikestab.grid import grid
+    from bikestab.studies.grid import grid
 
     eg = Vehicle.named("electra_glide")
     ds = grid(eg, {"c": [eg.bike["c"]]}, model="rigid", speeds=(0.0, 20.0), as_frame=True, progress=False)

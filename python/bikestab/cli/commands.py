@@ -161,7 +161,7 @@ def _cmd_serve(args: argparse.Namespace) -> int:
 
 
 def _cmd_docs(args: argparse.Namespace) -> int:
-    from bikestab.docs import build
+    from bikestab.cli.docs import build
 
     return build(root=args.root, examples_only=args.examples_only, strict=not args.no_strict)
 
@@ -203,7 +203,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.set_defaults(func=_cmd_simulate)
     ls = sub.add_parser("list", help="bundled vehicles")
     ls.set_defaults(func=_cmd_list)
-    from bikestab.study_cli import register as register_study
+    from bikestab.cli.study import register as register_study
 
     register_study(sub)
     sv = sub.add_parser("serve", help="the live design explorer in the browser")

@@ -19,9 +19,9 @@ import numpy as np
 import pandas as pd
 
 from bikestab.bicycle import Bicycle
-from bikestab.doe import FactorialAnalysis, FactorialDesign, analyse
 from bikestab.kinds import TYRE_KINDS, check_kind
-from bikestab.studies import evaluate_points, parameter_arrays
+from bikestab.studies.batch import evaluate_points, parameter_arrays
+from bikestab.studies.doe import FactorialAnalysis, FactorialDesign, analyse
 from bikestab.tyres import COMPLIANCE_NAMES, TYRE_NAMES, Compliance, Tyre
 from bikestab.vehicle import Vehicle
 

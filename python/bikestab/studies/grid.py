@@ -86,7 +86,7 @@ class GridSpec:
 def evaluate_chunk(spec: GridSpec, i: int, threads: int | None = None) -> dict[str, np.ndarray]:
     """Evaluate chunk ``i`` of ``spec``: a dict of 1-D arrays, one value per point (plus
     ``point``, the flat point index). Pure: the same inputs give the same bits."""
-    from bikestab.studies import evaluate_points, parameter_arrays
+    from bikestab.studies.batch import evaluate_points, parameter_arrays
 
     flat, values = spec.chunk_points(i)
     follows = tuple(bool(t.get("_sigma_gamma_default")) for t in (spec.front_tyre, spec.rear_tyre))

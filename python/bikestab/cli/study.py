@@ -11,7 +11,7 @@ from bikestab.kinds import TYRE_KINDS
 
 
 def _ebike(args: argparse.Namespace) -> int:
-    from bikestab import ebike
+    from bikestab.studies import ebike
     from bikestab.vehicle import Vehicle
 
     veh = Vehicle.load(args.bike)
@@ -24,7 +24,7 @@ def _ebike(args: argparse.Namespace) -> int:
 
 
 def _motorcycle(args: argparse.Namespace) -> int:
-    from bikestab import motorcycle
+    from bikestab.studies import motorcycle
     from bikestab.vehicle import Vehicle
 
     veh = Vehicle.load(args.vehicle)
@@ -41,9 +41,9 @@ def _factorial(args: argparse.Namespace) -> int:
     from importlib import resources
     from pathlib import Path
 
-    from bikestab import factorial
-    from bikestab.doe import FactorialDesign
     from bikestab.speeds import parse_speeds
+    from bikestab.studies import factorial
+    from bikestab.studies.doe import FactorialDesign
     from bikestab.vehicle import Vehicle
 
     bikes = [Vehicle.load(b) for b in args.bikes.split(",")]
@@ -77,7 +77,7 @@ def _factorial(args: argparse.Namespace) -> int:
 
 
 def _grid(args: argparse.Namespace) -> int:
-    from bikestab.grid import grid_from_spec
+    from bikestab.studies.grid import grid_from_spec
 
     frame = grid_from_spec(args.spec, checkpoint=args.checkpoint, threads=args.jobs)
     print(f"{frame.attrs['model']} model; {frame.attrs['vehicle']}", file=sys.stderr)

@@ -113,7 +113,7 @@ def sign_sensitivity(speeds: Any) -> pd.DataFrame:
 
     import tomllib
 
-    root = Path(__file__).resolve().parents[2]
+    root = Path(__file__).resolve().parents[3]
     spec = importlib.util.spec_from_file_location("electra_glide_tool", root / "tools" / "electra_glide.py")
     if spec is None or spec.loader is None:  # pragma: no cover
         raise RuntimeError("tools/electra_glide.py not found (a source checkout is needed)")
@@ -209,7 +209,7 @@ def run(out: str | Path, name: str = "electra_glide", quick: bool = False) -> di
     for key, df in tables.items():
         df.to_csv(out / f"motorcycle_{key}.csv", index=False)
     from bikestab.plots import _pyplot
-    from bikestab.study_plots import plot_motorcycle
+    from bikestab.studies.figures import plot_motorcycle
 
     plt = _pyplot()
     fig = plot_motorcycle(

@@ -249,7 +249,7 @@ def run(bike: Bicycle, out: str | Path, quick: bool = False) -> dict[str, pd.Dat
     for name, df in tables.items():
         df.to_csv(out / f"ebike_{name}.csv", index=False)
     from bikestab.plots import _pyplot
-    from bikestab.study_plots import plot_battery_map, plot_stable_bands
+    from bikestab.studies.figures import plot_battery_map, plot_stable_bands
 
     plt = _pyplot()
     fig = plot_stable_bands(tables, title=f"{bike.name}: self-stable speed range (Whipple)")

@@ -1,0 +1,14 @@
+"""The ``bikestab`` command line.
+
+- :mod:`bikestab.cli.commands`: the parser, ``eig``, ``simulate``, ``list``, ``serve`` and
+  ``docs``, and :func:`main` (the ``bikestab`` entry point, re-exported here);
+- :mod:`bikestab.cli.study`: ``bikestab study factorial|grid|ebike|motorcycle``;
+- :mod:`bikestab.cli.docs`: ``bikestab docs build``, which needs a source checkout
+  (``mkdocs.yml``, ``examples/``).
+
+The library never imports this package.
+"""
+
+from bikestab.cli.commands import LEVELS, build_parser, load_bike, main, vehicle_from_args
+
+__all__ = ["LEVELS", "build_parser", "load_bike", "main", "vehicle_from_args"]

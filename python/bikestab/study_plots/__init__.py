@@ -1,0 +1,5 @@
+"""Deprecated alias of :mod:`bikestab.studies.figures` (the module moved there; importing this warns)."""
+
+from bikestab._moved import alias
+
+alias(__name__)
