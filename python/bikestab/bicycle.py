@@ -15,7 +15,6 @@ principal moments satisfying the triangle inequalities.
 from __future__ import annotations
 
 import re
-import sys
 from collections.abc import Mapping
 from importlib import resources
 from pathlib import Path
@@ -24,11 +23,8 @@ from typing import Any
 import numpy as np
 
 from bikestab import _core
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
+from bikestab.loading import parse_toml
+from bikestab.loading import real_number as _as_float
 
 #: Benchmark parameter names, in the order of every parameter array.
 PARAMETER_NAMES: tuple[str, ...] = tuple(_core.bicycle_names())
@@ -65,12 +61,6 @@ _IGNORED_KEYS = {"name", "v", "units", "description", "source"}
 #: Tables of a vehicle file that describe more than the bicycle (read by
 #: :class:`bikestab.vehicle.Vehicle`, skipped here); any other table still raises.
 VEHICLE_TABLES = ("tyre", "front_tyre", "rear_tyre", "compliance", "steering", "saddle")
-
-
-def _as_float(name: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
-        raise TypeError(f"{name} must be a real number, got {type(value).__name__}: {value!r}")
-    return float(value)
 
 
 class Bicycle:
@@ -262,10 +252,7 @@ class Bicycle:
 
     @classmethod
     def _from_toml_text(cls, text: str, where: str, default_name: str) -> Bicycle:
-        try:
-            doc = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as e:
-            raise ValueError(f"{where}: malformed TOML: {e}") from None
+        doc = parse_toml(text, where)
         try:
             return cls.from_dict(doc, name=str(doc.get("name", default_name)))
         except (ValueError, TypeError) as e:

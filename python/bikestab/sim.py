@@ -42,6 +42,8 @@ import numpy as np
 import pandas as pd
 
 from bikestab import _core
+from bikestab.loading import is_real
+from bikestab.loading import real_number as _real
 
 #: 100 lbf in N (the classic lateral-force disturbance amplitude).
 LBF_100 = 444.822_161_526_05
@@ -52,12 +54,6 @@ METRIC_NAMES: tuple[str, ...] = tuple(_core.sim_metric_names())
 TYRE_LOAD_NAMES: tuple[str, ...] = ("Fy_r", "Fy_f", "Mz_r", "Mz_f")
 _INPUTS = ("Tphi", "Tdelta", "lateral")
 _KINDS = ("none", "sine", "impulse", "pulse", "table")
-
-
-def _real(name: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
-        raise TypeError(f"{name} must be a real number, got {value!r}")
-    return float(value)
 
 
 @dataclass(frozen=True)
@@ -694,7 +690,7 @@ class Response:
 def _speed_arrays(speed: Any) -> tuple[list[float], list[float]]:
     if speed is None:
         raise ValueError("speed is required: a number [m/s] or a (times, speeds) profile")
-    if isinstance(speed, (int, float, np.floating, np.integer)) and not isinstance(speed, bool):
+    if is_real(speed):
         return [0.0], [float(speed)]
     try:
         t, v = speed

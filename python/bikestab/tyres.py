@@ -18,7 +18,6 @@ wheel centre, stiffness ``k_beta`` and damping ``c_beta``.
 
 from __future__ import annotations
 
-import sys
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, fields, replace
 from importlib import resources
@@ -27,11 +26,7 @@ from typing import Any
 import numpy as np
 
 from bikestab import _core
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
+from bikestab.loading import parse_toml, real_number
 
 _NAMES = _core.parameter_names()
 TYRE_NAMES: tuple[str, ...] = tuple(_NAMES["tyre"])
@@ -40,7 +35,7 @@ COMPLIANCE_NAMES: tuple[str, ...] = tuple(_NAMES["compliance"])
 
 def _factor_table() -> dict[str, Any]:
     text = (resources.files("bikestab") / "data" / "factors" / "doria2017.toml").read_text(encoding="utf-8")
-    return tomllib.loads(text)
+    return parse_toml(text, "bikestab/data/factors/doria2017.toml")
 
 
 def _level(which: str) -> dict[str, float]:
@@ -106,10 +101,7 @@ class Tyre:
         if self.sigma_gamma is None:
             object.__setattr__(self, "sigma_gamma", 0.1 * float(self.sigma_alpha))
         for f in fields(self):
-            v = getattr(self, f.name)
-            if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)):
-                raise TypeError(f"{f.name} must be a real number, got {v!r}")
-            object.__setattr__(self, f.name, float(v))
+            object.__setattr__(self, f.name, real_number(f.name, getattr(self, f.name)))
         _core.validate_tyres(self.values.reshape(1, -1))
 
     @classmethod
@@ -277,10 +269,7 @@ class Compliance:
 
     def __post_init__(self) -> None:
         for f in fields(self):
-            v = getattr(self, f.name)
-            if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)):
-                raise TypeError(f"{f.name} must be a real number, got {v!r}")
-            object.__setattr__(self, f.name, float(v))
+            object.__setattr__(self, f.name, real_number(f.name, getattr(self, f.name)))
         _core.validate_compliances(self.values.reshape(1, -1))
 
     @classmethod

@@ -26,7 +26,6 @@ steering damper (``c_delta = 0``), no saddle point; :attr:`Vehicle.sources` then
 from __future__ import annotations
 
 import functools
-import sys
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field, replace
 from importlib import resources
@@ -37,13 +36,9 @@ from typing import Any
 from bikestab.bicycle import Bicycle, bundled_names
 from bikestab.extended import Extended
 from bikestab.kinds import check_kind
+from bikestab.loading import parse_toml, real_number
 from bikestab.tyres import Compliance, Tyre
 from bikestab.whipple import Whipple
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 #: What :attr:`Vehicle.sources` says of a part the file does not give.
 NOMINAL = "nominal (Doria & Roa 2017)"
@@ -121,10 +116,8 @@ class Vehicle:
                 raise TypeError(f"{name} must be a Tyre, got {type(getattr(self, name)).__name__}")
         if self.compliance is not None and not isinstance(self.compliance, Compliance):
             raise TypeError(f"compliance must be a Compliance or None, got {type(self.compliance).__name__}")
-        c = self.c_delta  # its range is checked by the core when the model is built
-        if isinstance(c, bool) or not isinstance(c, (int, float)):
-            raise TypeError(f"c_delta must be a real number, got {c!r}")
-        object.__setattr__(self, "c_delta", float(c))
+        # c_delta's range is checked by the core when the model is built
+        object.__setattr__(self, "c_delta", real_number("c_delta", self.c_delta))
         check_kind(self.kind, "kind")
         known = {p: "given" for p in PARTS}
         unknown = [k for k in self.sources if k not in PARTS]
@@ -297,7 +290,7 @@ class Vehicle:
     @classmethod
     def _from_text(cls, text: str, where: str, default_name: str, source: str) -> Vehicle:
         bike = Bicycle._from_toml_text(text, where, default_name)
-        doc = tomllib.loads(text)
+        doc = parse_toml(text, where)  # already parsed by the bicycle: cannot fail here
         sources = {"bike": source}
         try:
             if "tyre" in doc and ("front_tyre" in doc or "rear_tyre" in doc):
@@ -323,8 +316,7 @@ class Vehicle:
             _only(steering, "steering", ("c_delta",))
             c_delta = steering.get("c_delta", 0.0)
             sources["c_delta"] = source if "c_delta" in steering else "none"
-            if isinstance(c_delta, bool) or not isinstance(c_delta, (int, float)):
-                raise TypeError(f"steering.c_delta must be a real number, got {c_delta!r}")
+            real_number("steering.c_delta", c_delta)
             saddle = None
             sources["saddle"] = "none"
             if "saddle" in doc:

@@ -11,7 +11,6 @@ total (no F or p: the saturated model has no residual).
 from __future__ import annotations
 
 import math
-import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,11 +20,7 @@ import numpy as np
 import pandas as pd
 
 from bikestab import _core
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
+from bikestab.loading import is_real, read_toml
 
 _NAMES = _core.parameter_names()
 #: Every parameter a factor may vary: bicycle, tyre and compliance names, and ``c_delta``.
@@ -67,7 +62,7 @@ class Factor:
             raise ValueError(f"factor {self.name!r}: unknown parameter; allowed: {', '.join(sorted(KNOWN_PARAMETERS))}")
         for field in ("low", "high"):
             v = getattr(self, field)
-            if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
+            if not is_real(v) or not math.isfinite(v):
                 raise ValueError(f"factor {self.name!r}: {field} = {v!r} must be a finite number")
         if not self.low < self.high:
             raise ValueError(f"factor {self.name!r}: low = {self.low} must be < high = {self.high}")
@@ -151,12 +146,7 @@ class FactorialDesign:
         (9, Factor(name='C_alpha', low=9.565, high=15.941, nominal=12.753))
         """
         p = Path(path)
-        try:
-            doc = tomllib.loads(p.read_text(encoding="utf-8"))
-        except FileNotFoundError:
-            raise ValueError(f"no such factor file: {p}") from None
-        except tomllib.TOMLDecodeError as e:
-            raise ValueError(f"{p}: malformed TOML: {e}") from None
+        doc = read_toml(p, "factor file")
         try:
             return cls.from_mapping(doc.get("factors", None))
         except ValueError as e:

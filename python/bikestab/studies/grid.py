@@ -27,6 +27,7 @@ import pandas as pd
 
 from bikestab.bicycle import PARAMETER_NAMES, Bicycle
 from bikestab.kinds import MODEL_KINDS, check_kind
+from bikestab.loading import read_toml
 from bikestab.tyres import COMPLIANCE_NAMES, TYRE_NAMES, Compliance, Tyre
 from bikestab.vehicle import Vehicle
 
@@ -330,19 +331,8 @@ def grid_from_spec(path: str | Path, checkpoint: str | Path | None = None, threa
         c = [0.04, 0.06, 0.08]                          # explicit levels
         lam = { start = 0.2, stop = 0.4, num = 11 }     # or evenly spaced, stop included
     """
-    import sys
-
-    if sys.version_info >= (3, 11):
-        import tomllib
-    else:  # pragma: no cover
-        import tomli as tomllib
     p = Path(path)
-    try:
-        doc = tomllib.loads(p.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise ValueError(f"no such grid spec: {p}") from None
-    except tomllib.TOMLDecodeError as e:
-        raise ValueError(f"{p}: malformed TOML: {e}") from None
+    doc = read_toml(p, "grid spec")
     allowed = {"bike", "model", "speeds", "rtol", "chunk_size", "params"}
     unknown = set(doc) - allowed
     if unknown:
