@@ -23,7 +23,8 @@ import bikestab
 
 #: Library modules whose public names must all be documented (besides ``bikestab.__all__``).
 MODULES = (
-    "bicycle", "whipple", "tyres", "speeds", "modes", "sim", "extended", "plots", "vehicle", "kinds", "tables",
+    "bicycle", "whipple", "tyres", "speeds", "modes", "sim", "disturbance", "extended", "plots", "vehicle", "kinds",
+    "tables", "loading",
     "studies.doe",
 )
 
