@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import argparse
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -9,8 +11,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import bikestab
 from bikestab import Bicycle, Whipple
-from bikestab.cli import main
+from bikestab.cli import build_parser, main
+from bikestab.cli.commands import HelpFormatter
 
 from refdata import read_eigenvalue_csv, rel_err
 
@@ -185,3 +189,105 @@ def test_bad_input_subprocess_exits_2():
     assert proc.returncode == 2
     assert proc.stderr.startswith("bikestab: error: speed range stop")
     assert proc.stdout == ""
+
+
+# -- the basics of a command line (issue 14): --version, plain --help, defaults -----------
+REPO = Path(__file__).resolve().parent.parent
+
+
+def all_parsers() -> list[tuple[str, argparse.ArgumentParser]]:
+    """``(command, parser)`` of ``bikestab`` and of every subcommand, nested ones included."""
+    out, todo = [], [("bikestab", build_parser())]
+    while todo:
+        name, p = todo.pop(0)
+        out.append((name, p))
+        for a in p._actions:
+            if isinstance(a, argparse._SubParsersAction):
+                todo += [(f"{name} {sub}", sp) for sub, sp in a.choices.items()]
+    return out
+
+
+def subcommands(p: argparse.ArgumentParser) -> argparse._SubParsersAction:
+    return next(a for a in p._actions if isinstance(a, argparse._SubParsersAction))
+
+
+def test_version(capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["--version"])
+    assert e.value.code == 0
+    out = capsys.readouterr().out
+    assert out == f"bikestab {bikestab.__version__}\n"
+    assert re.fullmatch(r"bikestab \d+\.\d+\.\d+\n", out)
+    proc = subprocess.run([sys.executable, "-m", "bikestab.cli", "--version"], capture_output=True, text=True,
+                          timeout=120, check=True)  # fmt: skip
+    assert proc.stdout == out
+
+
+def test_walk_finds_every_command():
+    names = {n for n, _ in all_parsers()}
+    assert {"bikestab", "bikestab eig", "bikestab simulate", "bikestab list", "bikestab study",
+            "bikestab study factorial", "bikestab study grid", "bikestab study ebike", "bikestab study motorcycle",
+            "bikestab serve", "bikestab docs", "bikestab docs build"} == names  # fmt: skip
+
+
+@pytest.mark.parametrize(("name", "parser"), all_parsers(), ids=[n for n, _ in all_parsers()])
+def test_help_is_plain_text(name, parser):
+    """No reStructuredText in what users read: no double backticks, no ``::``, no roles."""
+    text = parser.format_help()
+    assert parser.description, f"{name}: no description"
+    for markup in ("``", "::", ":mod:", ":func:", ":meth:", ":class:", ":data:"):
+        assert markup not in text, f"{name} --help shows {markup!r}"
+
+
+@pytest.mark.parametrize(("name", "parser"), [(n, p) for n, p in all_parsers() if n.count(" ") < 2 and
+                                               n not in ("bikestab eig", "bikestab simulate", "bikestab list",
+                                                         "bikestab serve")])  # fmt: skip
+def test_help_describes_every_subcommand_in_one_line(name, parser, monkeypatch):
+    monkeypatch.setenv("COLUMNS", "80")  # argparse wraps at the terminal's width
+    sub = subcommands(parser)
+    helps = {a.dest: a.help for a in sub._choices_actions}
+    assert set(helps) == set(sub.choices)
+    lines = parser.format_help().splitlines()
+    for cmd, summary in helps.items():
+        assert summary and "\n" not in summary
+        # the name and its whole summary on one line
+        assert any(re.fullmatch(rf"\s+{re.escape(cmd)}\s+{re.escape(summary)}", ln) for ln in lines), (cmd, lines)
+
+
+@pytest.mark.parametrize(("name", "parser"), all_parsers(), ids=[n for n, _ in all_parsers()])
+def test_every_option_has_help_and_shows_its_default(name, parser, monkeypatch):
+    monkeypatch.setenv("COLUMNS", "1000")  # no wrapping (which may break at a hyphen)
+    flat = " ".join(parser.format_help().split())
+    for a in parser._actions:
+        if isinstance(a, argparse._SubParsersAction):
+            continue
+        assert a.help and a.help != argparse.SUPPRESS, f"{name} {a.option_strings or a.dest}: no help"
+        if not a.option_strings or a.required or isinstance(a, (argparse._HelpAction, argparse._VersionAction)):
+            continue
+        shown = HelpFormatter.help_with_default(a)
+        assert "default" in shown, f"{name} {a.option_strings}: its default is not shown"
+        if a.default not in (None, False):
+            assert f"(default: {a.default})" in flat, f"{name} {a.option_strings}"
+        elif a.default is False:
+            assert f"{' '.join(a.help.split())} (default: off)" in flat
+
+
+def test_docs_build_says_first_that_it_needs_the_docs_extra(monkeypatch, capsys):
+    from bikestab.cli import docs
+
+    monkeypatch.setattr(docs, "DOCS_MODULES", ("mkdocs", "bikestab_no_such_module.sub"))
+
+    def must_not_run(root):  # pragma: no cover - the failure this test is for
+        raise AssertionError("the examples ran before the missing docs extra was reported")
+
+    monkeypatch.setattr(docs, "run_examples", must_not_run)
+    assert main(["docs", "build", "--root", str(REPO)]) == 2
+    err = capsys.readouterr().err
+    assert err == ("bikestab: error: bikestab docs build needs the docs extra: pip install 'bikestab[docs]' "
+                   "(not importable: bikestab_no_such_module.sub)\n")  # fmt: skip
+
+
+def test_docs_build_needs_a_checkout(tmp_path, capsys):
+    assert main(["docs", "build", "--root", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert f"{tmp_path.resolve()}: not a source checkout of bikestab (needs mkdocs.yml and examples/)" in err

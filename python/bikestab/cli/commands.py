@@ -17,12 +17,15 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
+from bikestab import __version__
 from bikestab.bicycle import Bicycle, bundled_names
 from bikestab.extended import Extended
 from bikestab.kinds import MODEL_KINDS, check_kind
+from bikestab.sim import DISTURBANCE_NAMES, TYRE_MODES
 from bikestab.speeds import parse_speeds
 from bikestab.tables import critical_speeds, critical_table, eigen_table
 from bikestab.vehicle import Vehicle
@@ -131,6 +134,62 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     return 0
 
 
+class HelpFormatter(argparse.RawDescriptionHelpFormatter):
+    """``--help`` of every ``bikestab`` command: descriptions keep their line breaks, and
+    every option's help ends with its default (:meth:`help_with_default`)."""
+
+    @staticmethod
+    def help_with_default(action: argparse.Action) -> str:
+        """The help of ``action`` with ``(default: ...)`` appended, unless the help already
+        says its default (a default of None has to: "default: the vehicle's own"), the
+        option is required, or it is a positional argument or ``--help``/``--version``.
+
+        Parameters
+        ----------
+        action : argparse.Action
+            An action of a parser.
+
+        Returns
+        -------
+        str
+            Help text (``%``-formatted by argparse).
+
+        Examples
+        --------
+        >>> p = argparse.ArgumentParser()
+        >>> HelpFormatter.help_with_default(p.add_argument("--dt", type=float, default=0.001, help="step [s]"))
+        'step [s] (default: %(default)s)'
+        >>> HelpFormatter.help_with_default(p.add_argument("--quick", action="store_true", help="coarse levels"))
+        'coarse levels (default: off)'
+        """
+        text = action.help or ""
+        if "default" in text or action.required or not action.option_strings or action.default is argparse.SUPPRESS:
+            return text
+        if isinstance(action, argparse._StoreTrueAction):
+            return f"{text} (default: off)"
+        return f"{text} (default: %(default)s)"
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        return self.help_with_default(action)
+
+    def add_argument(self, action: argparse.Action) -> None:
+        super().add_argument(action)
+        if isinstance(action, argparse._SubParsersAction) and action.choices:
+            # argparse measures the subcommand names at the section's indent but prints
+            # them one level deeper: without this a long name wraps its summary onto a
+            # line of its own.
+            longest = max(map(len, action.choices)) + self._current_indent + 2 * self._indent_increment
+            self._action_max_length = max(self._action_max_length, longest)
+
+
+class Parser(argparse.ArgumentParser):
+    """An argument parser with :class:`HelpFormatter` (its subcommands' parsers too)."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        kwargs.setdefault("formatter_class", HelpFormatter)
+        super().__init__(*args, **kwargs)
+
+
 def _vehicle_options(p: argparse.ArgumentParser) -> None:
     """``--model``, ``--tyre``, ``--compliance``, ``--rigid-front``, ``--c-delta``: overrides
     of the vehicle's own parts (left out: the vehicle's own)."""
@@ -140,7 +199,7 @@ def _vehicle_options(p: argparse.ArgumentParser) -> None:
                    help="both tyres at this Doria & Roa (2017) level (default: the vehicle's own)")  # fmt: skip
     p.add_argument("--compliance", default=None, choices=LEVELS,
                    help="twist compliance at this level of the same table (default: the vehicle's own)")  # fmt: skip
-    p.add_argument("--rigid-front", action="store_true", help="the same as --model rigid")
+    p.add_argument("--rigid-front", action="store_true", help="rigid front frame: the same as --model rigid")
     p.add_argument("--c-delta", type=float, default=None,
                    help="steering damper [N m s/rad] (default: the vehicle's own)")  # fmt: skip
 
@@ -166,58 +225,101 @@ def _cmd_docs(args: argparse.Namespace) -> int:
     return build(root=args.root, examples_only=args.examples_only, strict=not args.no_strict)
 
 
+#: What ``bikestab --help`` says above the list of commands (plain text, no markup).
+DESCRIPTION = """\
+Exact and fast linear stability analysis of bicycles and motorcycles.
+
+BIKE is a bundled vehicle (see bikestab list) or a vehicle or parameter file (.toml,
+.yml, or a BicycleParameters *Benchmark.txt). The vehicle's own tyres, compliance and
+steering damper are used unless --model, --tyre, --compliance, --rigid-front or
+--c-delta override them; the first line on stderr says which were used. Speed ranges
+are start:stop:step in m/s, stop included."""
+
+
 def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of the ``bikestab`` command."""
-    p = argparse.ArgumentParser(prog="bikestab", description=__doc__.splitlines()[0])
-    sub = p.add_subparsers(dest="command", required=True)
-    e = sub.add_parser("eig", help="eigenvalues against speed")
+    """The argument parser of the ``bikestab`` command.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        With the subcommands ``eig``, ``simulate``, ``list``, ``study``, ``serve`` and
+        ``docs``; every parser formats its help with :class:`HelpFormatter`.
+
+    Examples
+    --------
+    >>> args = build_parser().parse_args(["eig", "benchmark", "--speeds", "0:5:1"])
+    >>> args.command, args.bike, args.speeds, args.model
+    ('eig', 'benchmark', '0:5:1', None)
+    """
+    p = Parser(prog="bikestab", description=DESCRIPTION,
+               epilog="Run bikestab COMMAND --help for the options of a command.")  # fmt: skip
+    p.add_argument("--version", action="version", version=f"bikestab {__version__}",
+                   help="print the version (bikestab X.Y.Z) and exit")  # fmt: skip
+    sub = p.add_subparsers(dest="command", required=True, title="commands", metavar="COMMAND")
+    e = _command(sub, "eig", "eigenvalues against speed, the critical speeds, a plot",
+                 "Eigenvalues of the vehicle's model at every speed (a CSV table on stdout or\n"
+                 "in --out), its weave, capsize and coalescence speeds on stderr, and optionally\n"
+                 "a plot and the table of every critical speed.")  # fmt: skip
     e.add_argument("bike", help="bundled name or parameter file")
     e.add_argument("--speeds", default="0:10:0.01", help="start:stop:step in m/s, stop included")
     _vehicle_options(e)
-    e.add_argument("--out", help="CSV file for the eigenvalues")
-    e.add_argument("--plot", help="PNG file for the eigenvalue plot")
-    e.add_argument("--critical", help="CSV file for the critical speeds (mode, speed, crossing)")
+    e.add_argument("--out", help="CSV file for the eigenvalues (default: the table on stdout)")
+    e.add_argument("--plot", help="PNG file for the eigenvalue plot (default: no plot)")
+    e.add_argument("--critical", help="CSV file for the critical speeds: mode, speed, crossing (default: none)")
     e.add_argument("--jobs", type=int, default=None, help="threads (default: all cores)")
     e.set_defaults(func=_cmd_eig)
-    s = sub.add_parser("simulate", help="time response to a disturbance")
+    s = _command(sub, "simulate", "time response to a disturbance, its roll metrics",
+                 "Time response of the vehicle's model to a disturbance (a CSV table on stdout\n"
+                 "or in --out, optionally a plot); the roll frequency, exponent, T_1/2 and T_2\n"
+                 "on stderr.")  # fmt: skip
     s.add_argument("bike", help="bundled name or parameter file")
     _vehicle_options(s)
-    s.add_argument("--speed", type=float, required=True, help="forward speed [m/s] (start of a ramp)")
-    s.add_argument("--speed-end", type=float, default=None, help="ramp linearly to this speed at t-end")
-    s.add_argument(
-        "--disturbance",
-        default="steer-impulse",
-        choices=["steer-impulse", "steer-pulse", "saddle-sine", "roll-impulse", "none"],
-    )
+    s.add_argument("--speed", type=float, required=True,
+                   help="forward speed [m/s], required; the start of a ramp with --speed-end")  # fmt: skip
+    s.add_argument("--speed-end", type=float, default=None,
+                   help="ramp linearly to this speed [m/s] at --t-end (default: constant speed)")  # fmt: skip
+    s.add_argument("--disturbance", default="steer-impulse", choices=list(DISTURBANCE_NAMES),
+                   help="what disturbs the vehicle: steer or roll torque, lateral force at the saddle")  # fmt: skip
     s.add_argument(
         "--amplitude",
         type=float,
         default=None,
-        help="disturbance amplitude (impulse N m s, pulse N m, force N); default per kind",
+        help="disturbance amplitude: impulse N m s, pulse N m, force N (default: the named disturbance's)",
     )
-    s.add_argument("--tyres", default="linear", choices=["linear", "saturating"])
+    s.add_argument("--tyres", default="linear", choices=list(TYRE_MODES),
+                   help="linear tyres, or Magic-Formula saturation of the extended model's tyres")  # fmt: skip
     s.add_argument("--t-end", type=float, default=10.0, help="duration [s]")
     s.add_argument("--dt", type=float, default=0.001, help="output interval [s]")
-    s.add_argument("--out", help="CSV file of the response")
-    s.add_argument("--plot", help="PNG file of roll, steer, twist and yaw rate")
+    s.add_argument("--out", help="CSV file of the response (default: the table on stdout)")
+    s.add_argument("--plot", help="PNG file of roll, steer, twist and yaw rate (default: no plot)")
     s.set_defaults(func=_cmd_simulate)
-    ls = sub.add_parser("list", help="bundled vehicles")
+    ls = _command(sub, "list", "the bundled vehicles, one name a line", "The names of the bundled vehicles.")
     ls.set_defaults(func=_cmd_list)
     from bikestab.cli.study import register as register_study
 
     register_study(sub)
-    sv = sub.add_parser("serve", help="the live design explorer in the browser")
-    sv.add_argument("--port", type=int, default=8050, help="TCP port (default 8050)")
-    sv.add_argument("--host", default="127.0.0.1", help="address to listen on (default 127.0.0.1)")
+    sv = _command(sub, "serve", "the live design explorer in the browser",
+                  "The live design explorer: a local web server (needs the serve extra).")  # fmt: skip
+    sv.add_argument("--port", type=int, default=8050, help="TCP port")
+    sv.add_argument("--host", default="127.0.0.1", help="address to listen on")
     sv.set_defaults(func=_cmd_serve)
-    dc = sub.add_parser("docs", help="build the documentation site")
-    dc_sub = dc.add_subparsers(dest="docs_command", required=True)
-    db = dc_sub.add_parser("build", help="run the examples, then mkdocs build into site/")
-    db.add_argument("--root", default=".", help="the repository (holds mkdocs.yml; default .)")
+    dc = _command(sub, "docs", "build the documentation site (in a source checkout)",
+                  "The documentation site, built from a source checkout of bikestab.")  # fmt: skip
+    dc_sub = dc.add_subparsers(dest="docs_command", required=True, title="commands", metavar="COMMAND")
+    db = _command(dc_sub, "build", "run the examples, then mkdocs build into site/",
+                  "Run every script in examples/ (the gallery), then mkdocs build --strict into\n"
+                  "site/. Needs a source checkout and the docs extra: pip install 'bikestab[docs]'.")  # fmt: skip
+    db.add_argument("--root", default=".", help="the repository checkout (holds mkdocs.yml and examples/)")
     db.add_argument("--examples-only", action="store_true", help="only regenerate the gallery")
     db.add_argument("--no-strict", action="store_true", help="do not fail on mkdocs warnings")
     db.set_defaults(func=_cmd_docs)
     return p
+
+
+def _command(sub: Any, name: str, summary: str, description: str) -> argparse.ArgumentParser:
+    """A subcommand: ``summary`` is its line in the parent's list, ``description`` heads its
+    own ``--help``."""
+    return sub.add_parser(name, help=summary, description=description)
 
 
 def main(argv: list[str] | None = None) -> int:

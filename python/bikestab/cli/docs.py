@@ -1,5 +1,10 @@
 """Build the documentation site: ``bikestab docs build`` (from the repository root).
 
+It needs a source checkout (``mkdocs.yml``, ``docs/``, ``examples/``), which an installed
+package does not have, so it belongs to the command line, not the library; run elsewhere
+it says so at once. Before it runs the examples it also checks that the ``docs`` extra
+(``pip install 'bikestab[docs]'``) is importable.
+
 1. Runs every script in ``examples/`` (``python examples/NAME.py docs/gallery/NAME.png``,
    headless matplotlib); each must write its figure, or the build fails.
 2. Writes ``docs/gallery/index.md``: per example its docstring, the figure and the source.
@@ -12,18 +17,43 @@ Generated files (``docs/gallery/*``) are not committed; they are rebuilt every t
 from __future__ import annotations
 
 import ast
+import importlib.util
 import os
 import subprocess
 import sys
 import time
 from pathlib import Path
 
+#: The modules of the ``docs`` extra that ``mkdocs build`` needs (mkdocs, mkdocs-material,
+#: mkdocstrings-python).
+DOCS_MODULES = ("mkdocs", "material", "mkdocstrings", "mkdocstrings_handlers.python")
+
 
 def _root(root: str | Path) -> Path:
     r = Path(root).resolve()
     if not (r / "mkdocs.yml").is_file() or not (r / "examples").is_dir():
-        raise ValueError(f"{r}: not the bikestab repository (needs mkdocs.yml and examples/); use --root")
+        raise ValueError(
+            f"{r}: not a source checkout of bikestab (needs mkdocs.yml and examples/): bikestab docs build "
+            "builds the site from the repository; run it in a clone, or pass --root CLONE"
+        )
     return r
+
+
+def _importable(name: str) -> bool:
+    try:
+        return importlib.util.find_spec(name) is not None
+    except ModuleNotFoundError:  # a dotted name whose parent is missing
+        return False
+
+
+def check_docs_extra() -> None:
+    """Raise ValueError naming the ``docs`` extra if a module of it is not importable."""
+    missing = [m for m in DOCS_MODULES if not _importable(m)]
+    if missing:
+        raise ValueError(
+            f"bikestab docs build needs the docs extra: pip install 'bikestab[docs]' "
+            f"(not importable: {', '.join(missing)})"
+        )
 
 
 def run_examples(root: str | Path = ".") -> list[tuple[str, str, str]]:
@@ -67,6 +97,8 @@ def run_examples(root: str | Path = ".") -> list[tuple[str, str, str]]:
 def build(root: str | Path = ".", examples_only: bool = False, strict: bool = True) -> int:
     """The whole site into ``site/``; returns the exit status of mkdocs."""
     r = _root(root)
+    if not examples_only:
+        check_docs_extra()  # now, not after the examples have run
     print("running the examples:", flush=True)
     run_examples(r)
     if examples_only:

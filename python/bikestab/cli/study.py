@@ -87,29 +87,52 @@ def _grid(args: argparse.Namespace) -> int:
 
 
 def register(sub: Any) -> None:
-    """Add the ``study`` subcommand to the ``bikestab`` parser's subparsers."""
-    st = sub.add_parser("study", help="studies: factorial, grid, ebike, motorcycle")
-    kinds = st.add_subparsers(dest="study", required=True)
-    f = kinds.add_parser("factorial", help="2^k factorial of tyre/compliance factors (the main job)")
-    f.add_argument("--bikes", default="benchmark,pista_rider", help="comma-separated names or files")
-    f.add_argument("--factors", default=None, help="factor file (default: the bundled Doria & Roa table)")
+    """Add the ``study`` subcommand to the ``bikestab`` parser's subparsers.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subparsers of the ``bikestab`` parser.
+
+    Examples
+    --------
+    >>> from bikestab.cli import build_parser
+    >>> args = build_parser().parse_args(["study", "ebike", "--quick"])
+    >>> args.study, args.bike, args.quick
+    ('ebike', 'benchmark', True)
+    """
+    st = sub.add_parser("study", help="design studies: factorial, grid, ebike, motorcycle",
+                        description="Design studies; each writes its tables and figures to a folder.")  # fmt: skip
+    kinds = st.add_subparsers(dest="study", required=True, title="studies", metavar="STUDY")
+    f = kinds.add_parser("factorial", help="2^k factorial of tyre and compliance factors (the main job)",
+                         description="The 2^k factorial study of tyre and compliance factors (Doria & Roa\n"
+                         "2017): every index of every run, effects, ANOVA, correlations, one-factor\n"
+                         "curves and report.md.")  # fmt: skip
+    f.add_argument("--bikes", default="benchmark,pista_rider", help="comma-separated bundled names or files")
+    f.add_argument("--factors", default=None, help="factor file (default: the bundled Doria & Roa 2017 table)")
     f.add_argument("--speeds", default="0:25", help="speed range start:stop [m/s]")
-    f.add_argument("--model", default="extended", choices=TYRE_KINDS)
+    f.add_argument("--model", default="extended", choices=TYRE_KINDS, help="model kind (one with tyres)")
     f.add_argument("--out", default="study_factorial", help="output directory")
     f.add_argument("--jobs", type=int, default=None, help="threads (default: all cores)")
     f.set_defaults(func=_factorial)
-    g = kinds.add_parser("grid", help="dense parameter grid from a TOML spec")
+    g = kinds.add_parser("grid", help="dense parameter grid from a TOML specification",
+                         description="Indexes and critical speeds over a dense grid of parameter levels\n"
+                         "(a TOML specification: bike, model, speeds, [params]); one CSV row per point.")  # fmt: skip
     g.add_argument("spec", help="grid specification (TOML)")
     g.add_argument("--out", default="grid.csv", help="CSV output (one row per point)")
-    g.add_argument("--checkpoint", default=None, help="folder for resumable chunks")
+    g.add_argument("--checkpoint", default=None, help="folder for resumable chunks (default: none, not resumable)")
     g.add_argument("--jobs", type=int, default=None, help="threads (default: all cores)")
     g.set_defaults(func=_grid)
-    e = kinds.add_parser("ebike", help="trail, tilt, hub motor, battery position and mass (Whipple)")
+    e = kinds.add_parser("ebike", help="trail, tilt, hub motor, battery position and mass (Whipple)",
+                         description="The e-bike design study: trail, head tube tilt, hub motor, battery position\n"
+                         "and mass against the self-stable speed range (Whipple model).")  # fmt: skip
     e.add_argument("--bike", default="benchmark", help="bundled name or parameter file")
     e.add_argument("--out", default="study_ebike", help="output directory")
     e.add_argument("--quick", action="store_true", help="coarse levels (seconds)")
     e.set_defaults(func=_ebike)
-    m = kinds.add_parser("motorcycle", help="Electra-Glide weave and wobble (extended model)")
+    m = kinds.add_parser("motorcycle", help="Electra-Glide weave and wobble (extended model)",
+                         description="The motorcycle study: weave and wobble of the Electra-Glide against speed\n"
+                         "(rigid front and extended model), with the saddle-force responses.")  # fmt: skip
     m.add_argument("--vehicle", default="electra_glide", help="bundled vehicle or vehicle file with a [tyre] table")
     m.add_argument("--out", default="study_motorcycle", help="output directory")
     m.add_argument("--quick", action="store_true", help="coarse speed grid")
