@@ -3,7 +3,7 @@
 For each bicycle, every run of a 2^k full factorial (factors in the order of the factor
 file, Yates standard order) is evaluated with the extended model over a speed range:
 all stability indexes, the critical speeds and whether wobble is ever unstable. The runs
-are analysed by :mod:`bikestab.doe` (effects by the Walsh-Hadamard transform, saturated
+are analysed by :mod:`bikestab.studies.doe` (effects by the Walsh-Hadamard transform, saturated
 ANOVA, correlations). One-factor-at-a-time curves sweep each factor between its levels
 with the others at their nominal values.
 """

@@ -31,7 +31,7 @@ from bikestab.loading import read_toml
 from bikestab.tyres import COMPLIANCE_NAMES, TYRE_NAMES, Compliance, Tyre
 from bikestab.vehicle import Vehicle
 
-#: The model kinds (kept for ``bikestab.grid.MODELS``; defined in :mod:`bikestab.kinds`).
+#: The model kinds (kept for ``bikestab.studies.grid.MODELS``; defined in :mod:`bikestab.kinds`).
 MODELS = MODEL_KINDS
 
 
