@@ -9,6 +9,7 @@
 The library never imports this package.
 """
 
-from bikestab.cli.commands import LEVELS, build_parser, load_bike, main, vehicle_from_args
+from bikestab.cli.commands import LEVELS, build_parser, main, vehicle_from_args
+from bikestab.vehicle import load_bike  # kept: benches and scripts of today import it from here
 
 __all__ = ["LEVELS", "build_parser", "load_bike", "main", "vehicle_from_args"]

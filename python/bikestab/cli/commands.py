@@ -22,19 +22,13 @@ from typing import Any
 import numpy as np
 
 from bikestab import __version__
-from bikestab.bicycle import Bicycle, bundled_names
+from bikestab.bicycle import bundled_names
 from bikestab.extended import Extended
 from bikestab.kinds import MODEL_KINDS, check_kind
 from bikestab.sim import DISTURBANCE_NAMES, TYRE_MODES
 from bikestab.speeds import parse_speeds
 from bikestab.tables import critical_speeds, critical_table, eigen_table
 from bikestab.vehicle import Vehicle
-
-
-def load_bike(spec: str) -> Bicycle:
-    """The bicycle of a bundled vehicle or a file (``Vehicle.load(spec).bike``)."""
-    return Vehicle.load(spec).bike
-
 
 #: Tyre and compliance levels of the Doria & Roa (2017) table the options accept.
 LEVELS = ("nominal", "low", "high")
