@@ -27,10 +27,11 @@ import pandas as pd
 
 from bikestab.bicycle import PARAMETER_NAMES, Bicycle
 from bikestab.kinds import MODEL_KINDS, check_kind
+from bikestab.loading import read_toml
 from bikestab.tyres import COMPLIANCE_NAMES, TYRE_NAMES, Compliance, Tyre
 from bikestab.vehicle import Vehicle
 
-#: The model kinds (kept for ``bikestab.grid.MODELS``; defined in :mod:`bikestab.kinds`).
+#: The model kinds (kept for ``bikestab.studies.grid.MODELS``; defined in :mod:`bikestab.kinds`).
 MODELS = MODEL_KINDS
 
 
@@ -86,7 +87,7 @@ class GridSpec:
 def evaluate_chunk(spec: GridSpec, i: int, threads: int | None = None) -> dict[str, np.ndarray]:
     """Evaluate chunk ``i`` of ``spec``: a dict of 1-D arrays, one value per point (plus
     ``point``, the flat point index). Pure: the same inputs give the same bits."""
-    from bikestab.studies import evaluate_points, parameter_arrays
+    from bikestab.studies.batch import evaluate_points, parameter_arrays
 
     flat, values = spec.chunk_points(i)
     follows = tuple(bool(t.get("_sigma_gamma_default")) for t in (spec.front_tyre, spec.rear_tyre))
@@ -330,19 +331,8 @@ def grid_from_spec(path: str | Path, checkpoint: str | Path | None = None, threa
         c = [0.04, 0.06, 0.08]                          # explicit levels
         lam = { start = 0.2, stop = 0.4, num = 11 }     # or evenly spaced, stop included
     """
-    import sys
-
-    if sys.version_info >= (3, 11):
-        import tomllib
-    else:  # pragma: no cover
-        import tomli as tomllib
     p = Path(path)
-    try:
-        doc = tomllib.loads(p.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise ValueError(f"no such grid spec: {p}") from None
-    except tomllib.TOMLDecodeError as e:
-        raise ValueError(f"{p}: malformed TOML: {e}") from None
+    doc = read_toml(p, "grid spec")
     allowed = {"bike", "model", "speeds", "rtol", "chunk_size", "params"}
     unknown = set(doc) - allowed
     if unknown:
