@@ -14,13 +14,33 @@ use pyo3::types::{PyFloat, PyString, PyTuple};
 use pyo3::PyErr;
 
 pyo3::create_exception!(
-    bikestab._core,
+    bikestab,
     InvalidParameterError,
     PyValueError,
-    "A parameter or option with a value outside what is allowed (a ValueError).\n\n\
-     Attributes: ``field`` (the parameter's name), ``value`` (the value given, None if \
-     unknown) and ``allowed`` (a statement of the allowed range, or the tuple of allowed \
-     names)."
+    "A parameter or option with a value outside what is allowed (a ``ValueError``).\n\n\
+     Raised by the core for every invalid or unknown parameter and option, and by the\n\
+     Python layer through ``bikestab.errors.invalid``; the message names the parameter,\n\
+     its value and what is allowed (after pydantic-core's ``ValidationError``).\n\n\
+     Parameters\n\
+     ----------\n\
+     message : str\n\
+     \x20   The message (``\"{field} = {value}: {allowed}\"``).\n\n\
+     Attributes\n\
+     ----------\n\
+     field : str\n\
+     \x20   The parameter's or option's name, e.g. ``\"mB\"`` or ``\"front tyre C_alpha\"``.\n\
+     value : float, str or None\n\
+     \x20   The value given (None for an unknown name).\n\
+     allowed : str or tuple of str\n\
+     \x20   A statement of the allowed range, or the allowed names.\n\n\
+     Examples\n\
+     --------\n\
+     >>> import bikestab\n\
+     >>> try:\n\
+     ...     bikestab.Bicycle.benchmark().replace(mB=-1.0)\n\
+     ... except bikestab.InvalidParameterError as e:\n\
+     ...     print(e.field, e.value, isinstance(e, ValueError))\n\
+     mB -1.0 True\n"
 );
 
 /// An [`InvalidParameterError`] with message `message` and its three attributes set.

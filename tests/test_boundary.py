@@ -9,8 +9,8 @@ import pytest
 import bikestab as bs
 from bikestab import _core
 from bikestab.errors import InvalidParameterError, invalid
-from bikestab.factorial import INDEX_FIELDS
 from bikestab.studies import evaluate_points, parameter_arrays
+from bikestab.studies.factorial import INDEX_FIELDS
 
 #: Meijaard et al. (2007), Table 2: the benchmark's weave speed [m/s] (to the 1e-7 that the
 #: bundled parameter file's rounding of the benchmark allows).
@@ -23,6 +23,7 @@ def _sets(n: int = 3, compliance: bool = True) -> dict[str, np.ndarray | None]:
     return parameter_arrays(
         "extended" if compliance else "rigid",
         bike.to_dict(),
+        bs.Tyre.nominal().to_dict(),
         bs.Tyre.nominal().to_dict(),
         bs.Compliance.nominal().to_dict(),
         0.5,

@@ -152,7 +152,7 @@ class Bicycle:
         >>> Bicycle.from_dict({"rear_wheel": {"r": 0.3, "x": 1.0}})
         Traceback (most recent call last):
         ...
-        ValueError: unknown parameter rear_wheel.x; allowed in [rear_wheel]: r, m, Ixx, Iyy
+        bikestab.InvalidParameterError: unknown parameter rear_wheel.x; allowed in [rear_wheel]: r, m, Ixx, Iyy
         """
         flat = _flatten(params)
         return cls(flat, name=name or str(params.get("name", "bicycle")))

@@ -6,7 +6,7 @@ and ``rigid`` (the extended model with a rigid front frame).
 >>> check_kind("bicycle", "model")
 Traceback (most recent call last):
 ...
-bikestab._core.InvalidParameterError: model = 'bicycle': expected one of whipple, extended, rigid
+bikestab.InvalidParameterError: model = 'bicycle': expected one of whipple, extended, rigid
 """
 
 from __future__ import annotations
