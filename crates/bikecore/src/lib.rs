@@ -25,6 +25,7 @@ pub mod model;
 pub mod modes;
 pub mod parallel;
 pub mod params;
+pub mod roots;
 pub mod sim;
 pub mod whipple;
 
