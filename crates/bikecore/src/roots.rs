@@ -1,7 +1,8 @@
 //! The order of computed roots and eigenvalues: real part ascending, then imaginary
 //! part descending, so that each conjugate pair lists `+im` first. One definition for
-//! every eigenvalue path (the quartic of [`crate::eig`], the dense kernel of
-//! [`crate::hqr`], nalgebra's Schur form), a leaf that both use.
+//! every eigenvalue path (the Whipple quartic and nalgebra's Schur form in `eig`, the
+//! fixed-size kernel in `hqr`): a leaf module that both use, so neither depends on the
+//! other for it.
 
 use num_complex::Complex64;
 

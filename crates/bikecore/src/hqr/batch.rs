@@ -25,25 +25,29 @@ pub const BALANCE_SPEED: f64 = 10.0;
 /// `n = ss.n <= 12`. Each row is a function of `(ss, v)` alone: the same bits for any
 /// order, split or chunking of `speeds` (no warm start).
 ///
-/// The batch form of [`eigenvalues_fixed`] for many speeds of one model:
+/// The batch form of [`eigenvalues_fixed`](super::eigenvalues_fixed) for many speeds of one model:
 /// 1. balancing once per model instead of once per speed: the power-of-2 scaling `D`
 ///    that `dgebal` finds for `A(v)` at [`BALANCE_SPEED`] is applied exactly to `A0`,
 ///    `A1` and `A2` (a similarity, so every `D^-1 A(v) D` has the eigenvalues of `A(v)`),
 ///    and each speed's assembled matrix goes straight to the Hessenberg reduction;
-/// 2. speeds solved two at a time in lockstep: the two matrices interleaved lane by lane,
-///    so each packed instruction of the Hessenberg reduction and of the Francis bulge
-///    chase works on both, while they need the same sweep (same active block and start
-///    row); from the first difference on, each continues alone, its sweeps interleaved
-///    step by step with the other's (two independent dependency chains). Each matrix
-///    gets exactly the operations it would get alone.
+/// 2. speeds solved in lockstep groups: four at a time in the lanes of one 256-bit AVX2
+///    register where the CPU has AVX2 (detected at run time), else pairs in SSE2
+///    registers, the odd last speed alone. `A(v)` is assembled with the group's speeds
+///    in the lanes, and one packed instruction does each operation of the Hessenberg
+///    reduction and of the QR iteration (the bulge chase, and also the deflation scan,
+///    the shifts and the start-row search) for all of them, while they need the same
+///    sweep; where they disagree, the lanes behind catch up alone, a sweep is finished
+///    lane by lane, or the group splits (a quad into pairs, a pair into two matrices
+///    whose sweeps are interleaved step by step). Each matrix gets exactly the
+///    operations it would get alone.
 ///
 /// A matrix with entries outside `[2^-100, 2^100]` in magnitude takes the full
 /// single-matrix path (prescaling and its own balancing). Results agree with
-/// [`eigenvalues_fixed`] to rounding level (the tests: below `1e-13 ||A||_F`).
+/// [`eigenvalues_fixed`](super::eigenvalues_fixed) to rounding level (the tests: below `1e-13 ||A||_F`).
 ///
 /// # Errors
-/// [`BikestabError::Shape`] when `n > 12` or `out` has the wrong length;
-/// [`BikestabError::Numerical`] as [`eigenvalues_fixed`] (non-finite entries, no
+/// [`BikestabError::Shape`](crate::BikestabError::Shape) when `n > 12` or `out` has the wrong length;
+/// [`BikestabError::Numerical`](crate::BikestabError::Numerical) as [`eigenvalues_fixed`](super::eigenvalues_fixed) (non-finite entries, no
 /// convergence).
 pub fn eigenvalues_batch(ss: &StateSpace, speeds: &[f64], out: &mut [Complex64]) -> Result<()> {
     let n = ss.n;

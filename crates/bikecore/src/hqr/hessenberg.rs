@@ -33,7 +33,7 @@ pub(super) fn hessenberg_window<const N: usize>(h: &mut [[f64; N]; N], lo: usize
 /// The Hessenberg reduction of `W` independent matrices (full windows) in lockstep,
 /// lane-interleaved ([`F`]); a column where some but not all lanes' reflectors are the
 /// identity is done on each matrix alone. Each lane gets exactly the operations of
-/// [`hessenberg_column`] with exact column bounds on its matrix (as [`solve_one`]).
+/// [`hessenberg_column`] with exact column bounds on its matrix (as [`solve_one`](super::batch::solve_one)).
 #[inline(always)]
 pub(super) fn hessenberg_lanes<const N: usize, const W: usize>(h: &mut [[F<W>; N]; N]) {
     for k in 0..(N - 1).saturating_sub(1) {
@@ -66,7 +66,7 @@ pub(super) fn hessenberg_column<T: Real, const N: usize, const EXACT: bool>(
         xnorm2 += row[k] * row[k];
     }
     let Ok(zero) = xnorm2.is_zero() else {
-        return false; // lanes of a pair disagree; nothing changed
+        return false; // the lanes of a group disagree; nothing changed
     };
     if zero {
         // H = I; entries whose squares underflow are below eps ||A|| and dropped.

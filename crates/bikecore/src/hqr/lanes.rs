@@ -8,9 +8,9 @@
 //! (Rust never contracts `a * b + c` into a fused multiply-add), so a lane computes
 //! exactly the bits its matrix would get alone.
 
-/// The arithmetic of the bulge chase, for `f64` and for [`F2`] (two independent matrices
-/// in the two lanes, every operation lane by lane, so each lane computes exactly what the
-/// `f64` code computes on its matrix).
+/// The arithmetic of the Hessenberg reduction and the bulge chase, for `f64` and for
+/// [`F`] (`W` independent matrices in the `W` lanes, every operation lane by lane, so
+/// each lane computes exactly what the `f64` code computes on its matrix).
 pub(super) trait Real:
     Copy
     + std::ops::Add<Output = Self>
@@ -30,7 +30,7 @@ pub(super) trait Real:
     fn is_zero(self) -> std::result::Result<bool, Mixed>;
 }
 
-/// The lanes of an [`F2`] took different branches: the caller splits the pair.
+/// The lanes of an [`F`] took different branches: the caller goes on lane by lane.
 #[derive(Debug)]
 pub(super) struct Mixed;
 
@@ -139,7 +139,7 @@ pub(super) fn put_lane<const N: usize, const W: usize>(
 }
 
 /// Entry access for the scalar parts of the QR iteration (deflation tests, shifts, start
-/// row), so that they run unchanged on a plain matrix and on one lane of a [`F2`]
+/// row), so that they run unchanged on a plain matrix and on one lane of an [`F`]
 /// matrix.
 pub(super) trait MatView<const N: usize> {
     fn at(&self, r: usize, c: usize) -> f64;

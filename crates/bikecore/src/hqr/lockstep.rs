@@ -20,7 +20,7 @@ use num_complex::Complex64;
 
 /// Francis double-shift QR on `W` (2 or 4) independent Hessenberg matrices at once, all
 /// in the iteration state `q` (full windows, no warm shifts, `Qr::new(0, N - 1, 0)` at
-/// the start), with the same result for each as [`francis_qr`] alone. `hs` is scratch
+/// the start), with the same result for each as [`francis_qr`](super::qr::francis_qr) alone. `hs` is scratch
 /// space for the lanes once they split; eigenvalues go to `outs`.
 ///
 /// While the `W` agree (the same block, deflations and start row), one [`Qr`] state
@@ -31,7 +31,7 @@ use num_complex::Complex64;
 /// decide alone (the same scalar operations, lane by lane). Where the lanes' decisions
 /// differ, that step is redone lane by lane; if they then need different sweeps, the
 /// group splits ([`Regroup`]): a quad into two pairs that go on in lockstep, a pair
-/// into its two matrices with their sweeps interleaved ([`pair_loop`]).
+/// into its two matrices with their sweeps interleaved ([`pair_loop`](super::regroup::pair_loop)).
 #[inline(always)]
 pub(super) fn francis_qr_lanes<const N: usize, const W: usize>(
     mut h: [[F<W>; N]; N],
@@ -246,7 +246,7 @@ impl Qr {
     }
 }
 
-/// [`negligible`] for every lane of `h` at once (without `dlahqr`'s special case of a
+/// [`negligible`](super::qr::negligible) for every lane of `h` at once (without `dlahqr`'s special case of a
 /// zero diagonal: `None` when a lane has it): bit `q` of the mask is lane `q`'s answer.
 #[inline(always)]
 pub(super) fn negligible_lanes<const N: usize, const W: usize>(
@@ -278,7 +278,7 @@ pub(super) fn negligible_lanes<const N: usize, const W: usize>(
     Some(tiny | (doubt & at))
 }
 
-/// [`francis_shifts`] lane by lane without branches: both cases computed, the lane's
+/// [`francis_shifts`](super::qr::francis_shifts) lane by lane without branches: both cases computed, the lane's
 /// one selected (the same operations per lane, so the same values).
 #[inline(always)]
 pub(super) fn francis_shifts_lanes<const W: usize>(
@@ -316,9 +316,9 @@ pub(super) fn francis_shifts_lanes<const W: usize>(
     rt
 }
 
-/// [`start_row`] for every lane of `h` at once: the common start row, or `None` when the
+/// [`start_row`](super::sweep::start_row) for every lane of `h` at once: the common start row, or `None` when the
 /// lanes' start rows differ (or the unscaled first column could have underflowed in a
-/// lane, the rare case [`start_row`] decides alone).
+/// lane, the rare case [`start_row`](super::sweep::start_row) decides alone).
 #[inline(always)]
 pub(super) fn start_row_lanes<const N: usize, const W: usize>(
     h: &[[F<W>; N]; N],
@@ -349,7 +349,7 @@ pub(super) fn start_row_lanes<const N: usize, const W: usize>(
     Some(m)
 }
 
-/// [`start_vector`] for every lane of `h` at once: the first reflector's input.
+/// [`start_vector`](super::sweep::start_vector) for every lane of `h` at once: the first reflector's input.
 #[inline(always)]
 pub(super) fn start_vector_lanes<const N: usize, const W: usize>(
     h: &[[F<W>; N]; N],

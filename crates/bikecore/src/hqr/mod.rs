@@ -4,26 +4,26 @@
 //! speed over thousands of speeds. It is the LAPACK `dgeev` path without eigenvectors,
 //! written for fixed sizes on stack arrays (const generic `N`, no allocation; the one
 //! `unsafe` is the call into the AVX2 build of the batch path, after checking the CPU,
-//! in [`batch`]):
+//! in `batch.rs`):
 //!
 //! 1. an exact power-of-two prescaling when the entries are near overflow or underflow
 //!    (this file, `eigen_core`);
 //! 2. balancing as LAPACK `dgebal` (job `B`): permutations that isolate eigenvalues sitting
 //!    on the diagonal, then diagonal scaling by powers of 2 (exact) that equalises row and
 //!    column 2-norms of the remaining window (Parlett & Reinsch 1969; the norms of LAPACK
-//!    3.5+, James, Langou & Lowery 2014) ([`balance`]);
+//!    3.5+, James, Langou & Lowery 2014) (`balance.rs`);
 //! 3. Householder reduction of the window to upper Hessenberg form (Golub & Van Loan,
 //!    "Matrix Computations", 4th ed., Alg. 7.4.2; LAPACK `dgehd2`), with fixed-width row
-//!    operations that the compiler unrolls and vectorises ([`hessenberg`]);
+//!    operations that the compiler unrolls and vectorises (`hessenberg.rs`);
 //! 4. Francis double-shift QR iteration on the active block only (eigenvalues only), as
 //!    LAPACK `dlahqr` with `wantt = wantz = false` (Golub & Van Loan Alg. 7.5.1/7.5.2):
 //!    the Ahues & Tisseur deflation criterion, ad hoc exceptional shifts after 10 and 20
 //!    iterations without deflation, and an iteration limit of `30 max(10, n)` sweeps per
-//!    deflation, beyond which [`BikestabError::Numerical`] is returned ([`qr`]); each
+//!    deflation, beyond which [`BikestabError::Numerical`] is returned (`qr.rs`); each
 //!    sweep searches two consecutive small subdiagonals to start the bulge and chases it
 //!    with 3x3 reflectors, dlarfg's kept unnormalised (`I - (g u) u^T`) so that the
 //!    divisions leave the critical path, each step updating the 4x3 block that feeds the
-//!    next reflector in registers first ([`sweep`]);
+//!    next reflector in registers first (`sweep.rs`);
 //! 5. each converged 2x2 block is brought to standard form as LAPACK `dlanv2`, so a
 //!    complex pair is `a +- i b` with exactly equal real parts and exactly negated
 //!    imaginary parts, and real eigenvalues have an imaginary part of exactly zero.
@@ -40,15 +40,15 @@
 //! scaling.
 //!
 //! [`eigenvalues_batch`] is the batch path (behind
-//! [`crate::eig::state_space_eigenvalues_batch`], hence `Extended.eigenvalues`), in
-//! [`batch`]: every value is a function of (model, speed) alone, with no warm start, so
+//! `eig::state_space_eigenvalues_batch`, hence `Extended.eigenvalues`), in
+//! `batch.rs`: every value is a function of (model, speed) alone, with no warm start, so
 //! it is bit-identical for any thread count, split or order of the speeds. It balances
 //! once per model and solves the speeds in lockstep groups of four lanes in one 256-bit
 //! AVX2 register where the CPU has AVX2 (detected at run time), else pairs in SSE2
-//! registers (the lane type [`lanes`]). The Hessenberg reduction and the QR iteration
+//! registers (the lane type of `lanes.rs`). The Hessenberg reduction and the QR iteration
 //! run on the group at once, the deflation scan, the shifts and the start-row search
-//! lane-wise too ([`lockstep`]); where the lanes disagree they catch up, finish a sweep
-//! lane by lane, or the group splits ([`regroup`]).
+//! lane-wise too (`lockstep.rs`); where the lanes disagree they catch up, finish a sweep
+//! lane by lane, or the group splits (`regroup.rs`).
 //!
 //! Invariants: each lane performs exactly the scalar operations of a call with its
 //! speed alone (Rust never contracts `a * b + c` into a fused multiply-add, so AVX2

@@ -110,7 +110,7 @@ pub(super) enum Step<T> {
     Next([T; 3]),
     /// The next step reads its input from the matrix (or this was the last step).
     Last,
-    /// The lanes of an [`F2`] pair need different branches; nothing was changed.
+    /// The lanes of an [`F`](super::lanes::F) group need different branches; nothing was changed.
     Mixed,
 }
 

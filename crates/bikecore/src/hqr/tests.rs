@@ -2,9 +2,13 @@ use super::qr::francis_shifts;
 use super::sweep::francis_sweep;
 use super::*;
 
-/// The independent reference: nalgebra's real Schur form (as `crate::eig::eigenvalues_dense`,
-/// without depending on `eig`, which sits above this module), sorted alike.
+/// The independent reference: nalgebra's real Schur form, sorted alike (what
+/// `eig::eigenvalues_dense` computes, without depending on `eig`, which sits above this
+/// module).
 fn eigenvalues_dense(a: &[f64], n: usize) -> Result<Vec<Complex64>> {
+    if a.iter().any(|x| !x.is_finite()) {
+        return Err(BikestabError::Numerical("non-finite entries".into()));
+    }
     let m = nalgebra::DMatrix::from_row_slice(n, n, a);
     let schur = nalgebra::linalg::Schur::try_new(m, f64::EPSILON, 10_000)
         .ok_or_else(|| BikestabError::Numerical("Schur iteration did not converge".into()))?;
