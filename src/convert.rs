@@ -55,8 +55,8 @@ pub fn extended_models(
     (0..n)
         .map(|i| {
             let front =
-                Tyre::from_slice(&f.row(i).to_vec()).map_err(|e| prefix(e, "front tyre"))?;
-            let rear = Tyre::from_slice(&r.row(i).to_vec()).map_err(|e| prefix(e, "rear tyre"))?;
+                Tyre::from_slice(&f.row(i).to_vec()).map_err(|e| e.prefixed("front tyre"))?;
+            let rear = Tyre::from_slice(&r.row(i).to_vec()).map_err(|e| e.prefixed("rear tyre"))?;
             let comp = match &k {
                 Some(k) => Some(Compliance::from_slice(&k.row(i).to_vec())?),
                 None => None,
@@ -64,21 +64,6 @@ pub fn extended_models(
             Extended::new(&b[i], &front, &rear, comp.as_ref(), c[i])
         })
         .collect()
-}
-
-fn prefix(e: BikestabError, p: &str) -> BikestabError {
-    match e {
-        BikestabError::InvalidParameter {
-            name,
-            value,
-            allowed,
-        } => BikestabError::InvalidParameter {
-            name: format!("{p} {name}"),
-            value,
-            allowed,
-        },
-        other => other,
-    }
 }
 
 /// The single element of a batch that must hold exactly one (`what` names it in the error).

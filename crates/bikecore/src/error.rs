@@ -47,4 +47,35 @@ impl BikestabError {
             allowed: allowed.into(),
         }
     }
+
+    /// The same error with `prefix` put before the parameter name of an
+    /// [`BikestabError::InvalidParameter`] (`front tyre` + `C_alpha` -> `front tyre
+    /// C_alpha`), so a nested field is named by its path; other variants unchanged.
+    pub fn prefixed(self, prefix: &str) -> Self {
+        match self {
+            Self::InvalidParameter {
+                name,
+                value,
+                allowed,
+            } => Self::InvalidParameter {
+                name: format!("{prefix} {name}"),
+                value,
+                allowed,
+            },
+            other => other,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn prefixed_names_the_nested_field_and_keeps_other_variants() {
+        let e = BikestabError::invalid("C_alpha", -1.0, "must be > 0").prefixed("front tyre");
+        assert_eq!(e.to_string(), "front tyre C_alpha = -1: must be > 0");
+        let s = BikestabError::Shape("3 != 4".into());
+        assert_eq!(s.clone().prefixed("front tyre"), s);
+    }
 }

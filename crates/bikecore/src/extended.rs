@@ -113,21 +113,6 @@ pub const LOAD_NAMES: [&str; N_LOADS] = [
     "Fy_r", "Fy_f", "Mz_r", "Mz_f", "Mx_r", "Mx_f", "T_delta", "T_beta",
 ];
 
-fn prefixed(err: BikestabError, prefix: &str) -> BikestabError {
-    match err {
-        BikestabError::InvalidParameter {
-            name,
-            value,
-            allowed,
-        } => BikestabError::InvalidParameter {
-            name: format!("{prefix} {name}"),
-            value,
-            allowed,
-        },
-        other => other,
-    }
-}
-
 impl Extended {
     /// Build the model for a bicycle, front and rear tyres, an optional front-frame
     /// compliance (`None`: rigid front frame, 10 states) and a steering damper
@@ -143,8 +128,8 @@ impl Extended {
         c_delta: f64,
     ) -> Result<Self> {
         bike.validate()?;
-        front.validate().map_err(|e| prefixed(e, "front tyre"))?;
-        rear.validate().map_err(|e| prefixed(e, "rear tyre"))?;
+        front.validate().map_err(|e| e.prefixed("front tyre"))?;
+        rear.validate().map_err(|e| e.prefixed("rear tyre"))?;
         if let Some(k) = compliance {
             k.validate()?;
         }
