@@ -12,6 +12,8 @@
 // Index loops mirror the matrix formulas they implement.
 #![allow(clippy::needless_range_loop)]
 
+pub mod brent;
+pub mod checks;
 pub mod critical;
 pub mod design;
 pub mod doe;

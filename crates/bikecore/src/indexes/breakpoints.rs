@@ -1,0 +1,393 @@
+//! The smooth pieces of the index integrands: breakpoints at the ends and the critical
+//! speeds of weave, capsize and wobble (singular at a coalescence), cuts where the
+//! least-damped of them changes (zeros of `g_a - g_b` by Brent's method), and graded cuts
+//! around each avoided crossing of a real root (see the [module documentation](super)).
+
+use super::gk15::Piece;
+use crate::brent::brent;
+use crate::critical::Crossing;
+use crate::error::Result;
+use crate::modes::{Analysis, ModeEvent, ROOT_TOL};
+use num_complex::Complex64 as C;
+
+/// The breakpoints of `[lo, hi]`: its ends and the critical speeds of the modes of
+/// `interest`, sorted, with those closer than `1e-14 (1 + |v|)` merged; `true` marks a
+/// coalescence (a square-root singularity of the real branch).
+pub(super) fn breakpoints(
+    critical: &[ModeEvent],
+    interest: &[Option<usize>; 3],
+    lo: f64,
+    hi: f64,
+) -> Vec<(f64, bool)> {
+    let is_interest = |m: usize| interest.contains(&Some(m));
+    let mut bps: Vec<(f64, bool)> = vec![(lo, false), (hi, false)];
+    for e in critical {
+        if is_interest(e.mode) {
+            let sing = matches!(
+                e.crossing,
+                Crossing::RealToComplex | Crossing::ComplexToReal
+            );
+            bps.push((e.speed, sing));
+        }
+    }
+    bps.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let mut merged: Vec<(f64, bool)> = vec![];
+    for (v, s) in bps {
+        match merged.last_mut() {
+            Some(last) if (v - last.0).abs() <= 1e-14 * (1.0 + v.abs()) => last.1 |= s,
+            _ => merged.push((v, s)),
+        }
+    }
+    merged
+}
+
+/// The pieces between consecutive `breakpoints`, each stable one cut again where the
+/// least-damped mode of `interest` changes; a piece between two coalescences is halved
+/// so that each half has its singularity at one end.
+pub(super) fn switch_pieces(
+    a: &mut Analysis<'_>,
+    interest: &[Option<usize>; 3],
+    breakpoints: &[(f64, bool)],
+) -> Result<Vec<Piece>> {
+    let mut pieces: Vec<Piece> = vec![];
+    for w in breakpoints.windows(2) {
+        let ((pa, sa), (pb, sb)) = (w[0], w[1]);
+        let mut pts: Vec<f64> = vec![pa];
+        pts.extend(a.track.speeds.iter().copied().filter(|&v| v > pa && v < pb));
+        pts.push(pb);
+        let mid = a.eval(0.5 * (pa + pb))?;
+        let mut cuts: Vec<f64> = vec![];
+        if least_damped(a, interest, &mid).0 < 0.0 {
+            // Least-damped switches inside a stable piece: zeros of g_a - g_b, probed at
+            // the skeleton nodes (the ends just inside: a coalescence end may be a tie).
+            let mut prev: Option<(f64, usize)> = None;
+            for (k, &v) in pts.iter().enumerate() {
+                let probe = if k == 0 {
+                    pa + 1e-6 * (pb - pa)
+                } else if k == pts.len() - 1 {
+                    pb - 1e-6 * (pb - pa)
+                } else {
+                    v
+                };
+                let vals = a.eval(probe)?;
+                let Some(m) = least_damped(a, interest, &vals).1 else {
+                    break;
+                };
+                if let Some((vp, mp)) = prev {
+                    if mp != m {
+                        switches(a, interest, vp, mp, probe, m, 8, &mut cuts)?;
+                    }
+                }
+                prev = Some((probe, m));
+            }
+        }
+        cuts.sort_by(f64::total_cmp);
+        let mut ends = vec![(pa, sa)];
+        ends.extend(cuts.iter().map(|&c| (c, false)));
+        ends.push((pb, sb));
+        for e in ends.windows(2) {
+            let ((x0, s0), (x1, s1)) = (e[0], e[1]);
+            if x1 <= x0 {
+                continue;
+            }
+            if s0 && s1 {
+                let xm = 0.5 * (x0 + x1);
+                pieces.push(Piece {
+                    a: x0,
+                    b: xm,
+                    sing: 1,
+                });
+                pieces.push(Piece {
+                    a: xm,
+                    b: x1,
+                    sing: 2,
+                });
+            } else {
+                let sing = if s0 {
+                    1
+                } else if s1 {
+                    2
+                } else {
+                    0
+                };
+                pieces.push(Piece { a: x0, b: x1, sing });
+            }
+        }
+    }
+    Ok(pieces)
+}
+
+/// Avoided crossings: `pieces` cut at graded breakpoints around each sharp bend of a real
+/// root of a mode of `interest` ([`avoided_crossing`], [`graded`]). Returns the graded
+/// pieces and, for each, the index of the piece of `pieces` it lies in (same stability:
+/// no critical speed inside).
+pub(super) fn graded_pieces(
+    a: &mut Analysis<'_>,
+    interest: &[Option<usize>; 3],
+    pieces: &[Piece],
+) -> Result<(Vec<Piece>, Vec<usize>)> {
+    let mut graded_pieces: Vec<Piece> = Vec::with_capacity(pieces.len());
+    let mut parent: Vec<usize> = Vec::with_capacity(pieces.len());
+    for (kp, p) in pieces.iter().enumerate() {
+        let mut cuts: Vec<f64> = vec![];
+        for m in interest.iter().flatten() {
+            for (v, w) in avoided_crossing(a, *m, p.a, p.b)? {
+                cuts.extend(graded(v, w, p.a, p.b));
+            }
+        }
+        if cuts.is_empty() {
+            graded_pieces.push(*p);
+            parent.push(kp);
+            continue;
+        }
+        cuts.sort_by(f64::total_cmp);
+        cuts.dedup();
+        let mut xs = vec![p.a];
+        xs.extend(cuts);
+        xs.push(p.b);
+        let n = xs.len() - 1;
+        for (k, e) in xs.windows(2).enumerate() {
+            let sing = match (k, p.sing) {
+                (0, 1) => 1,
+                (k, 2) if k == n - 1 => 2,
+                _ => 0,
+            };
+            graded_pieces.push(Piece {
+                a: e[0],
+                b: e[1],
+                sing,
+            });
+            parent.push(kp);
+        }
+    }
+    Ok((graded_pieces, parent))
+}
+
+/// The largest real part among the modes of interest and its mode.
+fn least_damped(
+    a: &Analysis<'_>,
+    interest: &[Option<usize>; 3],
+    vals: &[C],
+) -> (f64, Option<usize>) {
+    let mut best = (f64::NEG_INFINITY, None);
+    for m in interest.iter().flatten() {
+        let g = a.mode_real(*m, vals);
+        if g > best.0 {
+            best = (g, Some(*m));
+        }
+    }
+    best
+}
+
+/// Speeds in `(x0, x1)` where the least-damped mode changes from `m0` (at x0) to `m1`
+/// (at x1): the zero of `g_m0 - g_m1` by Brent; if a third mode leads there, the two
+/// halves are searched again (at most `depth` levels).
+#[allow(clippy::too_many_arguments)]
+fn switches(
+    a: &mut Analysis<'_>,
+    interest: &[Option<usize>; 3],
+    x0: f64,
+    m0: usize,
+    x1: f64,
+    m1: usize,
+    depth: u32,
+    out: &mut Vec<f64>,
+) -> Result<()> {
+    let d = |a: &Analysis<'_>, vv: &[C]| a.mode_real(m0, vv) - a.mode_real(m1, vv);
+    let (v0, v1) = (a.eval(x0)?, a.eval(x1)?);
+    let (fa, fb) = (d(a, &v0), d(a, &v1));
+    if fa * fb >= 0.0 {
+        return Ok(());
+    }
+    let r = brent(
+        |x| {
+            let vv = a.eval(x)?;
+            Ok(d(a, &vv))
+        },
+        x0,
+        x1,
+        fa,
+        fb,
+        ROOT_TOL,
+    )?;
+    let vr = a.eval(r)?;
+    let (gmax, mr) = least_damped(a, interest, &vr);
+    let gr = a.mode_real(m0, &vr).max(a.mode_real(m1, &vr));
+    match mr {
+        Some(mr) if depth > 0 && gr < gmax - 1e-12 * (1.0 + gmax.abs()) => {
+            switches(a, interest, x0, m0, r, mr, depth - 1, out)?;
+            switches(a, interest, r, mr, x1, m1, depth - 1, out)
+        }
+        _ => {
+            out.push(r);
+            Ok(())
+        }
+    }
+}
+
+/// Squared gap `(lambda_m - lambda_j)^2` between the real root of mode `m` (its largest)
+/// and curve `j`; None where either is complex.
+fn real_gap2(a: &Analysis<'_>, m: usize, j: usize, vals: &[C]) -> Option<f64> {
+    let real = |z: C| z.im.abs() <= 1e-12 * (1.0 + z.re.abs());
+    if a.mode_is_complex(m, vals) || !real(vals[j]) {
+        return None;
+    }
+    let g = a.mode_real(m, vals);
+    Some((vals[j].re - g) * (vals[j].re - g))
+}
+
+/// Vertex `(v, d, c)` of the parabola through three points: `d + c (x - v)^2`.
+fn vertex(p: &[(f64, f64); 3]) -> Option<(f64, f64, f64)> {
+    let [(x0, d0), (x1, d1), (x2, d2)] = *p;
+    let f01 = (d1 - d0) / (x1 - x0);
+    let f12 = (d2 - d1) / (x2 - x1);
+    let c = (f12 - f01) / (x2 - x0);
+    if !(c > 0.0 && c.is_finite()) {
+        return None;
+    }
+    let v = 0.5 * (x0 + x1) - f01 / (2.0 * c);
+    let d = d0 + f01 * (v - x0) + c * (v - x0) * (v - x1);
+    Some((v, d, c))
+}
+
+/// Grading ratio of the panels around an avoided crossing (widths `w, r w, r^2 w, ...`).
+const GRADE: f64 = 4.0;
+
+/// An avoided crossing of the real root of mode `m` with another real root inside
+/// `(pa, pb)`: there the squared gap `d(v) = (lambda_m - lambda_j)^2` of a locally
+/// 2 x 2 coupling is analytic and close to `d* + c (v - v*)^2`, so the roots (and
+/// `g_m`) have branch points at `v* +- i w`, `w = sqrt(d* / c)` (the gap over the
+/// slope difference). Candidates are the skeleton nodes where `d` to some other real
+/// curve `j` has a local minimum and `g_m`'s slope changes across by at least
+/// `0.1 sqrt(c)` (the pair's slope difference); `v*` is the vertex of the parabola
+/// through the three nodes, refined by replacing the farthest point with the vertex
+/// (one solve each, at most 6, until it moves less than `w / 10`). Returns each
+/// `(v*, w)` with `w < (pb - pa) / 64`, i.e. a bend sharp on the piece's scale; the
+/// skeleton screen costs no solve.
+fn avoided_crossing(a: &mut Analysis<'_>, m: usize, pa: f64, pb: f64) -> Result<Vec<(f64, f64)>> {
+    let mut xs: Vec<f64> = vec![pa];
+    xs.extend(a.track.speeds.iter().copied().filter(|&v| v > pa && v < pb));
+    xs.push(pb);
+    let mut out = vec![];
+    if xs.len() < 3 {
+        return Ok(out);
+    }
+    let mut vals = Vec::with_capacity(xs.len());
+    for &x in &xs {
+        vals.push(a.eval(x)?);
+    }
+    let n = vals[0].len();
+    let small = |d: f64, c: f64| (d.max(0.0) / c).sqrt() < (pb - pa) / 64.0;
+    let others: Vec<usize> = (0..n).filter(|j| !a.modes[m].curves.contains(j)).collect();
+    for j in others {
+        let ds: Vec<Option<f64>> = vals.iter().map(|vv| real_gap2(a, m, j, vv)).collect();
+        for k in 1..xs.len() - 1 {
+            let (Some(d0), Some(d1), Some(d2)) = (ds[k - 1], ds[k], ds[k + 1]) else {
+                continue;
+            };
+            if !(d1 < d0 && d1 <= d2) {
+                continue;
+            }
+            let mut p = [(xs[k - 1], d0), (xs[k], d1), (xs[k + 1], d2)];
+            let Some((mut v, d, c)) = vertex(&p) else {
+                continue;
+            };
+            // g_m itself must bend by about the pair's slope difference `sqrt(c)`.
+            let g = |i: usize| a.mode_real(m, &vals[i]);
+            let sl = (g(k) - g(k - 1)) / (xs[k] - xs[k - 1]);
+            let sr = (g(k + 1) - g(k)) / (xs[k + 1] - xs[k]);
+            if !small(d, c) || v <= pa || v >= pb || (sr - sl).abs() < 0.1 * c.sqrt() {
+                continue;
+            }
+            for _ in 0..6 {
+                let vv = a.eval(v)?;
+                let Some(dv) = real_gap2(a, m, j, &vv) else {
+                    break;
+                };
+                let far = (0..3)
+                    .max_by(|&x, &y| (p[x].0 - v).abs().total_cmp(&(p[y].0 - v).abs()))
+                    .expect("three points");
+                p[far] = (v, dv);
+                p.sort_by(|x, y| x.0.total_cmp(&y.0));
+                if p[0].0 == p[1].0 || p[1].0 == p[2].0 {
+                    break;
+                }
+                let Some((vn, dn, cn)) = vertex(&p) else {
+                    break;
+                };
+                if dn.is_nan() || dn <= 0.0 || vn <= pa || vn >= pb {
+                    break;
+                }
+                let w = (dn / cn).sqrt();
+                let moved = (vn - v).abs();
+                v = vn;
+                if moved < 0.1 * w {
+                    if small(dn, cn) {
+                        out.push((v, w));
+                    }
+                    break;
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Breakpoints graded around a near-kink at `v` of scale `w` inside `(pa, pb)`:
+/// `v` and `v +- w (1 + r + ... + r^(k-1))` (`r = GRADE`, panel widths `w, r w, r^2 w`)
+/// while the rest of the piece beyond a cut is more than `r` times the panel it ends,
+/// so every panel's distance from the branch points `v +- i w` is comparable to its
+/// width and GK15 converges on it in one or two evaluations.
+fn graded(v: f64, w: f64, pa: f64, pb: f64) -> Vec<f64> {
+    let mut out = vec![v];
+    for dir in [-1.0, 1.0] {
+        let end = if dir < 0.0 { pa } else { pb };
+        let (mut x, mut width) = (v, w);
+        loop {
+            let next = x + dir * width;
+            if (end - next) * dir <= width * GRADE {
+                break;
+            }
+            out.push(next);
+            x = next;
+            width *= GRADE;
+        }
+    }
+    out.retain(|&x| x > pa + 0.5 * w && x < pb - 0.5 * w);
+    out.sort_by(f64::total_cmp);
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The vertex of `d* + c (x - v*)^2` from three samples is exact (the squared gap
+    /// of a 2 x 2 avoided crossing of two straight lines is this parabola).
+    #[test]
+    fn vertex_of_squared_gap() {
+        let (vs, ds, c) = (0.022_866, 0.074_45, 17_775.0);
+        let d = |x: f64| ds + c * (x - vs) * (x - vs);
+        let p = [(0.0, d(0.0)), (0.0195, d(0.0195)), (0.0244, d(0.0244))];
+        let (v, dm, cm) = vertex(&p).unwrap();
+        assert!((v - vs).abs() < 1e-12, "{v}");
+        assert!((dm - ds).abs() < 1e-9 * ds, "{dm}");
+        assert!((cm - c).abs() < 1e-9 * c, "{cm}");
+        // A maximum is no avoided crossing.
+        assert!(vertex(&[(0.0, 1.0), (1.0, 2.0), (2.0, 1.0)]).is_none());
+    }
+
+    /// Graded cuts: widths `w, 4w, 16w` away from `v` on both sides, inside the piece,
+    /// and the last panel on each side at least `GRADE` times the one before it.
+    #[test]
+    fn graded_cuts() {
+        let (v, w) = (0.0229, 0.002);
+        let cuts = graded(v, w, 0.0, 0.8119);
+        // Left: [0, v - w] is 10.4 w, so a cut at v - 5 w would leave 6.4 w < 4 * 4 w.
+        let expect = [v - w, v, v + w, v + 5.0 * w, v + 21.0 * w, v + 85.0 * w];
+        assert_eq!(cuts.len(), expect.len(), "{cuts:?}");
+        for (x, y) in cuts.iter().zip(expect) {
+            assert!((x - y).abs() < 1e-15, "{cuts:?}");
+        }
+    }
+}

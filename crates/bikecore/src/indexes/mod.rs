@@ -1,0 +1,260 @@
+//! Critical speeds, stability areas and the self-stability range of any [`StateSpace`],
+//! on the tracked and labelled modes of [`crate::modes::Analysis`].
+//!
+//! With `g_m(v) = max_i Re lambda_i(v)` over the curves of mode `m` (a pair counted
+//! once; below its coalescence the larger of its two real roots), over `[v_min, v_max]`:
+//!
+//! - critical speeds: every zero of `g_m` (a change of stability) and every coalescence
+//!   of two real roots of `m` into a pair (or a split), each located by Brent's method to
+//!   `2e-12` m/s ([`critical_events`]);
+//! - stability area of a mode: `int max(0, -g_m(v)) dv`;
+//! - self-stability area: `int max(0, min_m (-g_m(v))) dv` over weave, capsize and wobble
+//!   (those present);
+//! - self-stability range: the total length where `max_m g_m(v) < 0`, with its intervals;
+//! - a mode is *unstable in the range* when `g_m > 1e-9` 1/s at any evaluated speed.
+//!
+//! The integrands are smooth between breakpoints: the ends, the critical speeds of the
+//! three modes, and the speeds where the least-damped of them changes (zeros of
+//! `g_a - g_b`, Brent again). Each piece is integrated by globally adaptive
+//! Gauss-Kronrod (7, 15) with QUADPACK's error estimate; at a coalescence end the
+//! substitution `v = a + (b - a) u^2` (or its mirror) removes the square-root
+//! singularity of the real branch. The worst panel (largest error relative to its
+//! area's tolerance) is split at the middle, or at a quarter towards the half where
+//! that area's integrand bends (the sum of its second divided differences on the 15
+//! nodes) 16 times more than in the other, so that a feature lands in the small child
+//! and fewer panels on the way to it are discarded (the split point never enters the
+//! error estimate). Before that, a piece where the real root of a mode passes another
+//! real root at an avoided crossing (a sharp bend of `g_m`: the squared gap
+//! `d(v) = (lambda_m - lambda_j)^2` close to `d* + c (v - v*)^2`, branch points at
+//! `v* +- i w`, `w = sqrt(d* / c)`) is cut at `v*` located from the skeleton and a
+//! few solves, and at `v* +- w, +- 5w, +- 21w, ...` (panels `w, 4w, 16w, ...`), so each
+//! panel is smooth on its own scale. Subdivision stops when every area's summed error
+//! estimate is at most `rtol` times its value (absolute floor `1e-6 rtol (v_max - v_min)`
+//! 1/s m/s); the largest relative estimate reached is reported with the number of
+//! eigenvalue solves, by phase ([`Indexes::phases`]) and per piece
+//! ([`Indexes::piece_solves`]). QUADPACK's estimate is empirical, not a bound:
+//! `tests/modes_extended.rs` checks a hard case (a capsize area with an avoided crossing)
+//! against a fine composite rule. Costs and the history of the method:
+//! `docs/performance.md`.
+//!
+//! **Layout**: `breakpoints` (least-damped switches, avoided crossings and their graded
+//! cuts: the smooth pieces) and `gk15` (the Gauss-Kronrod rule, the integrands and the
+//! globally adaptive subdivision); [`indexes`] runs the phases in order. The critical
+//! speeds are [`crate::modes::critical_events`] (re-exported here), shared with
+//! [`crate::modes::sweep`].
+
+mod breakpoints;
+mod gk15;
+
+pub use crate::modes::{critical_events, ModeEvent};
+
+use crate::checks;
+use crate::error::Result;
+use crate::model::StateSpace;
+use crate::modes::{Analysis, Label, ModeOptions};
+use gk15::{Integrand, Piece, NI};
+use rayon::prelude::*;
+
+/// Threshold of "unstable in the range" [1/s].
+pub const UNSTABLE_THRESHOLD: f64 = 1e-9;
+
+/// Options of [`indexes`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct IndexOptions {
+    /// Lower end of the speed range [m/s].
+    pub v_min: f64,
+    /// Upper end of the speed range [m/s].
+    pub v_max: f64,
+    /// Relative tolerance of the areas.
+    pub rtol: f64,
+    /// Most quadrature segments before giving up on the tolerance.
+    pub max_segments: usize,
+    /// Tracking and labelling options.
+    pub modes: ModeOptions,
+}
+
+impl Default for IndexOptions {
+    fn default() -> Self {
+        Self {
+            v_min: 0.0,
+            v_max: 25.0,
+            rtol: 1e-8,
+            max_segments: 400,
+            modes: ModeOptions::default(),
+        }
+    }
+}
+
+/// Stability indexes of one model over `[v_min, v_max]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Indexes {
+    /// `int max(0, -g_weave) dv` [1/s m/s]; None without a weave mode.
+    pub weave_area: Option<f64>,
+    /// `int max(0, -g_capsize) dv`; None without a capsize mode.
+    pub capsize_area: Option<f64>,
+    /// `int max(0, -g_wobble) dv`; None without a wobble mode (e.g. Whipple).
+    pub wobble_area: Option<f64>,
+    /// `int max(0, min_m -g_m) dv` over the modes present among weave, capsize, wobble.
+    pub self_stability_area: f64,
+    /// Total length [m/s] where those modes are all stable.
+    pub self_stability_range: f64,
+    /// The self-stable intervals `(start, end)`.
+    pub self_stable_intervals: Vec<(f64, f64)>,
+    /// Whether weave / capsize / wobble exceed 1e-9 1/s somewhere in the range.
+    pub weave_unstable: Option<bool>,
+    /// See `weave_unstable`.
+    pub capsize_unstable: Option<bool>,
+    /// See `weave_unstable`.
+    pub wobble_unstable: Option<bool>,
+    /// Every critical speed of every mode in the range.
+    pub critical: Vec<ModeEvent>,
+    /// Largest relative error estimate of the areas reached.
+    pub tolerance: f64,
+    /// Eigenvalue solves used (tracking, root finding and quadrature).
+    pub solves: usize,
+    /// Eigenvectors computed (labels and tracking checks; one complex LU each).
+    pub vectors: usize,
+    /// Quadrature segments used.
+    pub segments: usize,
+    /// Eigenvalue solves by phase, in order: `skeleton` (tracking and labels),
+    /// `critical` (critical speeds and coalescences), `switches` (least-damped changes
+    /// and avoided crossings), `stable` (stability of each piece), `quadrature`,
+    /// `unstable` (the final check).
+    pub phases: Vec<(&'static str, usize)>,
+    /// Quadrature pieces `(start, end, solves)` in speed order.
+    pub piece_solves: Vec<(f64, f64, usize)>,
+}
+
+/// Eigenvalue solves by phase ([`Indexes::phases`]).
+#[derive(Default)]
+struct Phases {
+    list: Vec<(&'static str, usize)>,
+    mark: usize,
+}
+
+impl Phases {
+    /// Close phase `name`: the solves of `a` since the previous phase.
+    fn end(&mut self, name: &'static str, a: &Analysis<'_>) {
+        self.list.push((name, a.solver.solves - self.mark));
+        self.mark = a.solver.solves;
+    }
+}
+
+/// Stability indexes of `ss` (see the module documentation), in phases: `skeleton`
+/// (tracking and labels), `critical` (critical speeds), `switches` (breakpoints,
+/// least-damped switches, avoided crossings), `stable` (stability of each piece),
+/// `quadrature` (adaptive GK15), `unstable` (the final check).
+///
+/// # Errors
+/// [`crate::BikestabError::InvalidParameter`] for a speed range that is not finite with
+/// `v_min < v_max` or `rtol` outside `(0, 1)`; the errors of [`Analysis::new`] and of the
+/// tracking.
+pub fn indexes(ss: &StateSpace, opts: &IndexOptions) -> Result<Indexes> {
+    let (lo, hi) = (opts.v_min, opts.v_max);
+    checks::speed_range(lo, hi)?;
+    checks::tolerance("rtol", opts.rtol)?;
+    let mut a = Analysis::new(ss, &[lo, hi], &opts.modes)?;
+    let mut phases = Phases::default();
+    phases.end("skeleton", &a);
+    let critical = critical_events(&mut a, lo, hi)?;
+    phases.end("critical", &a);
+    let interest = [
+        a.mode(Label::Weave),
+        a.mode(Label::Capsize),
+        a.mode(Label::Wobble),
+    ];
+    let ends = breakpoints::breakpoints(&critical, &interest, lo, hi);
+    let whole = breakpoints::switch_pieces(&mut a, &interest, &ends)?;
+    // Graded pieces' solves are counted in the `switches` phase.
+    let (pieces, parent) = breakpoints::graded_pieces(&mut a, &interest, &whole)?;
+    phases.end("switches", &a);
+    let mut f = Integrand::new(interest, lo, hi);
+    let intervals = stable_intervals(&mut f, &mut a, &whole, &pieces, &parent)?;
+    phases.end("stable", &a);
+    let atol = 1e-6 * opts.rtol * (hi - lo);
+    let quad = gk15::integrate(&mut f, &mut a, &pieces, opts.rtol, atol, opts.max_segments)?;
+    phases.end("quadrature", &a);
+    let (total, errs) = quad.totals();
+    let mut tolerance = 0.0_f64;
+    for k in 0..NI {
+        if total[k] != 0.0 {
+            tolerance = tolerance.max(errs[k] / total[k].abs());
+        }
+    }
+    unstable_check(&mut f, &mut a, lo, hi)?;
+    phases.end("unstable", &a);
+    let unstable = |k: usize| interest[k].map(|_| f.max_g[k] > UNSTABLE_THRESHOLD);
+    let area = |k: usize| interest[k].map(|_| total[k]);
+    Ok(Indexes {
+        weave_area: area(0),
+        capsize_area: area(1),
+        wobble_area: area(2),
+        self_stability_area: total[3],
+        self_stability_range: intervals.iter().map(|(x, y)| y - x).sum(),
+        self_stable_intervals: intervals,
+        weave_unstable: unstable(0),
+        capsize_unstable: unstable(1),
+        wobble_unstable: unstable(2),
+        critical,
+        tolerance,
+        solves: a.solver.solves,
+        vectors: a.solver.vectors,
+        segments: quad.segs.len(),
+        phases: phases.list,
+        piece_solves: pieces
+            .iter()
+            .zip(&quad.piece_solves)
+            .map(|(p, &s)| (p.a, p.b, s))
+            .collect(),
+    })
+}
+
+/// The self-stable intervals: the (graded) `pieces` whose parent piece of `whole` is
+/// stable, merged where they touch. A piece of `whole` holds no critical speed, so one
+/// evaluation of the least-damped real part `max_m g_m` at its midpoint (in its own
+/// variable `u`, i.e. away from a coalescence end) decides it for all its graded pieces.
+fn stable_intervals(
+    f: &mut Integrand,
+    a: &mut Analysis<'_>,
+    whole: &[Piece],
+    pieces: &[Piece],
+    parent: &[usize],
+) -> Result<Vec<(f64, f64)>> {
+    let mut intervals: Vec<(f64, f64)> = vec![];
+    let mut stable_whole: Vec<Option<bool>> = vec![None; whole.len()];
+    for (p, &kp) in pieces.iter().zip(parent) {
+        let stable = match stable_whole[kp] {
+            Some(s) => s,
+            None => {
+                let (vm, _) = whole[kp].map(0.5);
+                let (_, gmax) = f.at(a, vm)?;
+                stable_whole[kp] = Some(gmax < 0.0);
+                gmax < 0.0
+            }
+        };
+        if stable {
+            match intervals.last_mut() {
+                Some(last) if last.1 == p.a => last.1 = p.b,
+                _ => intervals.push((p.a, p.b)),
+            }
+        }
+    }
+    Ok(intervals)
+}
+
+/// The final "unstable in the range" check: `f` has recorded `g_m` at every quadrature
+/// node and critical speed evaluated; add the skeleton nodes in `[lo, hi]`.
+fn unstable_check(f: &mut Integrand, a: &mut Analysis<'_>, lo: f64, hi: f64) -> Result<()> {
+    for v in a.track.speeds.clone() {
+        if v >= lo && v <= hi {
+            f.at(a, v)?;
+        }
+    }
+    Ok(())
+}
+
+/// [`indexes`] of many models in parallel (one task per model, no shared state), so the
+/// result is identical for any thread count.
+pub fn indexes_batch(models: &[StateSpace], opts: &IndexOptions) -> Vec<Result<Indexes>> {
+    models.par_iter().map(|m| indexes(m, opts)).collect()
+}

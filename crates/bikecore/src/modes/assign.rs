@@ -1,0 +1,518 @@
+//! One assignment step of the tracking: the eigenvalues at a new speed matched to the
+//! curves by a minimum-cost assignment (Hungarian, or its greedy shortcut when that
+//! provably gives the same result) on folded distances, the ambiguity test, and the
+//! eigenvector checks and fallback (see the [module documentation](super)).
+
+use super::lu::mac;
+use super::solver::{Scratch, Solver};
+use num_complex::Complex64 as C;
+
+/// Minimum-cost assignment (Hungarian method, O(n^3)) of a row-major `n x n` cost
+/// matrix: returns `perm` with row `i` assigned to column `perm[i]`, minimising
+/// `sum_i cost[i][perm[i]]`.
+pub fn hungarian(cost: &[f64], n: usize) -> Vec<usize> {
+    // Potentials formulation (1-based with a virtual column 0).
+    let inf = f64::INFINITY;
+    let mut u = vec![0.0; n + 1];
+    let mut w = vec![0.0; n + 1];
+    let mut p = vec![0usize; n + 1];
+    let mut way = vec![0usize; n + 1];
+    for i in 1..=n {
+        p[0] = i;
+        let mut j0 = 0;
+        let mut minv = vec![inf; n + 1];
+        let mut used = vec![false; n + 1];
+        loop {
+            used[j0] = true;
+            let i0 = p[j0];
+            let mut delta = inf;
+            let mut j1 = 0;
+            for j in 1..=n {
+                if !used[j] {
+                    let cur = cost[(i0 - 1) * n + (j - 1)] - u[i0] - w[j];
+                    if cur < minv[j] {
+                        minv[j] = cur;
+                        way[j] = j0;
+                    }
+                    if minv[j] < delta {
+                        delta = minv[j];
+                        j1 = j;
+                    }
+                }
+            }
+            if j1 == 0 {
+                // Non-finite costs: keep the identity for the rest.
+                break;
+            }
+            for j in 0..=n {
+                if used[j] {
+                    u[p[j]] += delta;
+                    w[j] -= delta;
+                } else {
+                    minv[j] -= delta;
+                }
+            }
+            j0 = j1;
+            if p[j0] == 0 {
+                break;
+            }
+        }
+        loop {
+            let j1 = way[j0];
+            p[j0] = p[j1];
+            j0 = j1;
+            if j0 == 0 {
+                break;
+            }
+        }
+    }
+    let mut perm = vec![usize::MAX; n];
+    for j in 1..=n {
+        if p[j] > 0 {
+            perm[p[j] - 1] = j - 1;
+        }
+    }
+    // Complete a partial assignment deterministically (only with non-finite costs).
+    let mut free: Vec<usize> = (0..n).filter(|j| !perm.contains(j)).collect();
+    for x in perm.iter_mut() {
+        if *x == usize::MAX {
+            *x = free.remove(0);
+        }
+    }
+    perm
+}
+
+#[inline]
+fn fold_dist(a: C, b: C) -> f64 {
+    let dr = a.re - b.re;
+    let di = a.im.abs() - b.im.abs();
+    (dr * dr + di * di).sqrt()
+}
+
+/// Index of the conjugate of `z[j]` in `z` (None for a real `z[j]`): the first `k != j`
+/// nearest to `conj(z[j])` in squared distance. The eigenvalue kernels return exact
+/// conjugate pairs, so the scan usually stops at a distance of exactly 0, which is the
+/// minimum (distances are sums of squares of finite numbers, `+0.0` at least) and, being
+/// the first one, the same index a full first-minimum search returns.
+pub(super) fn conj_index(z: &[C], j: usize) -> Option<usize> {
+    if z[j].im == 0.0 {
+        return None;
+    }
+    let c = z[j].conj();
+    let mut best: Option<(usize, f64)> = None;
+    for (k, zk) in z.iter().enumerate() {
+        if k == j {
+            continue;
+        }
+        let d = (zk - c).norm_sqr();
+        if d == 0.0 {
+            return Some(k);
+        }
+        match best {
+            Some((_, bd)) if !d.total_cmp(&bd).is_lt() => {}
+            _ => best = Some((k, d)),
+        }
+    }
+    best.map(|(k, _)| k)
+}
+
+/// The Hungarian assignment of [`hungarian`], found without it when every row's minimum
+/// is attained by at most two columns and the rows, taken in order, can each take one of
+/// them; None otherwise (then [`hungarian`] must run).
+///
+/// **Same result by construction.** Let `S_i` be the columns attaining row `i`'s minimum
+/// `m_i` exactly (finite costs only). [`hungarian`] processes the rows in order; suppose
+/// that before row `i` every earlier row `r` holds a column of `S_r`, the column
+/// potentials `w[1..]` are all `0.0` and `u[r] = m_r`. Row `i` starts with `u[i] = 0`, so
+/// its first pass scans `cost[i][j] - 0 - 0 = cost[i][j]` and picks `j1 = min S_i`, the
+/// first minimum (strict `<`). If `j1` is free the row takes it and only `u[i] += m_i`,
+/// `w[0]` change: the invariant holds. If `j1` is held by row `r` and `S_i = {j1, j2}` with
+/// `j2` free and `S_r = {j1, j2}`, the second pass (from row `r`) scans
+/// `cost[r][k] - m_r`, exactly 0 at `j2` and > 0 at every column outside `S_i` and `S_r`
+/// (a rounded difference `a - b` of floats `a > b` is positive), as is the remaining
+/// `minv[k] = cost[i][k] - m_i`; so `delta = 0` (no potential changes) and `j1 = j2`, which
+/// is free: row `i` takes `j2`, row `r` keeps `j1`. Any other case returns None. The
+/// typical case of two columns is a conjugate pair of targets: their folded distances to
+/// every prediction are bit-identical.
+fn greedy_assignment(
+    cost: &[f64],
+    n: usize,
+    perm: &mut Vec<usize>,
+    owner: &mut Vec<usize>,
+) -> bool {
+    // Per row, the minimum set S_i as (first, second or usize::MAX).
+    let mut sets: [(usize, usize); 16] = [(0, usize::MAX); 16];
+    if n > sets.len() || cost.len() != n * n {
+        return false;
+    }
+    perm.clear();
+    owner.clear();
+    owner.resize(n, usize::MAX);
+    for i in 0..n {
+        let row = &cost[i * n..(i + 1) * n];
+        let mut m = f64::INFINITY;
+        let (mut a, mut b, mut count) = (usize::MAX, usize::MAX, 0);
+        for (j, &c) in row.iter().enumerate() {
+            if !c.is_finite() {
+                return false;
+            }
+            if c < m {
+                m = c;
+                a = j;
+                b = usize::MAX;
+                count = 1;
+            } else if c == m {
+                if count == 1 {
+                    b = j;
+                }
+                count += 1;
+            }
+        }
+        if count == 0 || count > 2 {
+            return false;
+        }
+        sets[i] = (a, b);
+        let j = if owner[a] == usize::MAX {
+            a
+        } else if b != usize::MAX && owner[b] == usize::MAX {
+            let r = owner[a];
+            if sets[r] != (a, b) {
+                return false;
+            }
+            b
+        } else {
+            return false;
+        };
+        owner[j] = i;
+        perm.push(j);
+    }
+    true
+}
+
+/// Outcome of one tracking step.
+#[derive(Debug, Clone)]
+pub(super) struct Step {
+    /// Eigenvalues at the target, in curve order.
+    pub(super) values: Vec<C>,
+    /// Whether the assignment passed the ambiguity test.
+    pub(super) clear: bool,
+    /// Pairs of real curves whose real targets are too close to tell apart by distance
+    /// (a coalescence about to happen, or two decoupled real roots crossing).
+    pub(super) close_real: Vec<(usize, usize)>,
+}
+
+/// Assign sorted eigenvalues `raw` to the curves with current values `cur` and
+/// predictions `pred` (see the module documentation).
+pub(super) fn assign(
+    sc: &mut Scratch,
+    cur: &[C],
+    pred: &[C],
+    raw: &[C],
+    frozen: &[bool],
+    err: Option<&[f64]>,
+) -> Step {
+    let n = raw.len();
+    // Each curve's distances are measured in units of its prediction uncertainty
+    // `sigma_i = max(e_i, 1e-3 mean_k e_k) + 1e-12 scale`, with `e_i` the predicted motion
+    // `|p_i - c_i|` when marching or the interpolation error estimate within a skeleton
+    // interval, so a curve that is predicted well (a root linear in v, an exactly zero
+    // root) keeps its root where another one crosses it.
+    let scale0 = raw.iter().fold(1.0_f64, |s, z| s.max(z.norm_sqr().sqrt()));
+    sc.motion.clear();
+    match err {
+        Some(e) => sc.motion.extend_from_slice(e),
+        None => sc
+            .motion
+            .extend(pred.iter().zip(cur).map(|(p, c)| fold_dist(*p, *c))),
+    }
+    let motion = &sc.motion;
+    let mean = motion.iter().sum::<f64>() / n as f64;
+    sc.cost.clear();
+    sc.cost.resize(n * n, 0.0);
+    let cost = &mut sc.cost;
+    for i in 0..n {
+        let sigma = if frozen.get(i) == Some(&true) {
+            1e-12 * scale0
+        } else {
+            motion[i].max(1e-3 * mean) + 1e-12 * scale0
+        };
+        for j in 0..n {
+            let d = fold_dist(pred[i], raw[j]) / sigma;
+            cost[i * n + j] = d * d;
+        }
+    }
+    if !greedy_assignment(cost, n, &mut sc.perm, &mut sc.owner) {
+        sc.perm = hungarian(cost, n);
+    }
+    let perm = &mut sc.perm;
+    sc.raw_conj.clear();
+    sc.raw_conj.extend((0..n).map(|j| conj_index(raw, j)));
+    sc.cur_conj.clear();
+    sc.cur_conj.extend((0..n).map(|i| conj_index(cur, i)));
+    let owner = &mut sc.owner;
+    owner.clear();
+    owner.resize(n, 0);
+    for (i, &j) in perm.iter().enumerate() {
+        owner[j] = i;
+    }
+    // Within a conjugate pair of targets, +Im goes to the curve predicted higher.
+    for i in 0..n {
+        let j = perm[i];
+        if let Some(jc) = sc.raw_conj[j] {
+            // `owner` is the inverse of `perm` throughout (each fix-up writes a pair of
+            // columns back to the same pair of rows), so this is the first row holding jc.
+            let i2 = owner[jc];
+            let (hi, lo) = if raw[j].im > 0.0 { (j, jc) } else { (jc, j) };
+            let (a, b) = (i.min(i2), i.max(i2));
+            let a_higher = (pred[a].im, pred[a].re) >= (pred[b].im, pred[b].re);
+            let (top, bottom) = if a_higher { (a, b) } else { (b, a) };
+            perm[top] = hi;
+            perm[bottom] = lo;
+            owner[hi] = top;
+            owner[lo] = bottom;
+        }
+    }
+    let scale = raw.iter().fold(1.0_f64, |s, z| s.max(z.norm_sqr().sqrt()));
+    let floor = 1e-10 * scale;
+    let mut clear = true;
+    let mut close_real = vec![];
+    'outer: for i in 0..n {
+        let j = perm[i];
+        let d1 = fold_dist(pred[i], raw[j]);
+        if d1 <= floor {
+            continue;
+        }
+        let jc = sc.raw_conj[j];
+        let partner = sc.cur_conj[i];
+        for k in 0..n {
+            if k == j || Some(k) == jc {
+                continue;
+            }
+            let o = owner[k];
+            if Some(o) == partner {
+                continue;
+            }
+            let close = 0.3 * fold_dist(pred[i], raw[k]) < d1;
+            if cur[i].im == 0.0 && cur[o].im == 0.0 && raw[j].im == 0.0 && raw[k].im == 0.0 {
+                // Real roots: kept in order unless their eigenvectors say otherwise;
+                // checked when close or closing in (a crossing hides from distances
+                // when it falls between the nodes of a prediction).
+                let closing =
+                    (raw[j] - raw[k]).norm_sqr().sqrt() < 0.5 * (cur[i] - cur[o]).norm_sqr().sqrt();
+                if (close || closing) && !close_real.contains(&(i.min(o), i.max(o))) {
+                    close_real.push((i.min(o), i.max(o)));
+                }
+                continue;
+            }
+            if close {
+                clear = false;
+                break 'outer;
+            }
+        }
+    }
+    let values = perm.iter().map(|&j| raw[j]).collect();
+    Step {
+        values,
+        clear,
+        close_real,
+    }
+}
+
+/// One tracking step from `(vc, cur)` to `vt` with predictions `pred` and the sorted
+/// eigenvalues `raw` at `vt`: the curve-ordered values, or None when ambiguous. Close
+/// real roots keep their order (generic real roots coalesce, they do not cross) unless
+/// the eigenvectors show a crossing: the pair is swapped when
+/// `MAC(x_i, y_o) + MAC(x_o, y_i) > MAC(x_i, y_i) + MAC(x_o, y_o) + 0.2`.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn tracked_step(
+    solver: &mut Solver<'_>,
+    vc: f64,
+    cur: &[C],
+    vt: f64,
+    pred: &[C],
+    raw: &[C],
+    frozen: &[bool],
+    err: Option<&[f64]>,
+) -> Option<Vec<C>> {
+    let step = assign(&mut solver.scratch, cur, pred, raw, frozen, err);
+    resolve_step(solver, vc, cur, vt, step)
+}
+
+/// The second half of [`tracked_step`] from the outcome of [`assign`]: None when
+/// ambiguous, else the values with close real roots ordered by their eigenvectors.
+pub(super) fn resolve_step(
+    solver: &mut Solver<'_>,
+    vc: f64,
+    cur: &[C],
+    vt: f64,
+    step: Step,
+) -> Option<Vec<C>> {
+    if !step.clear {
+        return None;
+    }
+    let mut values = step.values;
+    for (i, o) in step.close_real {
+        if cur[i] == cur[o] {
+            continue; // a multiple root: no eigenvector tells them apart
+        }
+        let x = solver.eigenvectors(vc, &[cur[i], cur[o]]);
+        let y = solver.eigenvectors(vt, &[values[i], values[o]]);
+        let keep = mac(&x[0], &y[0]) + mac(&x[1], &y[1]);
+        let swap = mac(&x[0], &y[1]) + mac(&x[1], &y[0]);
+        if swap > keep + 0.2 {
+            values.swap(i, o);
+        }
+    }
+    Some(values)
+}
+
+/// Assignment by eigenvector similarity (the fallback at degenerate points): cost
+/// `1 - max(MAC(x_i, y_j), MAC(x_i, conj y_j))` plus the folded eigenvalue distance
+/// relative to the spectrum's scale.
+pub(super) fn assign_by_vectors(
+    solver: &mut Solver<'_>,
+    vc: f64,
+    cur: &[C],
+    vt: f64,
+    pred: &[C],
+    raw: &[C],
+) -> Vec<C> {
+    let n = raw.len();
+    let xc = solver.eigenvectors(vc, cur);
+    let xt = solver.eigenvectors(vt, raw);
+    let scale = raw.iter().fold(1.0_f64, |s, z| s.max(z.norm_sqr().sqrt()));
+    let mut cost = vec![0.0; n * n];
+    for i in 0..n {
+        for j in 0..n {
+            let yc: Vec<C> = xt[j].iter().map(|z| z.conj()).collect();
+            let m = mac(&xc[i], &xt[j]).max(mac(&xc[i], &yc));
+            cost[i * n + j] = (1.0 - m) + fold_dist(pred[i], raw[j]) / scale;
+        }
+    }
+    let perm = hungarian(&cost, n);
+    let mut out: Vec<C> = perm.iter().map(|&j| raw[j]).collect();
+    // Keep conjugate members on the curves predicted higher / lower.
+    for i in 0..n {
+        if let Some(i2) = conj_index(&out, i) {
+            if i2 > i && out[i].im != 0.0 {
+                let i_higher = (pred[i].im, pred[i].re) >= (pred[i2].im, pred[i2].re);
+                let hi = if out[i].im > 0.0 { out[i] } else { out[i2] };
+                out[i] = if i_higher { hi } else { hi.conj() };
+                out[i2] = out[i].conj();
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rng(mut s: u64) -> impl FnMut() -> f64 {
+        move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// The greedy shortcut returns exactly [`hungarian`]'s permutation whenever it returns
+    /// one, on cost matrices built like [`assign`]'s: near-identity (a tracking step) with
+    /// duplicated columns (a conjugate pair of targets), and with exact ties and
+    /// non-finite entries where it must decline. Both of its branches are exercised.
+    #[test]
+    fn greedy_assignment_is_hungarians_result() {
+        let mut rnd = rng(0x2545F4914F6CDD1D);
+        let (mut taken, mut second, mut declined) = (0, 0, 0);
+        for trial in 0..4000 {
+            let n = 1 + trial % 12;
+            let mut c: Vec<f64> = (0..n * n).map(|_| rnd()).collect();
+            // A step: the true target of curve i is column perm0[i], much nearer.
+            let mut perm0: Vec<usize> = (0..n).collect();
+            for i in (1..n).rev() {
+                let j = (rnd() * (i + 1) as f64) as usize;
+                perm0.swap(i, j.min(i));
+            }
+            let near = trial % 3 != 0;
+            if near {
+                for i in 0..n {
+                    c[i * n + perm0[i]] *= 1e-3;
+                }
+            }
+            // Conjugate pairs of targets: identical columns.
+            for p in 0..n / 2 {
+                if rnd() < 0.5 {
+                    let (j, k) = (2 * p, 2 * p + 1);
+                    for i in 0..n {
+                        c[i * n + k] = c[i * n + j];
+                    }
+                }
+            }
+            match trial % 7 {
+                0 if n > 2 => c[n + 1] = c[n], // an exact tie outside a pair
+                1 if n > 1 => c[n * n - 1] = f64::INFINITY,
+                2 if n > 1 => c[0] = f64::NAN,
+                _ => {}
+            }
+            let (mut perm, mut owner) = (vec![], vec![]);
+            if greedy_assignment(&c, n, &mut perm, &mut owner) {
+                assert_eq!(perm, hungarian(&c, n), "n = {n}, trial {trial}");
+                taken += 1;
+                let first_choice =
+                    (0..n).all(|i| (0..n).all(|j| c[i * n + perm[i]] <= c[i * n + j]));
+                assert!(first_choice);
+                if (0..n).any(|i| (0..perm[i]).any(|j| c[i * n + j] == c[i * n + perm[i]])) {
+                    second += 1;
+                }
+            } else {
+                declined += 1;
+            }
+        }
+        assert!(
+            taken > 1000 && second > 100 && declined > 100,
+            "{taken} {second} {declined}"
+        );
+    }
+
+    /// `conj_index` is the first nearest `k != j` to `conj(z[j])` (the full search it
+    /// replaces), also with repeated pairs and inexact partners.
+    #[test]
+    fn conj_index_is_the_first_nearest() {
+        let mut rnd = rng(0x9E3779B97F4A7C15);
+        for trial in 0..2000 {
+            let n = 1 + trial % 12;
+            let mut z: Vec<C> = vec![];
+            while z.len() < n {
+                let w = C::new(rnd() - 0.5, rnd());
+                let r = rnd();
+                if r < 0.3 || z.len() + 1 == n {
+                    z.push(C::new(w.re, 0.0));
+                } else if r < 0.5 {
+                    z.push(w);
+                    z.push(C::new(w.re + 1e-9, -w.im)); // inexact partner
+                } else {
+                    z.push(w);
+                    z.push(w.conj());
+                }
+            }
+            z.truncate(n);
+            if n > 4 && trial % 5 == 0 {
+                z[n - 1] = z[1]; // a repeated root
+            }
+            for j in 0..n {
+                let want = if z[j].im == 0.0 {
+                    None
+                } else {
+                    (0..n).filter(|&k| k != j).min_by(|&a, &b| {
+                        (z[a] - z[j].conj())
+                            .norm_sqr()
+                            .total_cmp(&(z[b] - z[j].conj()).norm_sqr())
+                    })
+                };
+                assert_eq!(conj_index(&z, j), want, "{z:?} {j}");
+            }
+        }
+    }
+}

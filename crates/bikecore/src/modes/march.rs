@@ -1,0 +1,198 @@
+//! The march along the skeleton of speeds: linear prediction, one assignment step per
+//! node, step halving where a step is ambiguous or reorders real roots without a
+//! crossing, and the eigenvector fallback below the minimum step.
+
+use super::assign::{assign, assign_by_vectors, resolve_step};
+use super::solver::Solver;
+use crate::error::{BikestabError, Result};
+use num_complex::Complex64 as C;
+
+/// Tracked eigenvalue curves on a skeleton of speeds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Track {
+    /// Skeleton speeds, increasing.
+    pub speeds: Vec<f64>,
+    /// `values[k][i]`: eigenvalue of curve `i` at `speeds[k]`.
+    pub values: Vec<Vec<C>>,
+    /// Steps that needed the eigenvector fallback (degenerate points).
+    pub fallbacks: usize,
+}
+
+/// Track every eigenvalue curve from `forced[0]` through all speeds of `forced`
+/// (sorted, distinct), stepping at most `base_step` and halving ambiguous steps down to
+/// `base_step * 2^-24`, where eigenvector similarity decides.
+pub fn march(solver: &mut Solver<'_>, forced: &[f64], base_step: f64) -> Result<Track> {
+    let first = *forced
+        .first()
+        .ok_or_else(|| BikestabError::Shape("no speeds to track".into()))?;
+    let l0 = solver.eigenvalues(first)?;
+    let mut t = Track {
+        speeds: vec![first],
+        values: vec![l0],
+        fallbacks: 0,
+    };
+    let mut steps = Steps::new(base_step, base_step);
+    for &target in &forced[1..] {
+        advance(solver, &mut t, target, &mut steps)?;
+    }
+    Ok(t)
+}
+
+/// Continue `t` from its last node to `target` with initial step `h0` (doubling after
+/// every accepted step, without a cap); the track with every accepted node (the last one
+/// at `target`).
+pub(super) fn march_from(
+    solver: &mut Solver<'_>,
+    mut t: Track,
+    target: f64,
+    h0: f64,
+) -> Result<Track> {
+    advance(solver, &mut t, target, &mut Steps::new(h0, f64::INFINITY))?;
+    Ok(t)
+}
+
+/// Step control of a march on the scale `h0`: the step `h` (starting at `h0`, doubled
+/// after an accepted step up to `h_max`, halved after a refused one), the minimum step
+/// `h0 2^-24` below which eigenvector similarity decides, the flip step `h0 FLIP_STEP`
+/// of [`checked_step`], and the snap to a target closer than `1e-9 h0`.
+struct Steps {
+    h: f64,
+    h_max: f64,
+    h_min: f64,
+    h_flip: f64,
+    snap: f64,
+}
+
+impl Steps {
+    fn new(h0: f64, h_max: f64) -> Self {
+        Self {
+            h: h0,
+            h_max,
+            h_min: h0 * (0.5f64).powi(24),
+            h_flip: h0 * FLIP_STEP,
+            snap: 1e-9 * h0,
+        }
+    }
+}
+
+/// The step loop of every march: advance `t` from its last node to `target`.
+fn advance(solver: &mut Solver<'_>, t: &mut Track, target: f64, st: &mut Steps) -> Result<()> {
+    loop {
+        let k = t.speeds.len() - 1;
+        let vc = t.speeds[k];
+        if vc >= target {
+            return Ok(());
+        }
+        let mut vt = (vc + st.h).min(target);
+        if target - vt < st.snap {
+            vt = target;
+        }
+        let pred = predict(t, vt);
+        let raw = solver.eigenvalues(vt)?;
+        let cur = t.values[k].clone();
+        if let Some(values) = checked_step(solver, vc, &cur, vt, &pred, &raw, st.h_flip) {
+            t.speeds.push(vt);
+            t.values.push(values);
+            st.h = (2.0 * st.h).min(st.h_max);
+        } else if vt - vc <= st.h_min {
+            let vals = assign_by_vectors(solver, vc, &cur, vt, &pred, &raw);
+            t.speeds.push(vt);
+            t.values.push(vals);
+            t.fallbacks += 1;
+        } else {
+            st.h = 0.5 * (vt - vc);
+        }
+    }
+}
+
+/// Longest step, relative to the base step (`2^-16`, 19 um/s by default), that may
+/// reorder two real curves whose predictions do not show a crossing (see
+/// [`checked_step`]).
+const FLIP_STEP: f64 = 1.0 / 65536.0;
+
+/// Pairs of curves real in both `cur` and `next` that are in the opposite order.
+fn real_order_flips(cur: &[C], next: &[C]) -> Vec<(usize, usize)> {
+    let n = cur.len();
+    let mut out = vec![];
+    for i in 0..n {
+        for o in i + 1..n {
+            if cur[i].im == 0.0
+                && cur[o].im == 0.0
+                && next[i].im == 0.0
+                && next[o].im == 0.0
+                && (cur[i].re - cur[o].re) * (next[i].re - next[o].re) < 0.0
+            {
+                out.push((i, o));
+            }
+        }
+    }
+    out
+}
+
+/// One skeleton step (see [`tracked_step`]) that keeps real roots in order unless they
+/// genuinely cross. Real roots of a real one-parameter family coalesce or pass at a
+/// distance (an avoided crossing) rather than cross, except in decoupled subsystems. A
+/// step whose assignment reorders two real curves `i`, `o` is accepted when the
+/// distance assignment does so with predictions that hold to `1e-3` of the change of
+/// `lambda_i - lambda_o` over the step (a crossing of two smooth curves, e.g. a
+/// decoupled root linear in v; the eigenvector test is not consulted there, as the
+/// eigenvectors of a triangular system align at the crossing), or when the step is at
+/// most `h_flip`. Otherwise the step is refused and halved: an avoided crossing is then
+/// resolved (the order holds at every node) instead of being taken for a crossing, which
+/// would make the curves jump between the two roots inside a skeleton interval.
+fn checked_step(
+    solver: &mut Solver<'_>,
+    vc: f64,
+    cur: &[C],
+    vt: f64,
+    pred: &[C],
+    raw: &[C],
+    h_flip: f64,
+) -> Option<Vec<C>> {
+    // `tracked_step(.., &[], None)` would run the same (pure) assignment again.
+    let by_distance = assign(&mut solver.scratch, cur, pred, raw, &[], None);
+    let mut values = resolve_step(solver, vc, cur, vt, by_distance.clone())?;
+    let predicted = |i: usize, o: usize, v: &[C]| {
+        let change = ((cur[i] - cur[o]) - (v[i] - v[o])).norm_sqr().sqrt();
+        (pred[i] - v[i]).norm_sqr().sqrt() + (pred[o] - v[o]).norm_sqr().sqrt() <= 1e-3 * change
+    };
+    let mut crossings = vec![];
+    if by_distance.clear {
+        for (i, o) in real_order_flips(cur, &by_distance.values) {
+            if vt - vc <= h_flip || predicted(i, o, &by_distance.values) {
+                crossings.push((i, o));
+                if (values[i] - by_distance.values[i]).norm_sqr().sqrt() > 0.0
+                    && values[i] == by_distance.values[o]
+                    && values[o] == by_distance.values[i]
+                {
+                    values.swap(i, o);
+                }
+            }
+        }
+    }
+    if vt - vc > h_flip
+        && real_order_flips(cur, &values)
+            .iter()
+            .chain(&real_order_flips(cur, &by_distance.values))
+            .any(|p| !crossings.contains(p))
+    {
+        return None;
+    }
+    Some(values)
+}
+
+/// Linear extrapolation from the last two nodes (constant from a single node); the
+/// extrapolation ratio is capped at 2.
+fn predict(t: &Track, vt: f64) -> Vec<C> {
+    let k = t.speeds.len() - 1;
+    if k == 0 {
+        return t.values[0].clone();
+    }
+    let (vp, vc) = (t.speeds[k - 1], t.speeds[k]);
+    let r = ((vt - vc) / (vc - vp)).min(2.0);
+    t.values[k]
+        .iter()
+        .zip(&t.values[k - 1])
+        .map(|(c, p)| c + (c - p) * r)
+        .collect()
+}
