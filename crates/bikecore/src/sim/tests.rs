@@ -3,8 +3,10 @@
 //! model at tiny amplitude, and thread-count independence.
 
 use super::*;
-use crate::params::{Compliance, Tyre};
+use crate::extended::Extended;
+use crate::params::{Bicycle, Compliance, Tyre};
 use nalgebra::Complex;
+use nalgebra::DMatrix;
 
 fn extended(rigid: bool) -> Extended {
     let t = Tyre::nominal();
