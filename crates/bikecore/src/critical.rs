@@ -107,6 +107,21 @@ fn newton(mut v: f64, f: impl Fn(f64) -> (f64, f64)) -> f64 {
     v
 }
 
+/// The speeds `v > 0` where `c0 + c1 v^2 + c2 v^4 = 0`: the positive real roots `V` of the
+/// quadratic in `V = v^2`, each `sqrt(V)` polished by Newton's method on the quartic in v.
+fn speeds_of_quadratic_in_v2(c0: f64, c1: f64, c2: f64) -> Vec<f64> {
+    quadratic_real_roots(c0, c1, c2)
+        .into_iter()
+        .filter(|&vv| vv > 0.0)
+        .map(|vv| {
+            newton(vv.sqrt(), |v| {
+                let x = v * v;
+                (c0 + x * (c1 + c2 * x), 2.0 * v * (c1 + 2.0 * c2 * x))
+            })
+        })
+        .collect()
+}
+
 /// Partial derivatives of the monic quartic: `(p, p_s, p_v, p_ss, p_sv)` at `(s, v)`.
 fn partials(cp: &CharPoly, s: Complex64, v: f64) -> [Complex64; 5] {
     let a = cp.at(v);
@@ -227,14 +242,7 @@ impl CharPoly {
         let q1 = p3 * (p20 * p13 + p22 * p11) - 2.0 * p11 * p13 - p3 * p3 * p02;
         let q2 = p3 * p22 * p13 - p13 * p13 - p3 * p3 * p04;
         let mut out = vec![];
-        for vv in quadratic_real_roots(q0, q1, q2) {
-            if vv <= 0.0 {
-                continue;
-            }
-            let v = newton(vv.sqrt(), |v| {
-                let x = v * v;
-                (q0 + x * (q1 + q2 * x), 2.0 * v * (q1 + 2.0 * q2 * x))
-            });
+        for v in speeds_of_quadratic_in_v2(q0, q1, q2) {
             if !(v >= v_min && v <= v_max) || p3 == 0.0 {
                 continue;
             }
@@ -257,14 +265,7 @@ impl CharPoly {
     pub fn real_crossing_speeds(&self, v_min: f64, v_max: f64) -> Vec<CriticalSpeed> {
         let (p00, p02, p04) = self.a0_in_v2();
         let mut out = vec![];
-        for vv in quadratic_real_roots(p00, p02, p04) {
-            if vv <= 0.0 {
-                continue;
-            }
-            let v = newton(vv.sqrt(), |v| {
-                let x = v * v;
-                (p00 + x * (p02 + p04 * x), 2.0 * v * (p02 + 2.0 * p04 * x))
-            });
+        for v in speeds_of_quadratic_in_v2(p00, p02, p04) {
             if v >= v_min && v <= v_max {
                 let s = Complex64::new(0.0, 0.0);
                 out.push(CriticalSpeed {
@@ -418,13 +419,7 @@ pub fn whipple_summaries(
     v_max: f64,
 ) -> Result<Vec<WhippleSummary>> {
     use rayon::prelude::*;
-    if !(v_min.is_finite() && v_max.is_finite() && v_min < v_max) {
-        return Err(crate::BikestabError::invalid(
-            "v_max",
-            v_max,
-            format!("the speed range needs finite v_min < v_max (v_min = {v_min})"),
-        ));
-    }
+    crate::checks::speed_range(v_min, v_max)?;
     bikes
         .par_iter()
         .map(|b| {
