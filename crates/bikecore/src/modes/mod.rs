@@ -1,5 +1,6 @@
-//! Mode tracking across speed and mode labels, for any [`StateSpace`]
-//! `x' = A(v) x + B u`, `A(v) = A0 + v A1 + v^2 A2`.
+//! Mode tracking across speed and mode labels, for any state space
+//! ([`StateSpace`](crate::model::StateSpace)) `x' = A(v) x + B u`,
+//! `A(v) = A0 + v A1 + v^2 A2`.
 //!
 //! **Tracking.** The eigenvalues `lambda_i(v)` of `A(v)` are followed along a *skeleton*
 //! of speeds by continuity: from node `v_c` to `v_t` each curve is predicted by linear

@@ -1,8 +1,9 @@
 //! Time-domain responses: disturbances, speed profiles, linear and saturating tyres.
 //!
-//! Every model is `dx/dt = A(v) x + b u(t)` ([`StateSpace`], `A(v) = A0 + v A1 + v^2 A2`)
-//! with one disturbance input column `b` (a roll torque, a steer torque or a lateral force
-//! at a point of the rear frame, see [`Input`]) and a scalar signal `u(t)` ([`Signal`]).
+//! Every model is `dx/dt = A(v) x + b u(t)` ([`StateSpace`](crate::model::StateSpace),
+//! `A(v) = A0 + v A1 + v^2 A2`) with one disturbance input column `b` (a roll torque, a
+//! steer torque or a lateral force at a point of the rear frame, see [`Input`]) and a
+//! scalar signal `u(t)` ([`Signal`]).
 //!
 //! **Exact path** (constant speed, linear tyres, [`Method::Exact`]): between consecutive
 //! output samples and signal breakpoints the input is either piecewise linear (first-order
@@ -25,11 +26,12 @@
 //! quasi-static: `A(v(t))`, no terms in `dv/dt`, static loads held.
 //!
 //! **Saturating tyres** ([`Tyres::Saturating`], extended model only): with the split
-//! `A(v) = A_m(v) + Bl Lx` ([`LoadSplit`]), the lateral force and aligning moment of each
-//! tyre become `Fy = Fz Y_F(s)`, `Mz = Fz Y_M(m)` of the normalised linear force
-//! `s = C_alpha a' + C_gamma g'` and moment `m = -C_Malpha a' + C_Mgamma g'`, with
-//! `Y(s) = D sin(C atan(s / (C D)))` ([`MagicFormula`]); the right-hand side is evaluated
-//! as `A(v) x + b u + sum_k Bl[:, k] (Fz Y(l_k / Fz) - l_k)`, `l = Lx x`, so it equals the
+//! `A(v) = A_m(v) + Bl Lx` ([`LoadSplit`](crate::extended::LoadSplit)), the lateral force
+//! and aligning moment of each tyre become `Fy = Fz Y_F(s)`, `Mz = Fz Y_M(m)` of the
+//! normalised linear force `s = C_alpha a' + C_gamma g'` and moment
+//! `m = -C_Malpha a' + C_Mgamma g'`, with `Y(s) = D sin(C atan(s / (C D)))`
+//! ([`MagicFormula`]); the right-hand side is evaluated as
+//! `A(v) x + b u + sum_k Bl[:, k] (Fz Y(l_k / Fz) - l_k)`, `l = Lx x`, so it equals the
 //! linear one exactly when the correction vanishes.
 //!
 //! **Metrics** ([`envelope_metrics`]): roll half time `T_1/2`, doubling time `T_2`, the
