@@ -23,6 +23,7 @@ nav:
       - Time domain: time_domain.md
   - Live explorer: explorer.md
   - Gallery: gallery/index.md
+  - Performance: performance.md
   - API reference: api.md
 markdown_extensions:
   - admonition

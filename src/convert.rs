@@ -50,25 +50,10 @@ pub fn extended_model(
     compliance: Option<&[f64]>,
     c_delta: f64,
 ) -> bikecore::Result<Extended> {
-    let front = Tyre::from_slice(front).map_err(|e| prefix(e, "front tyre"))?;
-    let rear = Tyre::from_slice(rear).map_err(|e| prefix(e, "rear tyre"))?;
+    let front = Tyre::from_slice(front).map_err(|e| e.prefixed("front tyre"))?;
+    let rear = Tyre::from_slice(rear).map_err(|e| e.prefixed("rear tyre"))?;
     let comp = compliance.map(Compliance::from_slice).transpose()?;
     Extended::new(bike, &front, &rear, comp.as_ref(), c_delta)
-}
-
-fn prefix(e: BikestabError, p: &str) -> BikestabError {
-    match e {
-        BikestabError::InvalidParameter {
-            name,
-            value,
-            allowed,
-        } => BikestabError::InvalidParameter {
-            name: format!("{p} {name}"),
-            value,
-            allowed,
-        },
-        other => other,
-    }
 }
 
 /// The single element of a batch that must hold exactly one (`what` names it in the error).
