@@ -7,7 +7,7 @@
 //! - `indexes/extended/{benchmark,pista_rider}_{rigid,compliant}`: the extended model
 //!   (nominal Doria & Roa tyres and compliance) over 0-25 m/s at rtol 1e-8;
 //! - `indexes/extended/factorial512`: all 512 runs of the benchmark's 2^9 tyre/compliance
-//!   factorial (`shared/reference/doria2017_factors.toml`, Yates order), one run per
+//!   factorial (`tests/reference/doria2017_factors.toml`, Yates order), one run per
 //!   iteration in turn; solves and time per run (mean, max) are printed first (the
 //!   2 x 512 runs with pista_rider and the solves by phase and per quadrature piece:
 //!   `cargo run --release -p bikecore --example solves_probe`);

@@ -1,25 +1,24 @@
-"""Shared fixtures: the reference data of ``../shared/reference``."""
+"""Shared fixtures: the reference data of ``tests/reference`` (also read by the Rust tests)."""
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import pytest
 
-_REPO = Path(__file__).resolve().parent.parent
+_REFERENCE = Path(__file__).resolve().parent / "reference"
 
 
 def reference_dir() -> Path:
-    """The folder with the 40-digit reference files (``BIKESTAB_REFERENCE_DIR`` or
-    ``../shared/reference`` beside the repository)."""
-    env = os.environ.get("BIKESTAB_REFERENCE_DIR")
-    return Path(env) if env else _REPO.parent / "shared" / "reference"
+    """The folder with the reference files: the benchmark's 40-digit matrices and
+    eigenvalues, the reference bicycles and the Doria & Roa (2017) factor table (each file
+    says where its numbers come from)."""
+    return _REFERENCE
 
 
 @pytest.fixture(scope="session")
 def refdir() -> Path:
     d = reference_dir()
     if not (d / "benchmark_eigenvalues.csv").is_file():
-        pytest.fail(f"reference data not found in {d}; set BIKESTAB_REFERENCE_DIR")
+        pytest.fail(f"reference data missing from {d} (part of the repository)")
     return d

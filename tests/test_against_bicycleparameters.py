@@ -72,14 +72,13 @@ def test_pista_rider_matches_bicycleparameters_yaml():
     import bicycleparameters
 
     yml = Path(bicycleparameters.__file__).parent / "tests/parameter_sets/benchmark-pistarider.yml"
-    if not yml.is_file():
-        pytest.skip(f"{yml} is not installed with this bicycleparameters")
+    assert yml.is_file(), f"{yml}: this bicycleparameters does not ship its test parameter sets"
     # BicycleParameters' own flat YAML file, read by bikestab's loader (its v: 3.0 ignored).
     assert Bicycle.from_file(yml) == Bicycle.named("pista_rider")
 
 
 def test_documentation_example_at_1_m_per_s():
-    # BicycleParameters' calc_eigen docstring (quoted in shared/reference/browser_jason.toml):
+    # BicycleParameters' calc_eigen docstring (quoted in tests/reference/browser_jason.toml):
     # -6.74423162, -2.9146438, 3.39244999 +/- 0.61085077j at v = 1 m/s.
     want = np.array([-6.74423162, -2.9146438, 3.39244999 + 0.61085077j, 3.39244999 - 0.61085077j])
     got = Whipple(Bicycle.named("browser_jason")).eigenvalues([1.0])[0]

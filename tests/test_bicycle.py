@@ -1,6 +1,6 @@
 """Bicycle parameter sets: loaders, round trips, changes and validation.
 
-The reference bicycles are the TOML files of ``../shared/reference``; the fixtures in
+The reference bicycles are the TOML files of ``tests/reference``; the fixtures in
 ``tests/data`` hold the same numbers in BicycleParameters' ``*Benchmark.txt`` and flat
 YAML layouts.
 """

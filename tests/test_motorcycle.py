@@ -10,9 +10,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import tomllib
 
-from bikestab import Bicycle, Extended, Vehicle, Whipple, motorcycle, vehicle
+from bikestab import Bicycle, Extended, Vehicle, Whipple, calspan, motorcycle, vehicle
 from bikestab.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -28,7 +27,7 @@ def _tool():  # noqa: ANN202
 
 
 tool = _tool()
-DATA = tomllib.loads(tool.SOURCE.read_text(encoding="utf-8"))
+DATA = calspan.load_sheet()
 
 
 def composite(b: Bicycle, bodies: str = "RBHF") -> tuple[float, np.ndarray, np.ndarray]:
@@ -114,13 +113,13 @@ def test_front_assembly_and_its_sign(eg: Vehicle) -> None:
 
 
 def test_flipping_the_product_convention_flips_only_the_products() -> None:
-    a, f = tool.convert(DATA, -1.0)["whole"], tool.convert(DATA, +1.0)["whole"]
+    a, f = calspan.convert(DATA, -1.0)["whole"], calspan.convert(DATA, +1.0)["whole"]
     assert a["inertia"][:3] == pytest.approx(f["inertia"][:3], rel=1e-14)
     assert a["inertia"][3] - f["inertia"][3] == pytest.approx(2 * 7.30 * LBIN2, rel=1e-12)
 
 
 def test_regenerating_reproduces_the_committed_file() -> None:
-    text = tool.render(tool.convert(DATA))
+    text = tool.render(calspan.convert(DATA))
     committed = (ROOT / "python" / "bikestab" / "data" / "vehicles" / "electra_glide.toml").read_text("utf-8")
     assert text == committed
     assert tool.main(["--check"]) == 0
@@ -129,9 +128,9 @@ def test_regenerating_reproduces_the_committed_file() -> None:
 def test_wheel_split_does_not_change_the_rigid_dynamics(monkeypatch: pytest.MonkeyPatch) -> None:
     """Assumption A6 (wheel masses) moves mass between wheel and frame inside each assembly
     only: the Whipple and rigid-front extended eigenvalues must not change."""
-    base = tool.convert(DATA)
-    monkeypatch.setattr(tool, "WHEEL_GYRATION_RATIO", 0.6)
-    other = tool.convert(DATA)
+    base = calspan.convert(DATA)
+    monkeypatch.setattr(calspan, "WHEEL_GYRATION_RATIO", 0.6)
+    other = calspan.convert(DATA)
     assert other["bike"]["mF"] != base["bike"]["mF"]
     b0, b1 = Bicycle(base["bike"]), Bicycle(other["bike"])
     v = [5.0, 20.0, 35.0]

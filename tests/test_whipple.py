@@ -1,6 +1,6 @@
 """The Whipple model against the benchmark's 40-digit reference values.
 
-References (``../shared/reference``): ``benchmark_matrices.toml`` (canonical matrices and
+References (``tests/reference``): ``benchmark_matrices.toml`` (canonical matrices and
 critical speeds) and ``benchmark_eigenvalues.csv`` (eigenvalues at 0-10 m/s plus the
 weave and capsize speeds), both from Meijaard et al. (2007), doi:10.1098/rspa.2007.1857,
 recomputed at 40 digits. Tolerances are those of the design: 1e-12 relative to

@@ -1,7 +1,7 @@
 """Motorcycle study: weave and wobble of the Harley-Davidson Electra-Glide (bundled vehicle
-``electra_glide``, converted from the Calspan data by ``tools/electra_glide.py``) with the
+``electra_glide``, converted from the Calspan data by :mod:`bikestab.calspan`) with the
 extended model, 20-45 m/s, marked at 70, 80 and 87 mph, compared with what the Calspan
-study reports (Roland 1973, as recorded in ``shared/reference/electra_glide.toml``).
+study reports (Roland 1973, as recorded in ``bikestab/data/calspan/electra_glide.toml``).
 
 Mode labels: the ``weave``/``wobble`` labels of the mode-tracking layer (``model.sweep``:
 eigenvector composition at fixed label speeds, so they do not depend on the speeds or the
@@ -105,24 +105,12 @@ def saddle_pulse(model: Extended, v: float, saddle: tuple[float, float], t_end: 
 
 def sign_sensitivity(speeds: Any) -> pd.DataFrame:
     """Weave and wobble with the opposite product-of-inertia convention (assumption A3 of
-    tools/electra_glide.py), converted again from the data, rigid front."""
-    import importlib.util
-    import sys
-
-    import tomllib
-
-    root = Path(__file__).resolve().parents[2]
-    spec = importlib.util.spec_from_file_location("electra_glide_tool", root / "tools" / "electra_glide.py")
-    if spec is None or spec.loader is None:  # pragma: no cover
-        raise RuntimeError("tools/electra_glide.py not found (a source checkout is needed)")
-    tool = importlib.util.module_from_spec(spec)
-    sys.modules.setdefault("electra_glide_tool", tool)
-    spec.loader.exec_module(tool)
-    data = tomllib.loads(tool.SOURCE.read_text(encoding="utf-8"))
+    :mod:`bikestab.calspan`), converted again from the bundled data sheet, rigid front."""
+    from bikestab import calspan
     from bikestab.bicycle import Bicycle
     from bikestab.tyres import Tyre
 
-    conv = tool.convert(data, product_sign=+1.0)
+    conv = calspan.convert(calspan.load_sheet(), product_sign=+1.0)
     model = Extended(
         Bicycle(conv["bike"], name="electra_glide_flipped"),
         tyre=Tyre.from_dict(conv["tyre"]),

@@ -1,5 +1,5 @@
 //! Stability table of the extended model (tyres + twist compliance, nominal values of
-//! Doria & Roa 2017) for the bicycles in `shared/reference/`:
+//! Doria & Roa 2017) for the bicycles in `tests/reference/`:
 //!
 //! ```text
 //! cargo run --example extended_table -p bikecore
@@ -22,7 +22,7 @@ type C64 = Complex<f64>;
 
 fn load(name: &str) -> Bicycle {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/reference")
+        .join("../../tests/reference")
         .join(format!("{name}.toml"));
     let text = std::fs::read_to_string(&path)
         .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));

@@ -1,7 +1,7 @@
 //! Solves and time per stability-index run (0-25 m/s, rtol 1e-8) on the reference runs:
 //! the Whipple benchmark, the extended benchmark bicycle with nominal tyres (rigid and
 //! compliant front), and the 2 x 512 runs of the tyre/compliance factorial
-//! (`shared/reference/doria2017_factors.toml`, benchmark and pista_rider, Yates order).
+//! (`tests/reference/doria2017_factors.toml`, benchmark and pista_rider, Yates order).
 //!
 //! `cargo run --release -p bikecore --example solves_probe -- [dump FILE | compare FILE]`
 //! prints the solves by phase; `dump` writes every index of every run to FILE,

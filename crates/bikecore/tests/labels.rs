@@ -107,7 +107,7 @@ fn labels_do_not_depend_on_the_eigenvalue_kernel() {
         }
     }
     // Critical speeds of the benchmark with either kernel: the 40-digit reference values
-    // (Meijaard et al. 2007; shared/reference/benchmark_matrices.toml).
+    // (Meijaard et al. 2007; tests/reference/benchmark_matrices.toml).
     let w = Canonical::new(&Bicycle::benchmark()).unwrap().state_space();
     for solver in [EigenSolver::Hqr, EigenSolver::Nalgebra] {
         let s = sweep(&w, &speeds, &with_solver(solver)).unwrap();

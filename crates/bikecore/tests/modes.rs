@@ -18,10 +18,7 @@ use num_complex::Complex64 as C;
 use std::path::PathBuf;
 
 fn reference(name: &str) -> f64 {
-    let dir = std::env::var("BIKESTAB_REFERENCE_DIR").map_or_else(
-        |_| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/reference"),
-        PathBuf::from,
-    );
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/reference");
     let text = std::fs::read_to_string(dir.join("benchmark_matrices.toml")).unwrap();
     let doc: toml::Table = text.parse().unwrap();
     doc[name].as_float().unwrap()

@@ -1,4 +1,4 @@
-//! The Whipple model against the 40-digit reference files in `../shared/reference/`
+//! The Whipple model against the 40-digit reference files in `tests/reference/`
 //! (Meijaard et al. 2007 benchmark): matrices and eigenvalues to 1e-12 relative to
 //! max(1, |value|), weave and capsize speeds to 1e-10 m/s.
 
@@ -9,10 +9,7 @@ use bikecore::Bicycle;
 use std::path::PathBuf;
 
 fn reference_dir() -> PathBuf {
-    if let Ok(d) = std::env::var("BIKESTAB_REFERENCE_DIR") {
-        return PathBuf::from(d);
-    }
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/reference")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/reference")
 }
 
 fn close(got: f64, want: f64, tol: f64) -> bool {

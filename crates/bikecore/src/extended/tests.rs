@@ -9,7 +9,7 @@ use proptest::prelude::*;
 type C64 = Complex<f64>;
 
 fn reference_dir() -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/reference")
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/reference")
 }
 
 fn eig(a: &DMatrix<f64>) -> Vec<C64> {
@@ -49,7 +49,7 @@ fn nonholonomic_tyre() -> Tyre {
 /// Benchmark eigenvalues from `benchmark_eigenvalues.csv` at speed `v`.
 fn whipple_reference(v: f64) -> Vec<C64> {
     let text = std::fs::read_to_string(reference_dir().join("benchmark_eigenvalues.csv"))
-        .expect("shared/reference/benchmark_eigenvalues.csv beside the repository");
+        .expect("tests/reference/benchmark_eigenvalues.csv");
     for line in text.lines() {
         if line.starts_with('#') || line.starts_with('v') || line.trim().is_empty() {
             continue;
@@ -414,7 +414,7 @@ fn generated_file_is_fresh() {
 /// Parse `NAME = [[a, b], [c, d]]` from `benchmark_matrices.toml`.
 fn benchmark_matrix(name: &str) -> DMatrix<f64> {
     let text = std::fs::read_to_string(reference_dir().join("benchmark_matrices.toml"))
-        .expect("shared/reference/benchmark_matrices.toml");
+        .expect("tests/reference/benchmark_matrices.toml");
     let line = text
         .lines()
         .find(|l| l.split('=').next().map(str::trim) == Some(name))

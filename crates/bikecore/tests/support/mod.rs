@@ -1,6 +1,6 @@
 //! Shared by the Rust tests, examples and benches (included with `#[path]` where it is not
 //! a test): the bundled vehicle files and the 512 runs of the reference factorial, read
-//! from the repository's data and `../shared/reference`.
+//! from the repository's data and `tests/reference`.
 #![allow(dead_code)]
 
 use bikecore::extended::Extended;
@@ -8,9 +8,9 @@ use bikecore::model::StateSpace;
 use bikecore::{Bicycle, Compliance, Tyre};
 use std::path::PathBuf;
 
-/// The shared reference data (`../shared/reference` beside the repository).
+/// The reference data of the tests (`tests/reference` of the repository, shared with pytest).
 pub fn reference_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/reference")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/reference")
 }
 
 /// A TOML number (float or integer) as f64, None when absent.
@@ -52,7 +52,7 @@ pub fn bicycle_from(doc: &toml::Table) -> Bicycle {
     b
 }
 
-/// A reference bicycle (`../shared/reference/NAME.toml`, e.g. `pista_rider`).
+/// A reference bicycle (`tests/reference/NAME.toml`, e.g. `pista_rider`).
 pub fn reference_bicycle(name: &str) -> Bicycle {
     let text = std::fs::read_to_string(reference_dir().join(format!("{name}.toml"))).unwrap();
     bicycle_from(&text.parse().unwrap())
