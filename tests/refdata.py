@@ -1,16 +1,11 @@
-"""Readers for the 40-digit reference files of ``../shared/reference`` (test helpers)."""
+"""Readers for the reference files of ``tests/reference`` (test helpers)."""
 
 from __future__ import annotations
 
-import sys
+import tomllib
 from pathlib import Path
 
 import numpy as np
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 
 def read_eigenvalue_csv(path: Path) -> tuple[np.ndarray, np.ndarray]:

@@ -4,9 +4,9 @@ validation messages."""
 from __future__ import annotations
 
 import math
+import tomllib
 
 import pytest
-import tomllib
 
 from bikestab import Compliance, Tyre
 

@@ -15,7 +15,7 @@ principal moments satisfying the triangle inequalities.
 from __future__ import annotations
 
 import re
-import sys
+import tomllib
 from collections.abc import Mapping
 from importlib import resources
 from pathlib import Path
@@ -24,11 +24,6 @@ from typing import Any
 import numpy as np
 
 from bikestab import _core
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 #: Benchmark parameter names, in the order of every parameter array.
 PARAMETER_NAMES: tuple[str, ...] = tuple(_core.bicycle_names())
@@ -124,7 +119,7 @@ class Bicycle:
     def from_file(cls, path: str | Path) -> Bicycle:
         """Read a parameter file.
 
-        Formats, by extension: ``.toml`` (the layout of ``shared/reference``, or flat
+        Formats, by extension: ``.toml`` (the layout of the bundled vehicle files, or flat
         benchmark names), ``.yml``/``.yaml`` (BicycleParameters' flat parameter sets),
         ``.txt`` (BicycleParameters' ``*Benchmark.txt``: ``name = value+/-uncertainty``).
         Malformed files raise ValueError naming the file and line.

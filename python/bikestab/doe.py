@@ -11,7 +11,7 @@ total (no F or p: the saturated model has no residual).
 from __future__ import annotations
 
 import math
-import sys
+import tomllib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,11 +21,6 @@ import numpy as np
 import pandas as pd
 
 from bikestab import _core
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 _NAMES = _core.parameter_names()
 #: Every parameter a factor may vary: bicycle, tyre and compliance names, and ``c_delta``.

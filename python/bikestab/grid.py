@@ -289,12 +289,8 @@ def grid_from_spec(path: str | Path, checkpoint: str | Path | None = None, threa
         c = [0.04, 0.06, 0.08]                          # explicit levels
         lam = { start = 0.2, stop = 0.4, num = 11 }     # or evenly spaced, stop included
     """
-    import sys
+    import tomllib
 
-    if sys.version_info >= (3, 11):
-        import tomllib
-    else:  # pragma: no cover
-        import tomli as tomllib
     from bikestab.cli import load_bike
 
     p = Path(path)

@@ -18,7 +18,7 @@ wheel centre, stiffness ``k_beta`` and damping ``c_beta``.
 
 from __future__ import annotations
 
-import sys
+import tomllib
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, fields, replace
 from importlib import resources
@@ -27,11 +27,6 @@ from typing import Any
 import numpy as np
 
 from bikestab import _core
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 _NAMES = _core.parameter_names()
 TYRE_NAMES: tuple[str, ...] = tuple(_NAMES["tyre"])

@@ -13,7 +13,7 @@ Any other table, and unknown keys inside these, raise ValueError.
 
 from __future__ import annotations
 
-import sys
+import tomllib
 from importlib import resources
 from pathlib import Path
 from typing import Any, NamedTuple
@@ -21,11 +21,6 @@ from typing import Any, NamedTuple
 from bikestab.bicycle import Bicycle, bundled_names
 from bikestab.extended import Extended
 from bikestab.tyres import Compliance, Tyre
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 
 class Vehicle(NamedTuple):
