@@ -9,6 +9,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 python3 -m pip install -q 'maturin>=1.9.3,<2'
+# `python3 -m maturin` finds its binary in this interpreter's scripts directory; a venv
+# that borrows maturin from system site-packages has it on PATH instead.
+maturin() { if python3 -m maturin --version >/dev/null 2>&1; then python3 -m maturin "$@"; else command maturin "$@"; fi; }
 rm -f dist/bikestab-*.whl
-python3 -m maturin build --release --out dist "$@"
+maturin build --release --out dist "$@"
 ls -l dist/bikestab-*.whl
