@@ -24,6 +24,7 @@ nav:
   - Live explorer: explorer.md
   - Gallery: gallery/index.md
   - Performance: performance.md
+  - Design: design.md
   - API reference: api.md
 markdown_extensions:
   - admonition

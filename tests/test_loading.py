@@ -64,7 +64,7 @@ def test_loading_is_a_leaf() -> None:
 
 
 def test_no_other_module_parses_toml_or_checks_reals_itself() -> None:
-    """The shim and the check are written once: no other module imports tomllib/tomli."""
+    """TOML reading and the real-number check are written once: no other module imports tomllib."""
     offenders = []
     for path in PACKAGE.rglob("*.py"):
         if path.name == "loading.py":
@@ -75,6 +75,4 @@ def test_no_other_module_parses_toml_or_checks_reals_itself() -> None:
             names += [n.module or ""] if isinstance(n, ast.ImportFrom) else []
             if {"tomllib", "tomli"} & {m.split(".")[0] for m in names}:
                 offenders.append(f"{path.relative_to(PACKAGE)}:{n.lineno}")
-    # studies/motorcycle.py's sign_sensitivity reads tools/electra_glide.py's source data;
-    # it is being rewritten on another branch (the self-contained reference data).
-    assert [o for o in offenders if not o.startswith("studies/motorcycle.py")] == []
+    assert offenders == []

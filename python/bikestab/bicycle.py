@@ -214,7 +214,7 @@ class Bicycle:
         Parameters
         ----------
         path : str or pathlib.Path
-            The file. Formats, by extension: ``.toml`` (the layout of ``shared/reference``
+            The file. Formats, by extension: ``.toml`` (the layout of the bundled vehicle files
             and of :meth:`to_toml`, or flat benchmark names), ``.yml``/``.yaml``
             (BicycleParameters' flat parameter sets), ``.txt`` (BicycleParameters'
             ``*Benchmark.txt``: ``name = value+/-uncertainty``). SI units.

@@ -1,7 +1,6 @@
 """What every reader of files and arguments in the package shares, written once.
 
-- :data:`tomllib`: the standard library's TOML parser (Python 3.11+), or its backport
-  ``tomli`` on Python 3.10 (the ``tomli`` dependency of ``pyproject.toml``);
+- :data:`tomllib`: the standard library's TOML parser (the package needs Python 3.11+);
 - :func:`parse_toml` and :func:`read_toml`: a TOML document, or a ValueError that names the
   file (``PATH: malformed TOML: ...``, ``no such WHAT: PATH``);
 - :func:`is_real` and :func:`real_number`: the check that a value (read from a file or
@@ -13,16 +12,11 @@ A leaf: it imports nothing from ``bikestab``, so every module can use it.
 
 from __future__ import annotations
 
-import sys
+import tomllib
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - Python 3.10
-    import tomli as tomllib
 
 __all__ = ["is_real", "parse_toml", "read_toml", "real_number", "tomllib"]
 

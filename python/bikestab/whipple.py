@@ -179,7 +179,7 @@ class Whipple(ModalAnalysis):
         Examples
         --------
         The benchmark's published values (Meijaard et al. 2007; 40-digit values in
-        ``shared/reference/benchmark_matrices.toml``):
+        ``tests/reference/benchmark_matrices.toml`` of the repository):
 
         >>> cm = Whipple(Bicycle.benchmark()).canonical_matrices()
         >>> cm.C1.round(6).tolist()
