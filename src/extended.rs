@@ -194,7 +194,7 @@ impl PyExtendedModel {
         spec: Bound<'py, PyDict>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let model = attached(|| Ok(bikecore::sim::SimModel::extended(&self.inner)))?;
-        crate::sim::run(py, model, &spec)
+        crate::sim_spec::run(py, model, &spec)
     }
 
     fn __repr__(&self) -> String {

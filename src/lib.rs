@@ -16,6 +16,7 @@ mod extended;
 mod modes;
 mod options;
 mod sim;
+mod sim_spec;
 mod whipple;
 
 use pyo3::prelude::*;

@@ -48,7 +48,7 @@
 //! registers (the lane type of `lanes.rs`). The Hessenberg reduction and the QR iteration
 //! run on the group at once, the deflation scan, the shifts and the start-row search
 //! lane-wise too (`lockstep.rs`); where the lanes disagree they catch up, finish a sweep
-//! lane by lane, or the group splits (`regroup.rs`).
+//! lane by lane, or the group splits (`lockstep.rs`, its second half).
 //!
 //! Invariants: each lane performs exactly the scalar operations of a call with its
 //! speed alone (Rust never contracts `a * b + c` into a fused multiply-add, so AVX2
@@ -63,7 +63,6 @@ mod hessenberg;
 mod lanes;
 mod lockstep;
 mod qr;
-mod regroup;
 mod sweep;
 pub mod synthetic;
 #[cfg(test)]

@@ -7,7 +7,7 @@
 //! [`super::sweep`].
 //!
 //! [`Qr`] holds `dlahqr`'s loop variables so that the sweeps of independent matrices can
-//! be interleaved ([`super::regroup`]) or run in lockstep ([`super::lockstep`]) with each
+//! be interleaved ([`super::lockstep`], its regrouping half) or run in lockstep ([`super::lockstep`]) with each
 //! matrix still taking exactly its own sequence of decisions.
 
 use super::lanes::MatView;
