@@ -9,4 +9,4 @@ import importlib.util
 from bikestab._moved import MOVED
 
 collect_ignore = [] if importlib.util.find_spec("starlette") else ["python/bikestab/explorer/app.py"]
-collect_ignore += [f"python/{old.replace('.', '/')}" for old in MOVED]
+collect_ignore += [f"python/{old.replace('.', '/')}.py" for old in MOVED]

@@ -1,10 +1,7 @@
 """The modules that moved into :mod:`bikestab.studies` and :mod:`bikestab.cli`, and the
 deprecated aliases left at their old import paths.
 
-Each old path (``bikestab.grid``, ...) is a package directory holding only an
-``__init__.py`` that calls :func:`alias`, not a file of the old name: with a file at the
-old name git would see a modified file and a new one instead of a rename, and edits that
-other branches make to the old file would no longer follow it to its new place.
+Each old path (``bikestab.grid``, ...) is a three-line module that calls :func:`alias`.
 """
 
 from __future__ import annotations
@@ -51,7 +48,7 @@ def alias(old: str) -> None:
 
     Examples
     --------
-    >>> MOVED["bikestab.grid"]  # bikestab/grid/__init__.py calls alias("bikestab.grid")
+    >>> MOVED["bikestab.grid"]  # bikestab/grid.py calls alias("bikestab.grid")
     'bikestab.studies.grid'
     """
     new = MOVED[old]
