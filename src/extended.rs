@@ -26,17 +26,6 @@ fn extended_state_names(rigid_front: bool) -> Vec<&'static str> {
     }
 }
 
-fn finite_speeds(v: &[f64]) -> bikecore::Result<()> {
-    match v.iter().find(|x| !x.is_finite()) {
-        Some(x) => Err(BikestabError::invalid(
-            "speeds",
-            *x,
-            "every speed must be finite",
-        )),
-        None => Ok(()),
-    }
-}
-
 /// Eigenvalues of state spaces at speeds: (n_models, n_speeds, n_states), GIL released.
 fn eigenvalues_of<'py>(
     py: Python<'py>,
@@ -112,7 +101,7 @@ impl PyExtendedModel {
         let model = &self.inner;
         let n = model.n_states();
         let out = attached(|| {
-            finite_speeds(&v)?;
+            bikecore::checks::finite_speeds("speeds", &v)?;
             let mut buf = vec![0.0; v.len() * n * n];
             for (k, &s) in v.iter().enumerate() {
                 model.state_matrix_into(s, &mut buf[k * n * n..(k + 1) * n * n]);

@@ -286,13 +286,7 @@ fn study_indexes<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let models = attached(|| sets.state_spaces(kind.0))?;
     let opts = attached(|| {
-        if !(v_min.is_finite() && v_max.is_finite() && v_min < v_max) {
-            return Err(BikestabError::invalid(
-                "v_max",
-                v_max,
-                format!("need finite v_min < v_max (v_min = {v_min})"),
-            ));
-        }
+        bikecore::checks::speed_range(v_min, v_max)?;
         if !(rtol > 0.0 && rtol < 1.0) {
             return Err(BikestabError::invalid("rtol", rtol, "must lie in (0, 1)"));
         }

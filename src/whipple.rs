@@ -6,24 +6,13 @@ use crate::convert::{bicycles, mat, one_bicycle};
 use bikecore::critical::CriticalSpeed;
 use bikecore::eig::whipple_eigenvalues_batch;
 use bikecore::whipple::{Canonical, CharPoly};
-use bikecore::{Bicycle, BikestabError};
+use bikecore::Bicycle;
 use num_complex::Complex64;
 use numpy::ndarray::{Array2, Array3};
 use numpy::{IntoPyArray, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::borrow::Cow;
-
-fn finite_speeds(v: &[f64]) -> bikecore::Result<()> {
-    match v.iter().find(|x| !x.is_finite()) {
-        Some(x) => Err(BikestabError::invalid(
-            "speeds",
-            *x,
-            "every speed must be finite",
-        )),
-        None => Ok(()),
-    }
-}
 
 /// Benchmark parameter names in the order every parameter array uses.
 #[pyfunction]
@@ -99,7 +88,7 @@ fn whipple_state_matrices<'py>(
 ) -> PyResult<Bound<'py, PyArray3<f64>>> {
     let c = attached(|| Canonical::new(&one_bicycle(&params)?))?;
     let v = speeds.as_array();
-    attached(|| finite_speeds(v.as_slice().unwrap_or(&v.to_vec())))?;
+    attached(|| bikecore::checks::finite_speeds("speeds", v.as_slice().unwrap_or(&v.to_vec())))?;
     let out = Array3::from_shape_fn((v.len(), 4, 4), |(k, i, j)| c.state_matrix(v[k])[i][j]);
     Ok(out.into_pyarray(py))
 }
@@ -166,13 +155,7 @@ fn whipple_critical_speeds<'py>(
     v_max: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let crit = attached(|| {
-        if !(v_min.is_finite() && v_max.is_finite() && v_min < v_max) {
-            return Err(BikestabError::invalid(
-                "v_max",
-                v_max,
-                format!("need finite v_min < v_max (v_min = {v_min})"),
-            ));
-        }
+        bikecore::checks::speed_range(v_min, v_max)?;
         CharPoly::new(&Canonical::new(&one_bicycle(&params)?)?).critical_speeds(v_min, v_max)
     })?;
     let d = PyDict::new(py);
