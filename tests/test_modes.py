@@ -8,13 +8,16 @@ quadrature (30 digits) of the real parts of the roots of
 
 from __future__ import annotations
 
+import math
+
 import mpmath as mp
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from bikestab import Bicycle, Whipple
+import bikestab
+from bikestab import Bicycle, Whipple, studies
 
 from refdata import read_toml
 
@@ -205,3 +208,15 @@ def test_indexes_agree_within_tolerance(changes):
         assert abs(crit[("weave", "stabilises")] - exact.weave_speed) < SPEED_TOL
     if np.isfinite(exact.capsize_speed):
         assert abs(crit[("capsize", "destabilises")] - exact.capsize_speed) < SPEED_TOL
+
+
+def test_an_empty_self_stable_range_is_plus_zero():
+    """electra_glide (its own tyres) is never self-stable in 0-25 m/s: the range is 0.0, not
+    -0.0 (Rust's ``Sum for f64`` starts at -0.0, which CSV files and the explorer print)."""
+    ix = bikestab.Vehicle.named("electra_glide").model("extended").indexes(0.0, 25.0)
+    assert len(ix.self_stable_intervals) == 0 and ix.self_stability_range == 0.0
+    assert math.copysign(1.0, ix.self_stability_range) == 1.0
+    summary = studies.evaluate_points("whipple", Bicycle.benchmark().values[None, :], None, None, None,
+                                      np.zeros(1), 0.0, 1.0)  # fmt: skip
+    assert summary["self_stability_range"][0] == 0.0
+    assert math.copysign(1.0, float(summary["self_stability_range"][0])) == 1.0

@@ -407,7 +407,8 @@ pub struct WhippleSummary {
 impl WhippleSummary {
     /// Total length of the self-stable intervals [m/s].
     pub fn self_stability_range(&self) -> f64 {
-        self.intervals.iter().map(|(a, b)| b - a).sum()
+        // fold from +0.0: `Sum for f64` starts at -0.0, which an empty range would print.
+        self.intervals.iter().fold(0.0, |s, (a, b)| s + (b - a))
     }
 }
 

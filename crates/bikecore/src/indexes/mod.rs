@@ -190,7 +190,8 @@ pub fn indexes(ss: &StateSpace, opts: &IndexOptions) -> Result<Indexes> {
         capsize_area: area(1),
         wobble_area: area(2),
         self_stability_area: total[3],
-        self_stability_range: intervals.iter().map(|(x, y)| y - x).sum(),
+        // fold from +0.0: `Sum for f64` starts at -0.0, which an empty range would print.
+        self_stability_range: intervals.iter().fold(0.0, |s, (x, y)| s + (y - x)),
         self_stable_intervals: intervals,
         weave_unstable: unstable(0),
         capsize_unstable: unstable(1),
