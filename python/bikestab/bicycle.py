@@ -14,7 +14,7 @@ principal moments satisfying the triangle inequalities.
 
 from __future__ import annotations
 
-import re
+import warnings
 from collections.abc import Mapping
 from importlib import resources
 from pathlib import Path
@@ -22,8 +22,9 @@ from typing import Any
 
 import numpy as np
 
+from bikestab import _bpcompat as _bp
 from bikestab import _core
-from bikestab.errors import invalid
+from bikestab.errors import InvalidParameterError, ParameterFileWarning, invalid
 from bikestab.loading import parse_toml
 from bikestab.loading import real_number as _as_float
 
@@ -85,6 +86,17 @@ class Bicycle:
         inertias [kg m^2], ``lam`` [rad], ``g`` [m/s^2].
     name : str, optional
         A label used in tables, titles and files (default ``"bicycle"``).
+    uncertainty : Mapping[str, float], optional
+        Standard uncertainties of some parameters (same units as the values, >= 0). A value
+        that is an ``uncertainties`` number (``.nominal_value``, ``.std_dev``) gives its
+        own. Kept, not used in any computation: :attr:`uncertainty`, ``to_dict(uncertainty=True)``.
+    strict : bool, optional
+        If False (default), inertias that violate a triangle inequality by no more than
+        ``k = 3`` combined standard uncertainties of the inequality's margin (first-order
+        propagation of the stated uncertainties of the body's inertias) are reported as
+        measurement error: the core has no relaxed validation yet (``Bicycle::from_slice``
+        always checks), so such a set raises an error saying so instead of loading with a
+        :class:`~bikestab.errors.ParameterFileWarning`. If True, the core's error as is.
 
     Raises
     ------
@@ -102,9 +114,16 @@ class Bicycle:
     0.06
     """
 
-    __slots__ = ("_values", "name")
+    __slots__ = ("_uncertainty", "_values", "name")
 
-    def __init__(self, values: Mapping[str, float], name: str = "bicycle") -> None:
+    def __init__(
+        self,
+        values: Mapping[str, Any],
+        name: str = "bicycle",
+        uncertainty: Mapping[str, float] | None = None,
+        strict: bool = False,
+    ) -> None:
+        values, stds = _bp.split_ufloats(values)
         missing = [k for k in PARAMETER_NAMES if k not in values]
         unknown = [k for k in values if k not in PARAMETER_NAMES]
         if unknown:
@@ -112,14 +131,47 @@ class Bicycle:
         if missing:
             raise invalid(missing[0], None, "required", f"missing parameter(s): {', '.join(missing)}")
         vals = np.array([_as_float(k, values[k]) for k in PARAMETER_NAMES], dtype=float)
+        stds.update({k: _as_float(f"uncertainty[{k!r}]", v) for k, v in (uncertainty or {}).items()})
+        bad = [k for k in stds if k not in PARAMETER_NAMES]
+        if bad:
+            raise invalid(
+                f"uncertainty[{bad[0]!r}]", stds[bad[0]], PARAMETER_NAMES, f"uncertainty of unknown parameter(s) {bad}"
+            )
+        neg = [k for k, v in stds.items() if not (v >= 0 and np.isfinite(v))]
+        if neg:
+            raise invalid(f"uncertainty[{neg[0]!r}]", stds[neg[0]], "a finite standard uncertainty >= 0")
+        if not strict:
+            within = [
+                t for t in _bp.triangle_violations(dict(zip(PARAMETER_NAMES, vals, strict=True)), stds) if t.within
+            ]
+            if within:
+                # Within measurement error: this would load with a ParameterFileWarning, but the
+                # Rust core rejects every violation and has no relaxed validation flag yet.
+                raise invalid(
+                    within[0].body + " inertia",
+                    within[0].margin,
+                    "the triangle inequalities",
+                    f"{within[0].describe()}: within measurement error, but bikestab's core "
+                    "validation cannot be relaxed yet (it rejects every triangle violation), so this "
+                    "set cannot be loaded; pass strict=True for the core's own error",
+                )
         _core.validate_bicycles(vals.reshape(1, -1))
         vals.flags.writeable = False
         self._values = vals
+        self._uncertainty = {k: stds[k] for k in PARAMETER_NAMES if k in stds}
         self.name = name
 
     # -- construction -------------------------------------------------------------
     @classmethod
-    def from_dict(cls, params: Mapping[str, Any], name: str | None = None) -> Bicycle:
+    def from_dict(
+        cls,
+        params: Mapping[str, Any],
+        name: str | None = None,
+        *,
+        uncertainty: Mapping[str, float] | None = None,
+        strict: bool = False,
+        extra: str = "error",
+    ) -> Bicycle:
         """Build from flat benchmark names or the nested TOML layout.
 
         Parameters
@@ -128,9 +180,18 @@ class Bicycle:
             Flat benchmark names (``w, c, lam, g, rR, mR, ...``) or the nested TOML layout
             (``rear_wheel.r``, ``rear_frame.Ixz``, ...), in SI units; the metadata keys
             ``name, v, units, description, source`` and the vehicle tables ``tyre,
-            compliance, steering, saddle`` are ignored.
+            compliance, steering, saddle`` are ignored. Values may be ``uncertainties``
+            numbers (their ``std_dev`` is kept); an ``uncertainty`` key maps names to
+            standard uncertainties (as :meth:`to_dict` writes it).
         name : str, optional
             The bicycle's name (default ``params["name"]`` or ``"bicycle"``).
+        uncertainty : Mapping[str, float], optional
+            Standard uncertainties by name (override those of the values).
+        strict : bool, optional
+            See :class:`Bicycle` (triangle violations within measurement error).
+        extra : {"error", "warn"}, optional
+            Unknown flat names: an error (default), or ignored with a
+            :class:`~bikestab.errors.ParameterFileWarning` naming them.
 
         Returns
         -------
@@ -153,9 +214,57 @@ class Bicycle:
         Traceback (most recent call last):
         ...
         bikestab.InvalidParameterError: unknown parameter rear_wheel.x; allowed in [rear_wheel]: r, m, Ixx, Iyy
+        >>> Bicycle.from_dict(d, uncertainty={"w": 0.002}).uncertainty
+        {'w': 0.002}
         """
+        if extra not in ("error", "warn"):
+            raise invalid("extra", extra, ("error", "warn"))
+        params = dict(params)
+        stds = dict(params.pop("uncertainty", None) or {})
+        stds.update(uncertainty or {})
         flat = _flatten(params)
-        return cls(flat, name=name or str(params.get("name", "bicycle")))
+        if extra == "warn":
+            flat = _drop_extra(flat, "parameter dict")
+        return cls(flat, name=name or str(params.get("name", "bicycle")), uncertainty=stds, strict=strict)
+
+    @classmethod
+    def from_bicycleparameters(cls, obj: Any, name: str | None = None, *, strict: bool = False) -> Bicycle:
+        """Build from a BicycleParameters object or parameter dict.
+
+        Parameters
+        ----------
+        obj : bicycleparameters.Bicycle, ParameterSet or Mapping
+            A BP ``Bicycle`` (its benchmark parameters, ``uncertainties`` numbers whose
+            ``std_dev`` is kept), a ``Meijaard2007ParameterSet`` (or a parameter set that
+            converts itself to ``Meijaard2007``, e.g. ``Moore2019ParameterSet``), or a dict
+            of benchmark names to floats or ufloats. BP's extra names (``v``, ``IRzz``,
+            ``yB``, ...) are ignored with a :class:`~bikestab.errors.ParameterFileWarning`.
+        name : str, optional
+            The name (default the BP bicycle's name, else ``"bicycle"``).
+        strict : bool, optional
+            See :class:`Bicycle` (triangle violations within measurement error).
+
+        Returns
+        -------
+        Bicycle
+            The validated parameter set, with the uncertainties the source gives.
+
+        Raises
+        ------
+        TypeError
+            On an object of another kind.
+        ValueError
+            On a missing or invalid parameter.
+
+        Examples
+        --------
+        >>> d = Bicycle.benchmark().to_dict()
+        >>> Bicycle.from_bicycleparameters(d) == Bicycle.benchmark()
+        True
+        """
+        values, bp_name = _bp.bp_object_values(obj)
+        flat = _drop_extra({k: v for k, v in values.items() if k != "v"}, "bicycleparameters input")
+        return cls(flat, name=name or bp_name or "bicycle", strict=strict)
 
     @classmethod
     def benchmark(cls) -> Bicycle:
@@ -208,7 +317,7 @@ class Bicycle:
         return cls._from_toml_text(path.read_text(encoding="utf-8"), f"bundled {name}", name)
 
     @classmethod
-    def from_file(cls, path: str | Path) -> Bicycle:
+    def from_file(cls, path: str | Path, *, strict: bool = False) -> Bicycle:
         """Read a parameter file.
 
         Parameters
@@ -218,12 +327,19 @@ class Bicycle:
             and of :meth:`to_toml`, or flat benchmark names), ``.yml``/``.yaml``
             (BicycleParameters' flat parameter sets), ``.txt`` (BicycleParameters'
             ``*Benchmark.txt``: ``name = value+/-uncertainty``). SI units.
+        strict : bool, optional
+            See :class:`Bicycle` (triangle violations within measurement error).
 
         Returns
         -------
         Bicycle
             Named after the file's ``name`` key, else the file stem (without
-            ``Benchmark`` for ``.txt``).
+            ``Benchmark`` for ``.txt``). The ``+/-`` uncertainties of a ``.txt`` file are
+            kept (:attr:`uncertainty`). BicycleParameters' files (``.txt``, ``.yml``: flat,
+            or ``parameterization:`` / ``values:`` with ``benchmark`` or ``principal``, the
+            latter converted by ``bicycleparameters``) may carry names bikestab does not
+            use (``IRzz``, ``yB``, ...): they are ignored with a
+            :class:`~bikestab.errors.ParameterFileWarning` naming them.
 
         Raises
         ------
@@ -248,23 +364,23 @@ class Bicycle:
         suffix = p.suffix.lower()
         stem = p.stem
         if suffix == ".toml":
-            return cls._from_toml_text(text, str(p), stem)
+            return cls._from_toml_text(text, str(p), stem, strict)
         if suffix in (".yml", ".yaml"):
-            return cls._from_yaml_text(text, str(p), stem)
+            return cls._from_yaml_text(text, str(p), stem, strict)
         if suffix == ".txt":
-            return cls._from_benchmark_txt(text, str(p), stem.removesuffix("Benchmark") or stem)
+            return cls._from_benchmark_txt(text, str(p), stem.removesuffix("Benchmark") or stem, strict)
         raise ValueError(f"{p}: unknown parameter file type {suffix!r} (use .toml, .yml or .txt)")
 
     @classmethod
-    def _from_toml_text(cls, text: str, where: str, default_name: str) -> Bicycle:
+    def _from_toml_text(cls, text: str, where: str, default_name: str, strict: bool = False) -> Bicycle:
         doc = parse_toml(text, where)
         try:
-            return cls.from_dict(doc, name=str(doc.get("name", default_name)))
+            return cls.from_dict(doc, name=str(doc.get("name", default_name)), strict=strict)
         except (ValueError, TypeError) as e:
-            raise type(e)(f"{where}: {e}") from None
+            raise _located(e, where) from None
 
     @classmethod
-    def _from_yaml_text(cls, text: str, where: str, default_name: str) -> Bicycle:
+    def _from_yaml_text(cls, text: str, where: str, default_name: str, strict: bool = False) -> Bicycle:
         import yaml
 
         try:
@@ -274,13 +390,16 @@ class Bicycle:
         if not isinstance(doc, dict):
             raise ValueError(f"{where}: expected a mapping of parameter names to values")
         try:
-            return cls.from_dict(doc, name=str(doc.get("name", default_name)))
+            values = _bp.unwrap_bp_yaml(doc, where)
+            flat = _drop_extra({k: v for k, v in _flatten(values).items() if k not in _IGNORED_KEYS}, where)
+            return cls(flat, name=str(doc.get("name", default_name)), strict=strict)
         except (ValueError, TypeError) as e:
-            raise type(e)(f"{where}: {e}") from None
+            raise _located(e, where) from None
 
     @classmethod
-    def _from_benchmark_txt(cls, text: str, where: str, default_name: str) -> Bicycle:
+    def _from_benchmark_txt(cls, text: str, where: str, default_name: str, strict: bool = False) -> Bicycle:
         values: dict[str, float] = {}
+        stds: dict[str, float] = {}
         for lineno, raw in enumerate(text.splitlines(), start=1):
             line = raw.split("#", 1)[0].strip()
             if not line:
@@ -290,7 +409,7 @@ class Bicycle:
             try:
                 if not sep or not key:
                     raise ValueError
-                value = _txt_value(rest)
+                value, std = _bp.txt_value(rest)
             except ValueError:
                 raise ValueError(
                     f"{where}, line {lineno}: expected 'name = value' or 'name = value+/-uncertainty', got {raw!r}"
@@ -298,10 +417,13 @@ class Bicycle:
             if key in values:
                 raise ValueError(f"{where}, line {lineno}: {key} given twice")
             values[key] = value
+            if std is not None:
+                stds[key] = std
         try:
-            return cls.from_dict(values, name=default_name)
+            flat = _drop_extra({k: v for k, v in values.items() if k not in _IGNORED_KEYS}, where)
+            return cls(flat, name=default_name, uncertainty={k: v for k, v in stds.items() if k in flat}, strict=strict)
         except (ValueError, TypeError) as e:
-            raise type(e)(f"{where}: {e}") from None
+            raise _located(e, where) from None
 
     # -- access -------------------------------------------------------------------
     def __getitem__(self, key: str) -> float:
@@ -318,21 +440,43 @@ class Bicycle:
         """
         return self._values
 
-    def to_dict(self) -> dict[str, float]:
+    @property
+    def uncertainty(self) -> dict[str, float]:
+        """Standard uncertainties the source gave, by parameter name [SI units].
+
+        dict[str, float]: only the names that have one (a copy). Read from ``+/-`` in
+        ``.txt`` files, ``uncertainties`` numbers, or ``uncertainty=``; :meth:`replace`
+        drops the uncertainty of each parameter it changes.
+        """
+        return dict(self._uncertainty)
+
+    def to_dict(self, uncertainty: bool = False) -> dict[str, Any]:
         """The parameters as a plain dictionary.
+
+        Parameters
+        ----------
+        uncertainty : bool, optional
+            If True, add the key ``"uncertainty"``: the dict of :attr:`uncertainty`
+            (:meth:`from_dict` reads it back).
 
         Returns
         -------
         dict[str, float]
-            The 26 flat benchmark names of :data:`PARAMETER_NAMES` to their values [SI units].
+            The 26 flat benchmark names of :data:`PARAMETER_NAMES` to their values [SI units]
+            (and ``"uncertainty"`` if asked for).
 
         Examples
         --------
         >>> d = Bicycle.benchmark().to_dict()
         >>> len(d), d["rF"], d["IBxz"]
         (26, 0.35, 2.4)
+        >>> Bicycle.from_dict(d, uncertainty={"c": 0.001}).to_dict(uncertainty=True)["uncertainty"]
+        {'c': 0.001}
         """
-        return {k: float(v) for k, v in zip(PARAMETER_NAMES, self._values, strict=True)}
+        out: dict[str, Any] = {k: float(v) for k, v in zip(PARAMETER_NAMES, self._values, strict=True)}
+        if uncertainty:
+            out["uncertainty"] = self.uncertainty
+        return out
 
     def replace(self, **changes: float) -> Bicycle:
         """A copy with some parameters changed (validated).
@@ -345,7 +489,8 @@ class Bicycle:
         Returns
         -------
         Bicycle
-            The changed copy, with the same name.
+            The changed copy, with the same name; a changed parameter loses its
+            uncertainty, the others keep theirs.
 
         Raises
         ------
@@ -363,7 +508,8 @@ class Bicycle:
         if unknown:
             raise _unknown(unknown, changes, PARAMETER_NAMES)
         d.update(changes)
-        return Bicycle(d, name=self.name)
+        kept = {k: u for k, u in self._uncertainty.items() if k not in changes}
+        return Bicycle(d, name=self.name, uncertainty=kept)
 
     def add_mass(
         self,
@@ -436,7 +582,7 @@ class Bicycle:
         values = _core.design_add_mass(
             self._values.reshape(1, -1), body, _as_float("m", m), _as_float("x", x), _as_float("z", z), tensor
         )
-        return Bicycle(dict(zip(PARAMETER_NAMES, values, strict=True)), name=self.name)
+        return self._changed(values)
 
     def add_hub_motor(self, wheel: str = "rear", m: float = 0.0, Ixx: float = 0.0, Iyy: float = 0.0) -> Bicycle:  # noqa: N803
         """A copy with a hub motor in a wheel.
@@ -480,7 +626,13 @@ class Bicycle:
             _as_float("Ixx", Ixx),
             _as_float("Iyy", Iyy),
         )
-        return Bicycle(dict(zip(PARAMETER_NAMES, values, strict=True)), name=self.name)
+        return self._changed(values)
+
+    def _changed(self, values: Any) -> Bicycle:
+        """A copy with new values; uncertainties kept for the values that did not change."""
+        new = dict(zip(PARAMETER_NAMES, (float(v) for v in values), strict=True))
+        kept = {k: u for k, u in self._uncertainty.items() if new[k] == self[k]}
+        return Bicycle(new, name=self.name, uncertainty=kept)
 
     def to_toml(self) -> str:
         """The parameter set as text in the nested TOML layout that :meth:`from_file` reads.
@@ -514,24 +666,32 @@ class Bicycle:
         return hash(self._values.tobytes())
 
     def __repr__(self) -> str:
-        return f"Bicycle({self.name!r}, w={self['w']}, c={self['c']}, lam={self['lam']:.6g}, ...)"
+        def show(k: str) -> str:
+            u = self._uncertainty.get(k)
+            return f"{k}={self[k]:.6g}" + (f"+/-{u:.2g}" if u is not None else "")
+
+        more = f", {len(self._uncertainty)} with uncertainty" if self._uncertainty else ""
+        return f"Bicycle({self.name!r}, {show('w')}, {show('c')}, {show('lam')}, ...{more})"
 
 
-#: A value as the ``uncertainties`` package prints it: ``0.5+/-0.1``, ``0.5 +/- 0.1``,
-#: ``0.5``, or with a shared exponent ``(1.20+/-0.10)e-05``.
-_UFLOAT = re.compile(r"^\(\s*([^()]+?)\s*\+/-\s*[^()]+\)\s*([eE][-+]?\d+)$|^([^()]+?)(?:\s*\+/-.*)?$")
+def _located(e: Exception, where: str) -> Exception:
+    """``e`` with ``where`` (the file) in front of its message; an InvalidParameterError
+    keeps its field, value and allowed range."""
+    if isinstance(e, InvalidParameterError):
+        return invalid(e.field, e.value, e.allowed, f"{where}: {e}")
+    return type(e)(f"{where}: {e}")
 
 
-def _txt_value(text: str) -> float:
-    """The nominal value of one BicycleParameters text value; several comma-separated
-    values are averaged, as ``bicycleparameters.io.load_parameter_text_file`` does."""
-    values = []
-    for item in text.split(","):
-        m = _UFLOAT.match(item.strip())
-        if m is None:
-            raise ValueError(item)
-        values.append(float(m[1] + m[2]) if m[1] is not None else float(m[3]))
-    return float(np.mean(values))
+def _drop_extra(flat: Mapping[str, Any], where: str) -> dict[str, Any]:
+    """``flat`` without names bikestab does not use, with a ParameterFileWarning naming them."""
+    extra = [k for k in flat if k not in PARAMETER_NAMES]
+    if extra:
+        warnings.warn(
+            f"{where}: ignored parameter(s) bikestab does not use: {', '.join(extra)}",
+            ParameterFileWarning,
+            stacklevel=3,
+        )
+    return {k: v for k, v in flat.items() if k in PARAMETER_NAMES}
 
 
 def _flatten(params: Mapping[str, Any]) -> dict[str, Any]:

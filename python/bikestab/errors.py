@@ -17,12 +17,23 @@ mB -1.0
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from typing import Any
 
 from bikestab._core import InvalidParameterError
 
-__all__ = ["InvalidParameterError", "invalid"]
+__all__ = ["InvalidParameterError", "ParameterFileWarning", "invalid", "not_a_bicycle"]
+
+
+class ParameterFileWarning(UserWarning):
+    """A parameter source was read with something left out: names bikestab does not use
+    (e.g. BicycleParameters' ``IRzz``, ``yB``) are ignored, and the message names them.
+
+    Examples
+    --------
+    >>> issubclass(ParameterFileWarning, UserWarning)
+    True
+    """
 
 
 def invalid(
@@ -51,3 +62,33 @@ def invalid(
     err.value = value
     err.allowed = allowed
     return err
+
+
+def not_a_bicycle(what: str, obj: Any) -> TypeError:
+    """The TypeError for ``obj`` given where a :class:`Bicycle` is needed.
+
+    Parameters
+    ----------
+    what : str
+        What needs the bicycle, e.g. ``"Whipple"``, ``"bike"``.
+    obj : Any
+        The object given; for a BicycleParameters object or a mapping the message says
+        how to convert it (:meth:`Bicycle.from_bicycleparameters`, :meth:`Bicycle.from_dict`).
+
+    Returns
+    -------
+    TypeError
+        To raise.
+
+    Examples
+    --------
+    >>> print(not_a_bicycle("Whipple", {"w": 1.0}))
+    Whipple needs a bikestab.Bicycle, got dict: convert it with bikestab.Bicycle.from_dict(...)
+    """
+    kind = type(obj)
+    message = f"{what} needs a bikestab.Bicycle, got {kind.__name__}"
+    if kind.__module__.split(".")[0] == "bicycleparameters":
+        message += f" from {kind.__module__}: convert it with bikestab.Bicycle.from_bicycleparameters(...)"
+    elif isinstance(obj, Mapping):
+        message += ": convert it with bikestab.Bicycle.from_dict(...)"
+    return TypeError(message)

@@ -21,6 +21,7 @@ import numpy as np
 
 from bikestab import _core
 from bikestab.bicycle import Bicycle
+from bikestab.errors import not_a_bicycle
 from bikestab.modes import ModalAnalysis
 from bikestab.tyres import Compliance, Tyre
 
@@ -84,7 +85,7 @@ class Extended(ModalAnalysis):
         c_delta: float = 0.0,
     ) -> None:
         if not isinstance(bike, Bicycle):
-            raise TypeError(f"Extended needs a Bicycle, got {type(bike).__name__}")
+            raise not_a_bicycle("Extended", bike)
         if tyre is None:
             tyre = Tyre.nominal()
         if isinstance(tyre, Tyre):

@@ -34,6 +34,7 @@ from types import MappingProxyType
 from typing import Any
 
 from bikestab.bicycle import Bicycle, bundled_names
+from bikestab.errors import not_a_bicycle
 from bikestab.extended import Extended
 from bikestab.kinds import check_kind
 from bikestab.loading import parse_toml, real_number
@@ -110,7 +111,7 @@ class Vehicle:
 
     def __post_init__(self) -> None:
         if not isinstance(self.bike, Bicycle):
-            raise TypeError(f"bike must be a Bicycle, got {type(self.bike).__name__}")
+            raise not_a_bicycle("Vehicle.bike", self.bike)
         for name in ("front_tyre", "rear_tyre"):
             if not isinstance(getattr(self, name), Tyre):
                 raise TypeError(f"{name} must be a Tyre, got {type(getattr(self, name)).__name__}")

@@ -16,6 +16,7 @@ import numpy as np
 
 from bikestab import _core
 from bikestab.bicycle import Bicycle, as_parameter_array
+from bikestab.errors import not_a_bicycle
 from bikestab.modes import ModalAnalysis
 
 
@@ -163,7 +164,7 @@ class Whipple(ModalAnalysis):
 
     def __init__(self, bike: Bicycle) -> None:
         if not isinstance(bike, Bicycle):
-            raise TypeError(f"Whipple needs a Bicycle, got {type(bike).__name__}")
+            raise not_a_bicycle("Whipple", bike)
         self.bike = bike
         self._params = bike.values.reshape(1, -1)
 

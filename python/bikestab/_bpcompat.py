@@ -1,0 +1,213 @@
+"""BicycleParameters (BP) interoperability: ufloats, BP's YAML layouts, BP objects, and the
+measured-inertia triangle check with its uncertainty tolerance.
+
+Kept out of :mod:`bikestab.bicycle` (which calls it) so that module stays small; nothing
+here imports :mod:`bikestab.bicycle`. ``uncertainties`` and ``bicycleparameters`` are
+never imported here at module level: ufloats are recognised by duck typing
+(``.nominal_value`` and ``.std_dev``), and ``bicycleparameters`` is imported only to convert
+its ``principal`` parameterization, which needs its own conversion code.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+#: Keys of BP's YAML files that describe the file, not the bicycle (ignored silently).
+BP_METADATA = frozenset({"parameterization", "parameters", "rider", "description"})
+#: Keys only BP's ``principal`` (Moore 2019) parameterization has.
+_PRINCIPAL_MARKERS = frozenset({"alphaD", "alphaH", "alphaP", "kDaa", "mD", "mP"})
+#: k of the triangle tolerance: a violation within k combined standard uncertainties
+#: counts as measurement error.
+TRIANGLE_K = 3.0
+#: Inertia parameters of each body, as (Ixx, Iyy, Izz, Ixz); the wheels are axisymmetric
+#: (Izz = Ixx) with no product of inertia.
+_BODY_INERTIA = {
+    "rear wheel": ("IRxx", "IRyy", "IRxx", None),
+    "rear frame": ("IBxx", "IByy", "IBzz", "IBxz"),
+    "front frame": ("IHxx", "IHyy", "IHzz", "IHxz"),
+    "front wheel": ("IFxx", "IFyy", "IFxx", None),
+}
+
+
+#: A value as the ``uncertainties`` package prints it: ``0.5+/-0.1``, ``0.5 +/- 0.1``,
+#: ``0.5``, or with a shared exponent ``(1.20+/-0.10)e-05``.
+_UFLOAT = re.compile(r"^\(\s*([^()]+?)\s*\+/-\s*[^()]+\)\s*([eE][-+]?\d+)$|^([^()]+?)(?:\s*\+/-.*)?$")
+
+
+def txt_value(text: str) -> tuple[float, float | None]:
+    """The nominal value and standard uncertainty (None if not given) of one
+    BicycleParameters text value; several comma-separated values are averaged, as
+    ``bicycleparameters.io.load_parameter_text_file`` does (the uncertainty of the mean
+    of uncorrelated values: ``sqrt(sum u_i^2) / n``)."""
+    values, stds = [], []
+    for item in text.split(","):
+        item = item.strip()
+        m = _UFLOAT.match(item)
+        if m is None:
+            raise ValueError(item)
+        values.append(float(m[1] + m[2]) if m[1] is not None else float(m[3]))
+        if "+/-" in item:
+            std = item.split("+/-", 1)[1].strip()
+            if m[1] is not None:
+                std = std.split(")")[0] + m[2]
+            stds.append(float(std))
+    if stds and len(stds) != len(values):
+        raise ValueError(text)
+    std = float(np.sqrt(np.sum(np.square(stds))) / len(stds)) if stds else None
+    return float(np.mean(values)), std
+
+
+def is_ufloat(x: Any) -> bool:
+    """Whether ``x`` looks like an ``uncertainties`` number (``.nominal_value``, ``.std_dev``)."""
+    return hasattr(x, "nominal_value") and hasattr(x, "std_dev")
+
+
+def split_ufloats(values: Mapping[str, Any]) -> tuple[dict[str, Any], dict[str, float]]:
+    """Nominal values and standard uncertainties of a mapping whose values may be ufloats."""
+    nominal: dict[str, Any] = {}
+    std: dict[str, float] = {}
+    for k, v in values.items():
+        if is_ufloat(v):
+            nominal[k] = v.nominal_value
+            std[k] = float(v.std_dev)
+        else:
+            nominal[k] = v
+    return nominal, std
+
+
+def is_principal(values: Mapping[str, Any]) -> bool:
+    """Whether a flat parameter mapping is BP's ``principal`` (Moore 2019) parameterization."""
+    return bool(_PRINCIPAL_MARKERS & set(values))
+
+
+def principal_to_benchmark(values: Mapping[str, Any], where: str) -> dict[str, Any]:
+    """Convert BP's ``principal`` parameterization to benchmark names with BP's own code."""
+    try:
+        from bicycleparameters.parameter_sets import Moore2019ParameterSet
+    except ImportError:
+        raise ValueError(
+            f"{where}: the 'principal' (Moore 2019) parameterization is converted to benchmark "
+            "parameters by bicycleparameters, which is not installed (pip install bicycleparameters)"
+        ) from None
+    return dict(Moore2019ParameterSet(dict(values)).to_parameterization("Meijaard2007").parameters)
+
+
+def unwrap_bp_yaml(doc: Mapping[str, Any], where: str) -> dict[str, Any]:
+    """The flat parameter mapping of a BP YAML document, flat or ``parameterization:`` /
+    ``values:``; the ``principal`` parameterization is converted to benchmark names."""
+    if "values" in doc and isinstance(doc["values"], Mapping):
+        kind = str(doc.get("parameterization", "benchmark")).lower()
+        values = dict(doc["values"])
+        extra = sorted(set(doc) - BP_METADATA - {"values", "name"})
+        if extra:
+            raise ValueError(f"{where}: unexpected top-level keys {extra} next to 'values:'")
+    else:
+        values = {k: v for k, v in doc.items() if k not in BP_METADATA}
+        kind = "principal" if is_principal(values) else "benchmark"
+    if kind == "principal":
+        return principal_to_benchmark(values, where)
+    if kind != "benchmark":
+        raise ValueError(f"{where}: parameterization {kind!r} is not supported; allowed: 'benchmark', 'principal'")
+    return values
+
+
+@dataclass(frozen=True)
+class TriangleViolation:
+    """One violated triangle inequality of a body's principal moments.
+
+    ``margin = I_big - (I_a + I_b)`` [kg m^2] (> 0), ``std``: its first-order combined
+    standard uncertainty [kg m^2] from the stated uncertainties of the body's inertias;
+    ``within``: ``margin <= TRIANGLE_K * std``.
+    """
+
+    body: str
+    names: tuple[str, ...]
+    moments: tuple[float, float, float]
+    inequality: str
+    margin: float
+    std: float
+
+    @property
+    def within(self) -> bool:
+        return self.std > 0 and self.margin <= TRIANGLE_K * self.std
+
+    def describe(self) -> str:
+        return (
+            f"{self.body} ({', '.join(self.names)}): principal moments "
+            f"({', '.join(f'{m:.6g}' for m in self.moments)}) violate {self.inequality} by "
+            f"{self.margin:.4g} kg m^2, {self.margin / self.std if self.std else math.inf:.3g} x its "
+            f"combined standard uncertainty {self.std:.4g} kg m^2 (tolerance {TRIANGLE_K:g} x)"
+        )
+
+
+def triangle_violations(values: Mapping[str, float], std: Mapping[str, float]) -> list[TriangleViolation]:
+    """The triangle inequalities the bodies' principal moments violate, as the core checks
+    them (``I_i > I_j + I_k + 1e-9 (I_1 + I_2 + I_3)``), each with its margin and the
+    first-order standard uncertainty of the margin.
+
+    The margin of the inequality of principal moment ``i`` is ``2 I_i - tr(I)``; with
+    ``v`` its unit eigenvector, ``d I_i / d I_ab = v_a v_b`` (twice for the off-diagonal
+    ``Ixz``), so ``u(margin)^2 = sum_p (d margin / d p)^2 u(p)^2`` over the body's inertia
+    parameters ``p`` (uncorrelated; a wheel's ``Ixx`` counts for ``Izz`` too).
+    """
+    out = []
+    for body, (nxx, nyy, nzz, nxz) in _BODY_INERTIA.items():
+        xx, yy, zz = values[nxx], values[nyy], values[nzz]
+        xz = values[nxz] if nxz else 0.0
+        tensor = np.array([[xx, 0.0, xz], [0.0, yy, 0.0], [xz, 0.0, zz]])
+        if not np.all(np.isfinite(tensor)):
+            continue
+        moments, vecs = np.linalg.eigh(tensor)
+        slack = 1e-9 * moments.sum()
+        for i in range(3):
+            others = moments.sum() - moments[i]
+            if moments[i] <= others + slack:
+                continue
+            v = vecs[:, i]
+            grad: dict[str, float] = {}
+            for name, d in ((nxx, 2 * v[0] ** 2 - 1), (nyy, 2 * v[1] ** 2 - 1), (nzz, 2 * v[2] ** 2 - 1)):
+                grad[name] = grad.get(name, 0.0) + d
+            if nxz:
+                grad[nxz] = 4 * v[0] * v[2]
+            u = math.sqrt(sum((g * std.get(n, 0.0)) ** 2 for n, g in grad.items()))
+            j, k = [m for m in range(3) if m != i]
+            out.append(
+                TriangleViolation(
+                    body=body,
+                    names=tuple(dict.fromkeys(n for n in (nxx, nyy, nzz, nxz) if n)),
+                    moments=tuple(float(m) for m in moments),  # type: ignore[arg-type]
+                    inequality=f"I{i + 1} <= I{j + 1} + I{k + 1}",
+                    margin=float(moments[i] - others),
+                    std=u,
+                )
+            )
+    return out
+
+
+def bp_object_values(obj: Any) -> tuple[Mapping[str, Any], str | None]:
+    """The benchmark parameter mapping and name of a BP object or a parameter dict.
+
+    Accepted: a BP ``Bicycle`` (its ``parameters["Benchmark"]``, ufloats), a BP parameter
+    set (``Meijaard2007ParameterSet``, or any set that converts itself to ``Meijaard2007``),
+    or a mapping. Raises TypeError for anything else.
+    """
+    if isinstance(obj, Mapping):
+        return obj, None
+    params = getattr(obj, "parameters", None)
+    if isinstance(params, Mapping) and isinstance(params.get("Benchmark"), Mapping):
+        return params["Benchmark"], getattr(obj, "bicycleName", None)
+    convert = getattr(obj, "to_parameterization", None)
+    if callable(convert) and isinstance(params, Mapping):
+        if getattr(obj, "parameterization", None) != "Meijaard2007":
+            obj = convert("Meijaard2007")
+        return obj.parameters, None
+    raise TypeError(
+        "from_bicycleparameters needs a bicycleparameters Bicycle (with benchmark parameters), "
+        f"a parameter set that converts to Meijaard2007, or a parameter dict; got {type(obj).__name__}"
+    )

@@ -1,0 +1,320 @@
+"""BicycleParameters (BP) users at home (issue 16, items 1-3): every file BP ships, BP's
+objects and parameter dicts, BP's eigenvalues, and the uncertainties BP gives.
+
+The files are found in the installed ``bicycleparameters`` (a test dependency), so the
+files of a new BP release are tested too: a file not listed in ``CANNOT_LOAD`` must load.
+"""
+
+from __future__ import annotations
+
+import warnings
+from pathlib import Path
+
+import bicycleparameters as bp
+import numpy as np
+import pytest
+import yaml
+from bicycleparameters.io import load_parameter_text_file
+from bicycleparameters.models import Meijaard2007Model
+from bicycleparameters.parameter_dicts import meijaard2007_browser_jason, moore2019_browser_jason
+from bicycleparameters.parameter_sets import Meijaard2007ParameterSet, Moore2019ParameterSet
+from scipy.optimize import linear_sum_assignment
+
+from bikestab import Bicycle, Extended, InvalidParameterError, Whipple
+from bikestab._bpcompat import TRIANGLE_K, triangle_violations, txt_value
+from bikestab.errors import ParameterFileWarning
+
+BP_DIR = Path(bp.__file__).parent
+APP_DATA = BP_DIR / "app-data"
+TXT_FILES = sorted(APP_DATA.glob("bicycles/*/Parameters/*Benchmark.txt"))
+YML_FILES = sorted(BP_DIR.rglob("*.yml"))
+BP_NAMES = sorted(p.name for p in (APP_DATA / "bicycles").iterdir() if (p / "Parameters").is_dir())
+SPEEDS = np.linspace(0.0, 10.0, 101)
+#: uncertainties warns about ufloats with std_dev == 0, which BP makes from "+/-0.0".
+ZERO_STD = "ignore:Using UFloat objects with std_dev==0:UserWarning"
+
+_WITHIN = "within measurement error, but the Rust core rejects every triangle violation (needs a relaxed flag)"
+#: The shipped files that do not load, and why (each raises InvalidParameterError).
+CANNOT_LOAD = {
+    "YellowBenchmark.txt": _WITHIN + " (front frame, 0.88 standard uncertainties)",
+    "YellowrevBenchmark.txt": _WITHIN + " (front frame, 1.4 standard uncertainties)",
+    "BrowserBenchmark.txt": "rear frame violates I3 <= I1 + I2 by 5.2 standard uncertainties (> k = 3)",
+    "benchmark-browser.yml": "the rear frame of BrowserBenchmark.txt, with no uncertainty given",
+    "benchmark-extendedoptc.yml": "optimiser output: rear wheel IRyy = 4 IRxx (not a rigid body)",
+    "benchmark-realizedopttwo.yml": "optimiser output: rear wheel IRyy = 4.97 IRxx (not a rigid body)",
+    "principal-extendedoptf.yml": "optimiser output: rear wheel IRyy = 4 IRxx (not a rigid body)",
+}
+
+
+def _marked(paths):
+    out = []
+    for p in paths:
+        marks = []
+        if p.name in CANNOT_LOAD:
+            marks = [pytest.mark.xfail(reason=CANNOT_LOAD[p.name], raises=InvalidParameterError, strict=True)]
+        out.append(pytest.param(p, id=p.name, marks=marks))
+    return out
+
+
+def _load_recording(path, **kw):
+    """Load, returning the bicycle and the warnings raised (all must be ParameterFileWarning)."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        bike = Bicycle.from_file(path, **kw)
+    assert all(issubclass(w.category, ParameterFileWarning) for w in caught), [str(w.message) for w in caught]
+    return bike, [str(w.message) for w in caught]
+
+
+def matched_error(got, want):
+    """Largest ``|got - want| / max(1, |want|)`` over all rows, eigenvalues paired optimally."""
+    worst = 0.0
+    for g, w in zip(got, want, strict=True):
+        i, j = linear_sum_assignment(np.abs(g[:, None] - w[None, :]))
+        worst = max(worst, float((np.abs(g[i] - w[j]) / np.maximum(1.0, np.abs(w[j]))).max()))
+    return worst
+
+
+def test_the_installed_package_ships_the_files():
+    assert len(TXT_FILES) >= 10, TXT_FILES
+    assert len(YML_FILES) >= 9, YML_FILES
+
+
+# -- 1. every file ------------------------------------------------------------------------
+@pytest.mark.parametrize("path", _marked(TXT_FILES))
+@pytest.mark.filterwarnings(ZERO_STD)
+def test_every_bp_txt_file_loads_with_bp_values_and_uncertainties(path):
+    bike, messages = _load_recording(path)
+    assert bike.name == path.stem.removesuffix("Benchmark")
+    want = load_parameter_text_file(str(path))
+    for name, value in bike.to_dict().items():
+        assert value == pytest.approx(want[name].nominal_value, rel=1e-15, abs=0), name
+        assert bike.uncertainty[name] == pytest.approx(want[name].std_dev, rel=1e-12, abs=0), name
+    extra = sorted(set(want) - set(bike.to_dict()))
+    assert bool(extra) == bool(messages)
+    for name in extra:
+        assert name in messages[0]
+
+
+@pytest.mark.parametrize("path", _marked(YML_FILES))
+def test_every_bp_yml_file_loads(path):
+    bike, messages = _load_recording(path)
+    doc = yaml.safe_load(path.read_text())
+    values = doc.get("values", doc)
+    if "alphaD" in values:  # principal parameterization: BP's conversion
+        values = Moore2019ParameterSet(values).to_parameterization("Meijaard2007").parameters
+    for name, value in bike.to_dict().items():
+        assert value == pytest.approx(float(values[name]), rel=1e-15, abs=0), name
+    assert bike.uncertainty == {}
+    extra = sorted(set(values) - set(bike.to_dict()) - {"v"})
+    assert [m for m in messages if all(e in m for e in extra)] if extra else not messages
+
+
+def test_extra_keys_warn_naming_them():
+    with pytest.warns(ParameterFileWarning, match=r"ignored parameter\(s\).*: IRzz, yB, yH, IFzz$"):
+        bike = Bicycle.from_file(APP_DATA / "bicycles/Silver/Parameters/SilverBenchmark.txt")
+    assert bike["IRxx"] == 0.078
+    with pytest.warns(ParameterFileWarning, match=r"IGxx, IGxz, IGyy, IGzz, ISxx"):
+        Bicycle.from_file(APP_DATA / "bicycles/Rigid/Parameters/RigidBenchmark.txt")
+
+
+def test_bikestab_toml_and_from_dict_still_reject_unknown_names():
+    with pytest.raises(InvalidParameterError, match="unknown parameter"):
+        Bicycle.from_dict({**Bicycle.benchmark().to_dict(), "IRzz": 0.06})
+    with pytest.warns(ParameterFileWarning, match="IRzz"):
+        bike = Bicycle.from_dict({**Bicycle.benchmark().to_dict(), "IRzz": 0.06}, extra="warn")
+    assert bike == Bicycle.benchmark()
+    with pytest.raises(InvalidParameterError, match="extra"):
+        Bicycle.from_dict(Bicycle.benchmark().to_dict(), extra="ignore")
+
+
+def test_nested_layout_and_unknown_parameterization(tmp_path):
+    values = Bicycle.benchmark().to_dict()
+    nested = tmp_path / "nested.yml"
+    nested.write_text(yaml.safe_dump({"parameterization": "benchmark", "rider": True, "values": values}))
+    assert Bicycle.from_file(nested) == Bicycle.benchmark()
+    other = tmp_path / "other.yml"
+    other.write_text(yaml.safe_dump({"parameterization": "Moore2012", "values": values}))
+    with pytest.raises(ValueError, match="parameterization 'moore2012' is not supported"):
+        Bicycle.from_file(other)
+    stray = tmp_path / "stray.yml"
+    stray.write_text(yaml.safe_dump({"parameterization": "benchmark", "values": values, "w": 1.0}))
+    with pytest.raises(ValueError, match=r"unexpected top-level keys \['w'\]"):
+        Bicycle.from_file(stray)
+
+
+def test_principal_file_is_bps_moore2019_browser_jason():
+    # BP's principal browser+Jason file holds its moore2019_browser_jason dict to 5 digits
+    # (the rounded radii of gyration move the rear-frame inertias by up to 0.6 %).
+    with pytest.warns(ParameterFileWarning):
+        bike = Bicycle.from_file(BP_DIR / "tests/parameter_sets/principal-browserjason.yml")
+    with pytest.warns(ParameterFileWarning):
+        want = Bicycle.from_bicycleparameters(Moore2019ParameterSet(moore2019_browser_jason))
+    np.testing.assert_allclose(bike.values, want.values, rtol=1e-2, atol=1e-4)
+
+
+# -- triangle inequality within the stated uncertainty -----------------------------------------
+def test_triangle_margin_and_its_uncertainty():
+    d = Bicycle.benchmark().to_dict()
+    assert triangle_violations(d, {}) == []
+    d["IRyy"] = 2 * d["IRxx"] + 0.004  # polar > 2 x diametral: I3 <= I1 + I2 fails by 0.004
+    (v,) = triangle_violations(d, {"IRxx": 0.001, "IRyy": 0.002})
+    assert v.body == "rear wheel" and v.inequality == "I3 <= I1 + I2"
+    assert v.margin == pytest.approx(0.004, rel=1e-12)
+    # margin = IRyy - 2 IRxx: u^2 = u(IRyy)^2 + 4 u(IRxx)^2
+    assert v.std == pytest.approx(np.sqrt(0.002**2 + 4 * 0.001**2), rel=1e-12)
+    assert v.within and TRIANGLE_K == 3.0
+    (v,) = triangle_violations(d, {"IRyy": 0.001})
+    assert not v.within  # 4 standard uncertainties
+    (v,) = triangle_violations(d, {})
+    assert not v.within  # no uncertainty stated: no tolerance
+
+
+def test_triangle_uncertainty_of_a_tilted_frame_matches_finite_differences():
+    d = {**Bicycle.benchmark().to_dict(), "IHxx": 0.0860, "IHyy": 0.02, "IHzz": 0.0169, "IHxz": -0.0311}
+    names = ("IHxx", "IHyy", "IHzz", "IHxz")
+    (v,) = triangle_violations(d, {})
+    grads = []
+    for n in names:
+        h = 1e-7
+        up, dn = triangle_violations({**d, n: d[n] + h}, {}), triangle_violations({**d, n: d[n] - h}, {})
+        grads.append((up[0].margin - dn[0].margin) / (2 * h))
+    u = dict(zip(names, (0.001, 0.002, 0.0005, 0.0007), strict=True))
+    (v,) = triangle_violations(d, u)
+    want = np.sqrt(sum((g * u[n]) ** 2 for g, n in zip(grads, names, strict=True)))
+    assert v.std == pytest.approx(want, rel=1e-6)
+
+
+def test_within_tolerance_says_so_and_strict_raises_as_today():
+    yellow = APP_DATA / "bicycles/Yellow/Parameters/YellowBenchmark.txt"
+    with pytest.raises(InvalidParameterError, match=r"I3 <= I1 \+ I2 by 0.002317.*within measurement error") as e:
+        Bicycle.from_file(yellow)
+    assert e.value.field == "front frame inertia"
+    with pytest.raises(InvalidParameterError, match="violate the triangle inequality: a principal moment") as e:
+        Bicycle.from_file(yellow, strict=True)
+    assert "within measurement error" not in str(e.value)
+    # Browser's rear frame is 5.2 standard uncertainties out: the core's error, strict or not.
+    browser = APP_DATA / "bicycles/Browser/Parameters/BrowserBenchmark.txt"
+    with pytest.raises(InvalidParameterError, match="violate the triangle inequality: a principal moment"):
+        Bicycle.from_file(browser)
+
+
+# -- 2. BP objects and dicts ----------------------------------------------------------------
+def _bp_bicycle(name):
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", "Using UFloat objects with std_dev==0", UserWarning)
+        return bp.Bicycle(name, pathToData=str(APP_DATA))
+
+
+def _bp_marked(names):
+    out = []
+    for n in names:
+        reason = CANNOT_LOAD.get(f"{n}Benchmark.txt")
+        marks = [pytest.mark.xfail(reason=reason, raises=InvalidParameterError, strict=True)] if reason else []
+        out.append(pytest.param(n, id=n, marks=marks))
+    return out
+
+
+@pytest.mark.parametrize("name", _bp_marked(BP_NAMES))
+@pytest.mark.filterwarnings(ZERO_STD)
+def test_every_bp_bicycle_object_matches_bp_eigenvalues(name):
+    bp_bike = _bp_bicycle(name)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ParameterFileWarning)  # Silver's, Rigid's extra names
+        bike = Bicycle.from_bicycleparameters(bp_bike)
+        from_file = Bicycle.from_file(APP_DATA / f"bicycles/{name}/Parameters/{name}Benchmark.txt")
+    assert bike.name == name
+    bench = bp_bike.parameters["Benchmark"]
+    assert bike.uncertainty == {k: pytest.approx(bench[k].std_dev, rel=1e-12, abs=0) for k in bike.to_dict()}
+    assert bike == from_file and bike.uncertainty == pytest.approx(from_file.uncertainty, rel=1e-12)
+    want, _ = bp_bike.eig(SPEEDS)
+    got = Whipple(bike).eigenvalues(SPEEDS)
+    assert matched_error(np.asarray(got), np.asarray(want)) < 1e-8
+
+
+def test_parameter_sets_and_dicts():
+    pset = Meijaard2007ParameterSet(meijaard2007_browser_jason, True)
+    assert "v" in pset.parameters  # BP's speed: ignored silently, as in files
+    bike = Bicycle.from_bicycleparameters(pset)
+    assert bike == Bicycle.named("browser_jason")
+    evals, _ = Meijaard2007Model(pset).calc_eigen(v=SPEEDS)
+    assert matched_error(np.asarray(Whipple(bike).eigenvalues(SPEEDS)), np.atleast_2d(evals)) < 1e-8
+    moore_set = Moore2019ParameterSet(moore2019_browser_jason)  # converted by BP's own code
+    with pytest.warns(ParameterFileWarning, match="IRzz"):
+        moore = Bicycle.from_bicycleparameters(moore_set)
+    evals, _ = Meijaard2007Model(moore_set.to_parameterization("Meijaard2007")).calc_eigen(v=SPEEDS)
+    assert matched_error(np.asarray(Whipple(moore).eigenvalues(SPEEDS)), np.atleast_2d(evals)) < 1e-8
+    plain = Bicycle.from_bicycleparameters(dict(meijaard2007_browser_jason), name="bj")
+    assert plain == bike and plain.name == "bj" and plain.uncertainty == {}
+
+
+def test_ufloat_dict_keeps_uncertainties():
+    from uncertainties import ufloat
+
+    d = {k: ufloat(v, abs(v) * 0.01 + 1e-6) for k, v in Bicycle.benchmark().to_dict().items()}
+    bike = Bicycle.from_bicycleparameters(d)
+    assert bike == Bicycle.benchmark()
+    assert bike.uncertainty["mB"] == pytest.approx(0.85 + 1e-6, rel=1e-12)
+    assert Bicycle.from_dict(d).uncertainty == bike.uncertainty
+
+
+def test_ufloats_are_duck_typed():
+    class Measured:  # what uncertainties' numbers look like, without the package
+        def __init__(self, v, s):
+            self.nominal_value, self.std_dev = v, s
+
+    d = {**Bicycle.benchmark().to_dict(), "c": Measured(0.08, 0.002)}
+    bike = Bicycle(d)
+    assert bike["c"] == 0.08 and bike.uncertainty == {"c": 0.002}
+
+
+@pytest.mark.filterwarnings(ZERO_STD)
+def test_models_say_how_to_convert():
+    bp_bike = _bp_bicycle("Pista")
+    for model in (Whipple, Extended):
+        with pytest.raises(
+            TypeError, match=r"needs a bikestab.Bicycle, got Bicycle from bicycleparameters.*from_bicycleparameters"
+        ):
+            model(bp_bike)
+    with pytest.raises(TypeError, match=r"got dict: convert it with bikestab.Bicycle.from_dict"):
+        Whipple(Bicycle.benchmark().to_dict())
+    with pytest.raises(TypeError, match="got int"):
+        Bicycle.from_bicycleparameters(3)
+
+
+# -- 3. uncertainties -------------------------------------------------------------------------
+def test_uncertainty_round_trip_repr_replace_and_add_mass():
+    bike = Bicycle.from_dict(Bicycle.benchmark().to_dict(), uncertainty={"w": 0.002, "mB": 0.5, "mR": 0.02})
+    assert bike.uncertainty == {"w": 0.002, "mR": 0.02, "mB": 0.5}
+    assert "w=1.02+/-0.002" in repr(bike) and "3 with uncertainty" in repr(bike)
+    d = bike.to_dict(uncertainty=True)
+    assert d["uncertainty"] == bike.uncertainty and "uncertainty" not in bike.to_dict()
+    back = Bicycle.from_dict(d)
+    assert back == bike and back.uncertainty == bike.uncertainty
+    assert Bicycle.from_dict(d, uncertainty={"w": 0.001}).uncertainty["w"] == 0.001
+    assert bike.replace(w=1.05).uncertainty == {"mR": 0.02, "mB": 0.5}
+    assert bike.replace(w=1.02).uncertainty == {"mR": 0.02, "mB": 0.5}  # a replaced one is dropped
+    assert bike.add_mass("rear_frame", m=2.0, x=0.5, z=-0.5).uncertainty == {"w": 0.002, "mR": 0.02}
+    assert bike.add_hub_motor("rear", m=1.0).uncertainty == {"w": 0.002, "mB": 0.5}
+    assert "uncertainty" not in repr(Bicycle.benchmark())
+
+
+def test_bad_uncertainties_are_rejected():
+    d = Bicycle.benchmark().to_dict()
+    with pytest.raises(InvalidParameterError, match="unknown") as e:
+        Bicycle.from_dict(d, uncertainty={"IRzz": 0.1})
+    assert e.value.field == "uncertainty['IRzz']"
+    with pytest.raises(InvalidParameterError, match=">= 0"):
+        Bicycle.from_dict(d, uncertainty={"w": -0.1})
+    with pytest.raises(TypeError):
+        Bicycle.from_dict(d, uncertainty={"w": "small"})
+
+
+def test_txt_values_and_their_uncertainties():
+    assert txt_value("0.5+/-0.1") == (0.5, 0.1)
+    assert txt_value("0.5") == (0.5, None)
+    v, s = txt_value("(1.20+/-0.10)e-05")
+    assert v == pytest.approx(1.2e-5, rel=1e-15) and s == pytest.approx(1e-6, rel=1e-15)
+    v, s = txt_value("1.0+/-0.3, 2.0+/-0.4")  # averaged as BP does: u = sqrt(0.09 + 0.16) / 2
+    assert v == 1.5 and s == pytest.approx(0.25, rel=1e-15)
+    with pytest.raises(ValueError):
+        txt_value("1.0+/-0.3, 2.0")
