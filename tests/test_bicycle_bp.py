@@ -298,6 +298,16 @@ def test_uncertainty_round_trip_repr_replace_and_add_mass():
     assert "uncertainty" not in repr(Bicycle.benchmark())
 
 
+def test_uncertainty_round_trips_through_toml(tmp_path):
+    bike = Bicycle.from_dict(Bicycle.benchmark().to_dict(), uncertainty={"w": 0.002, "IBxz": 0.05})
+    assert "[uncertainty]\nw = 0.002\nIBxz = 0.05\n" in bike.to_toml()
+    assert "[uncertainty]" not in Bicycle.benchmark().to_toml()
+    path = tmp_path / "measured.toml"
+    path.write_text(bike.to_toml())
+    back = Bicycle.from_file(path)
+    assert back == bike and back.uncertainty == bike.uncertainty
+
+
 def test_bad_uncertainties_are_rejected():
     d = Bicycle.benchmark().to_dict()
     with pytest.raises(InvalidParameterError, match="unknown") as e:

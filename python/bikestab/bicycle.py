@@ -641,7 +641,8 @@ class Bicycle:
         -------
         str
             ``name``, ``w, c, lam, g`` and the tables ``[rear_wheel]``, ``[rear_frame]``,
-            ``[front_frame]``, ``[front_wheel]`` [SI units]; values round-trip exactly.
+            ``[front_frame]``, ``[front_wheel]`` [SI units], and ``[uncertainty]`` (name =
+            standard uncertainty) if the bicycle has any; values round-trip exactly.
 
         Examples
         --------
@@ -657,6 +658,9 @@ class Bicycle:
         for table, letter in _BODIES.items():
             lines.append(f"[{table}]")
             lines += [f"{k} = {self[v]!r}" for k, v in _BODY_KEYS[letter].items()]
+        if self._uncertainty:
+            lines.append("[uncertainty]")
+            lines += [f"{k} = {u!r}" for k, u in self._uncertainty.items()]
         return "\n".join(lines) + "\n"
 
     def __eq__(self, other: object) -> bool:
