@@ -62,6 +62,23 @@ pub fn speed_range(v_min: f64, v_max: f64) -> Result<()> {
     }
 }
 
+/// A row-major `n x n` matrix `a`: `n * n` entries (else a shape error), all finite (else
+/// a numerical error: a state matrix with NaN or infinite entries has no eigenvalues).
+pub fn square_finite(a: &[f64], n: usize) -> Result<()> {
+    if a.len() != n * n {
+        return Err(BikestabError::Shape(format!(
+            "matrix has {} entries, expected {n}x{n}",
+            a.len()
+        )));
+    }
+    if a.iter().any(|x| !x.is_finite()) {
+        return Err(BikestabError::Numerical(
+            "state matrix has non-finite entries".into(),
+        ));
+    }
+    Ok(())
+}
+
 /// A relative tolerance: `0 < x < 1`.
 pub fn tolerance(name: &str, x: f64) -> Result<()> {
     if x > 0.0 && x < 1.0 {
@@ -111,6 +128,15 @@ mod tests {
             "rtol = 1: must lie in (0, 1)"
         );
         assert!(tolerance("rtol", f64::NAN).is_err());
+        assert!(matches!(
+            square_finite(&[1.0, 2.0, 3.0], 2),
+            Err(BikestabError::Shape(_))
+        ));
+        assert!(matches!(
+            square_finite(&[1.0, f64::NAN, 0.0, 1.0], 2),
+            Err(BikestabError::Numerical(_))
+        ));
+        assert!(square_finite(&[1.0, 2.0, 3.0, 4.0], 2).is_ok());
         assert!(speed_range(0.0, 25.0).is_ok() && positive("x", f64::MIN_POSITIVE).is_ok());
         assert!(non_negative("x", 0.0).is_ok() && finite_speeds("s", &[]).is_ok());
     }

@@ -36,17 +36,7 @@ use rayon::prelude::*;
 /// Eigenvalues of a general square matrix (row-major `n x n` slice) by nalgebra's real
 /// Schur form, sorted like [`quartic_roots`].
 pub fn eigenvalues_dense(a: &[f64], n: usize) -> Result<Vec<Complex64>> {
-    if a.len() != n * n {
-        return Err(BikestabError::Shape(format!(
-            "matrix has {} entries, expected {n}x{n}",
-            a.len()
-        )));
-    }
-    if a.iter().any(|x| !x.is_finite()) {
-        return Err(BikestabError::Numerical(
-            "state matrix has non-finite entries".into(),
-        ));
-    }
+    crate::checks::square_finite(a, n)?;
     let m = DMatrix::from_row_slice(n, n, a);
     let schur = nalgebra::linalg::Schur::try_new(m, f64::EPSILON, 10_000)
         .ok_or_else(|| BikestabError::Numerical("Schur iteration did not converge".into()))?;
@@ -74,13 +64,7 @@ pub fn whipple_eigenvalues_batch(
             polys.len()
         )));
     }
-    if let Some(v) = speeds.iter().find(|v| !v.is_finite()) {
-        return Err(BikestabError::invalid(
-            "speeds",
-            *v,
-            "every speed must be finite",
-        ));
-    }
+    crate::checks::finite_speeds("speeds", speeds)?;
     // Fixed, thread-independent chunking: 256 speeds (1024 roots) per task.
     const CHUNK: usize = 256;
     // Speeds solved together by quartic_roots_lanes (a divisor of CHUNK).
@@ -139,13 +123,7 @@ pub fn state_space_eigenvalues_batch(
             models.len()
         )));
     }
-    if let Some(v) = speeds.iter().find(|v| !v.is_finite()) {
-        return Err(BikestabError::invalid(
-            "speeds",
-            *v,
-            "every speed must be finite",
-        ));
-    }
+    crate::checks::finite_speeds("speeds", speeds)?;
     if ns == 0 || n == 0 {
         return Ok(());
     }

@@ -84,17 +84,7 @@ pub fn eigenvalues_of(a: &[f64], n: usize) -> Result<Vec<C>> {
 /// form for n = 4, 10, 12. Both use nalgebra's dense Schur form
 /// ([`crate::eig::eigenvalues_dense`]) for any other size. Non-finite entries are an error.
 pub fn eigenvalues_with(a: &[f64], n: usize, kind: EigenSolver) -> Result<Vec<C>> {
-    if a.len() != n * n {
-        return Err(BikestabError::Shape(format!(
-            "matrix has {} entries, expected {n}x{n}",
-            a.len()
-        )));
-    }
-    if a.iter().any(|x| !x.is_finite()) {
-        return Err(BikestabError::Numerical(
-            "state matrix has non-finite entries".into(),
-        ));
-    }
+    crate::checks::square_finite(a, n)?;
     let mut ev = match (kind, n) {
         (EigenSolver::Hqr, 1..=crate::hqr::MAX_N) => {
             let mut out = vec![C::new(0.0, 0.0); n];
