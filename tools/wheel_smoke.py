@@ -9,7 +9,7 @@ import sys
 from pathlib import Path
 
 import bikestab
-from bikestab import motorcycle
+from bikestab.studies import motorcycle
 
 
 def main() -> int:
