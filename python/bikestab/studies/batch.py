@@ -24,11 +24,68 @@ def parameter_arrays(
     n: int,
     sigma_gamma_follows: bool | tuple[bool, bool] = True,
 ) -> dict[str, np.ndarray | None]:
-    """Stacked arguments of :func:`evaluate_points` for ``n`` parameter sets: the base
-    values (bicycle, ``front`` and ``rear`` tyre, compliance, damper) with every parameter
-    named in ``overrides`` replaced by its array (a tyre parameter on both tyres). When
-    ``sigma_alpha`` varies and ``sigma_gamma`` does not, ``sigma_gamma = 0.1 sigma_alpha``
-    (DESIGN.md) on each tyre whose ``sigma_gamma_follows`` (one flag, or ``(front, rear)``)."""
+    """Stacked arguments of :func:`evaluate_points` for ``n`` parameter sets.
+
+    The base values (bicycle, ``front`` and ``rear`` tyre, compliance, damper) fill every
+    row; every parameter named in ``overrides`` is replaced by its array (a tyre parameter
+    on both tyres). When ``sigma_alpha`` varies and ``sigma_gamma`` does not,
+    ``sigma_gamma = 0.1 sigma_alpha`` (DESIGN.md) on each tyre whose
+    ``sigma_gamma_follows`` (one flag, or ``(front, rear)``).
+
+    Parameters
+    ----------
+    model : {"whipple", "extended", "rigid"}
+        Model kind (:mod:`bikestab.kinds`); the compliance table is built only for
+        ``"extended"``.
+    bike : Mapping[str, float]
+        Benchmark parameters by name (:data:`bikestab.bicycle.PARAMETER_NAMES`, SI units:
+        [m], [kg], [kg m^2], [rad], g [m/s^2]), e.g. ``Bicycle.to_dict()``.
+    front, rear : Mapping[str, float]
+        Front and rear tyre parameters by name (:data:`bikestab.tyres.TYRE_NAMES`:
+        ``C_alpha``, ``C_gamma`` [1/rad], ``C_Malpha``, ``C_Mgamma``, ``C_Mx`` [m/rad, m],
+        ``sigma_alpha``, ``sigma_gamma`` [m]), e.g. ``Tyre.to_dict()``.
+    compliance : Mapping[str, float]
+        Frame compliance by name (``k_beta`` [N m/rad], ``c_beta`` [N m s/rad],
+        ``h_beta`` [m]); read only for ``"extended"`` (may be ``{}`` otherwise).
+    c_delta : float
+        Steering damper [N m s/rad], used unless ``"c_delta"`` is in ``overrides``.
+    overrides : Mapping[str, numpy.ndarray]
+        Parameter name -> array of shape ``(n,)`` (any bicycle, tyre or compliance name,
+        or ``"c_delta"``), in the units above.
+    n : int
+        Number of parameter sets (rows).
+    sigma_gamma_follows : bool or tuple of (bool, bool), default True
+        Whether ``sigma_gamma`` follows a varied ``sigma_alpha`` (both tyres, or
+        ``(front, rear)``).
+
+    Returns
+    -------
+    dict of str to numpy.ndarray or None
+        ``bikes`` ``(n, 26)``, ``front`` and ``rear`` ``(n, 7)``, ``compliance``
+        ``(n, 3)`` (``None`` unless ``model == "extended"``) and ``c_delta`` ``(n,)``,
+        columns in the order of the name lists, the keyword arguments of
+        :func:`evaluate_points`.
+
+    Raises
+    ------
+    InvalidParameterError
+        ``model`` is not a model kind.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from bikestab import Vehicle
+    >>> veh = Vehicle.named("benchmark")
+    >>> a = parameter_arrays("whipple", veh.bike.to_dict(), veh.front_tyre.to_dict(),
+    ...                      veh.rear_tyre.to_dict(), {}, 0.0, {"c": np.array([0.06, 0.08, 0.10])}, 3)
+    >>> a["bikes"].shape, a["front"].shape, a["compliance"]
+    ((3, 26), (3, 7), None)
+    >>> a = parameter_arrays("extended", veh.bike.to_dict(), veh.front_tyre.to_dict(),
+    ...                      veh.rear_tyre.to_dict(), veh.compliance.to_dict(), 0.0,
+    ...                      {"sigma_alpha": np.array([0.1, 0.2])}, 2)
+    >>> a["front"][:, 5:].round(4).tolist()  # sigma_alpha, sigma_gamma [m]
+    [[0.1, 0.01], [0.2, 0.02]]
+    """
     check_kind(model, "model")
 
     def table(names: Sequence[str], base: Mapping[str, float]) -> np.ndarray:
@@ -71,13 +128,70 @@ def evaluate_points(
 ) -> dict[str, np.ndarray]:
     """Indexes and critical speeds of every parameter set (rows of the arrays).
 
-    ``model``: ``"whipple"`` (bicycle parameters only), ``"extended"`` (with compliance) or
-    ``"rigid"`` (extended with a rigid front). Returns 1-D arrays keyed by field name.
-    For the Whipple model the default is the exact summary from the characteristic quartic
-    (critical speeds and self-stable intervals, no areas); ``full=True`` computes every
-    index by the modes layer as for the other models (areas, tolerance, solve count, the
-    critical speeds as ``event_*`` arrays). ``strict`` raises if any parameter set failed;
-    otherwise its row is NaN with the message in ``error``.
+    One Rust call, parallel over the rows. For the Whipple model (Meijaard et al. 2007,
+    doi:10.1098/rspa.2007.1857) the default is the exact summary from the characteristic
+    quartic (critical speeds and self-stable intervals, no areas); ``full=True`` computes
+    every index by the modes layer as for the other models (Doria & Roa 2017,
+    doi:10.1080/00423114.2017.1403032): areas, tolerance, solve count, and the critical
+    speeds as ``event_*`` arrays.
+
+    Parameters
+    ----------
+    model : {"whipple", "extended", "rigid"}
+        ``"whipple"`` (bicycle parameters only), ``"extended"`` (tyres, compliance and
+        damper) or ``"rigid"`` (extended with a rigid front).
+    bikes : numpy.ndarray
+        Benchmark parameters, shape ``(n, 26)``, columns in the order of
+        :data:`bikestab.bicycle.PARAMETER_NAMES` (SI units).
+    front, rear : numpy.ndarray
+        Tyre parameters, shape ``(n, 7)``, columns of :data:`bikestab.tyres.TYRE_NAMES`;
+        not read by the Whipple model.
+    compliance : numpy.ndarray or None
+        Compliance ``(n, 3)`` (``k_beta`` [N m/rad], ``c_beta`` [N m s/rad], ``h_beta``
+        [m]) for ``"extended"``, else ``None``.
+    c_delta : numpy.ndarray
+        Steering damper [N m s/rad], shape ``(n,)``.
+    v_min, v_max : float
+        Speed range searched [m/s].
+    rtol : float, default 1e-8
+        Relative tolerance of the indexes (modes layer only).
+    threads : int or None, default None
+        Worker threads; ``None`` uses the default pool (results do not depend on it).
+    full : bool, default False
+        Whipple model: every index by the modes layer instead of the quartic summary.
+    strict : bool, default True
+        Raise if any parameter set failed; otherwise its row is NaN with the message in
+        ``error``.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        1-D arrays of length ``n`` keyed by field name. Whipple summary:
+        ``weave_speed``, ``capsize_speed``, ``self_stable_start``, ``self_stable_end``,
+        ``self_stability_range`` [m/s] and ``n_intervals``. Modes layer: ``weave_speed``
+        [m/s], ``self_stability_range`` [m/s], ``weave_area``, ``capsize_area``,
+        ``wobble_area``, ``self_stability_area`` [1/s * m/s] (as in
+        :class:`bikestab.Indexes`), ``wobble_unstable``, ``tolerance``, ``n_solves``,
+        ``error`` (str) and the flattened events ``event_run``, ``event_speed`` [m/s],
+        ``event_mode``, ``event_direction``.
+
+    Raises
+    ------
+    InvalidParameterError
+        ``model`` is not a model kind, or a parameter is out of range.
+    RuntimeError
+        ``strict`` and at least one parameter set failed (the message gives the first).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from bikestab import Vehicle
+    >>> veh = Vehicle.named("benchmark")
+    >>> a = parameter_arrays("whipple", veh.bike.to_dict(), veh.front_tyre.to_dict(),
+    ...                      veh.rear_tyre.to_dict(), {}, 0.0, {"c": np.array([0.06, 0.08, 0.10])}, 3)
+    >>> out = evaluate_points("whipple", **a, v_min=0.0, v_max=10.0)
+    >>> out["weave_speed"].round(4).tolist(), out["capsize_speed"].round(4).tolist()  # [m/s]
+    ([4.0449, 4.2924, 4.5071], [5.4243, 6.0243, 6.5842])
     """
     check_kind(model, "model")
     bikes = np.ascontiguousarray(bikes, dtype=float)
