@@ -148,18 +148,79 @@ K_BETA, C_BETA, H_BETA = 1.0e5, 50.0, 0.40
 
 
 def load_sheet() -> dict[str, Any]:
-    """The bundled Calspan data sheet as a dict (US units, keys as in the file)."""
+    """The bundled Calspan data sheet as a dict (US units, keys as in the file).
+
+    The sheet is Roland (1973), "Simulation study of motorcycle stability at high speed",
+    Figure 3: the standard configuration of the Harley-Davidson Electra-Glide.
+
+    Returns
+    -------
+    dict of str to Any
+        Key -> value as printed, the unit in the key's suffix (``_in`` [in], ``_lb``
+        [lb weight], ``_deg`` [deg], ``_percent`` [%]; inertias [lb-in-s^2], damping
+        [in-lb per deg/s]).
+
+    Examples
+    --------
+    >>> d = load_sheet()
+    >>> d["wheelbase_in"], d["caster_angle_deg"], d["trail_in"]
+    (61.5, 30.7, 5.36)
+    """
     return parse_toml(SHEET.read_text(encoding="utf-8"), "the bundled Calspan data sheet")
 
 
 def shift(m: float, x: float, z: float) -> list[float]:
-    """Parallel-axis terms (xx, yy, zz, xz tensor entry) of a mass m at (x, z)."""
+    """Parallel-axis terms (xx, yy, zz, xz tensor entry) of a mass m at (x, z).
+
+    ``[m z^2, m (x^2 + z^2), m x^2, -m x z]`` for a point in the plane of symmetry (y = 0),
+    the product as the benchmark's tensor entry ``Ixz = -int x z dm`` (Meijaard et al. 2007,
+    doi:10.1098/rspa.2007.1857).
+
+    Parameters
+    ----------
+    m : float
+        Mass [kg].
+    x, z : float
+        Position of the mass in benchmark axes (x forward, z down) [m].
+
+    Returns
+    -------
+    list of float
+        ``[Ixx, Iyy, Izz, Ixz]`` to add to an inertia about the centre of mass [kg m^2].
+
+    Examples
+    --------
+    >>> shift(2.0, 1.0, -0.5)
+    [0.5, 2.5, 2.0, 1.0]
+    """
     return [m * z * z, m * (x * x + z * z), m * x * x, -m * x * z]
 
 
 def rotate_steer(ixx: float, iyy: float, izz: float, ixz: float, lam: float) -> list[float]:
-    """Tensor in steer axes (x' forward-up perpendicular to the steer axis, z' along it,
-    down) -> benchmark axes: I = R I' R^T, columns of R e1 = (cos, -sin), e3 = (sin, cos)."""
+    """Tensor in steer axes -> benchmark axes (assumption A5 of the module).
+
+    Steer axes: x' forward-up perpendicular to the steer axis, y' = y, z' along the steer
+    axis, down. ``I = R I' R^T`` with the columns of R ``e1 = (cos lam, -sin lam)`` and
+    ``e3 = (sin lam, cos lam)`` in the (x, z) plane.
+
+    Parameters
+    ----------
+    ixx, iyy, izz, ixz : float
+        Inertia entries in steer axes, the product as a tensor entry [kg m^2].
+    lam : float
+        Steer-axis tilt from vertical (caster angle) [rad].
+
+    Returns
+    -------
+    list of float
+        ``[Ixx, Iyy, Izz, Ixz]`` in benchmark axes [kg m^2].
+
+    Examples
+    --------
+    >>> import math
+    >>> [round(x, 4) for x in rotate_steer(1.0, 2.0, 3.0, 0.0, math.radians(30))]
+    [1.5, 2.0, 2.5, 0.866]
+    """
     c, s = math.cos(lam), math.sin(lam)
     return [
         ixx * c * c + izz * s * s + 2 * ixz * c * s,
@@ -172,14 +233,37 @@ def rotate_steer(ixx: float, iyy: float, izz: float, ixz: float, lam: float) -> 
 def convert(d: dict, product_sign: float = -1.0) -> dict:
     """The four benchmark bodies, tyre, compliance and damper from the Calspan data.
 
-    ``product_sign`` multiplies the Calspan products of inertia to give the benchmark's
-    tensor entries: -1 under assumption A3, +1 for the opposite convention.
-    Returns a dict with ``bike`` (flat benchmark names), ``tyre``, ``compliance``,
-    ``c_delta`` and ``whole`` (the data's totals in SI, for the checks).
+    Converts Roland (1973, Figure 3) into the bodies R, B, H, F of Meijaard et al. (2007,
+    doi:10.1098/rspa.2007.1857) and the tyre of Doria & Roa (2017,
+    doi:10.1080/00423114.2017.1403032) under assumptions A1-A12 of the module.
 
+    Parameters
+    ----------
+    d : dict
+        The data sheet in US units, keys as in :func:`load_sheet`.
+    product_sign : float, default -1.0
+        Multiplies the Calspan products of inertia to give the benchmark's tensor entries:
+        -1 under assumption A3, +1 for the opposite convention.
+
+    Returns
+    -------
+    dict
+        ``bike`` (flat benchmark names, SI: [m], [kg], [kg m^2], [rad]), ``tyre``
+        (:data:`bikestab.tyres.TYRE_NAMES`, the same for both wheels), ``compliance``
+        (``k_beta`` [N m/rad], ``c_beta`` [N m s/rad], ``h_beta`` [m]), ``c_delta``
+        [N m s/rad], ``whole`` (the data's totals ``m`` [kg], ``x``, ``z`` [m] and
+        ``inertia`` ``[xx, yy, zz, xz]`` [kg m^2], for the checks), ``front_assembly`` (the
+        same for the front assembly) and ``saddle`` (``x``, ``z`` [m] of the saddle point).
+
+    Examples
+    --------
     >>> conv = convert(load_sheet())
     >>> round(conv["bike"]["w"], 4), round(conv["c_delta"], 4)   # 61.50 in; 0.59 in-lb/(deg/s)
     (1.5621, 3.8194)
+    >>> round(conv["whole"]["m"], 3), round(conv["tyre"]["C_alpha"], 3)  # [kg], [1/rad]
+    (458.128, 5.787)
+    >>> round(conv["bike"]["IBxz"], 4), round(convert(load_sheet(), product_sign=1.0)["bike"]["IBxz"], 4)
+    (-7.8047, -9.8674)
     """
     w = d["wheelbase_in"] * IN
     lam = d["caster_angle_deg"] * DEG

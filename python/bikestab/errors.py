@@ -44,10 +44,28 @@ def invalid(
 ) -> InvalidParameterError:
     """An :class:`InvalidParameterError` for ``field`` with ``value``, to raise.
 
-    ``allowed``: a statement of the allowed range (a str) or the allowed names (any other
-    iterable of str, stored as a tuple). ``message`` defaults to
-    ``"{field} = {value!r}: {allowed}"`` (the names quoted and comma-separated).
+    Parameters
+    ----------
+    field : str
+        Name of the argument or parameter that failed, stored as ``.field``.
+    value : Any
+        The value given, stored as ``.value``.
+    allowed : str or Iterable[str]
+        A statement of the allowed range (a str, e.g. ``"finite and > 0 [m]"``) or the
+        allowed names (any other iterable of str, stored as a tuple), as ``.allowed``.
+    message : str or None, default None
+        The message; defaults to ``"{field} = {value!r}: {allowed}"`` (the names quoted,
+        comma-separated and preceded by ``allowed``).
 
+    Returns
+    -------
+    InvalidParameterError
+        A ``ValueError`` subclass carrying ``.field``, ``.value`` and ``.allowed``.
+
+    Examples
+    --------
+    >>> print(invalid("w", -1.0, "finite and > 0 [m]"))
+    w = -1.0: finite and > 0 [m]
     >>> e = invalid("tyres", "sticky", ("linear", "saturating"))
     >>> str(e), e.allowed
     ("tyres = 'sticky': allowed 'linear', 'saturating'", ('linear', 'saturating'))
