@@ -35,11 +35,52 @@ INDEX_FIELDS: tuple[str, ...] = _core.STUDY_INDEX_COLUMNS
 
 @dataclass(frozen=True)
 class FactorialStudy:
-    """Results of a factorial study: one row per (bike, run), the critical speeds in long
-    format, and per bicycle the factorial analysis and the one-factor-at-a-time curves.
-    ``meta`` holds the wall-clock seconds of the stages of :func:`run_factorial`:
-    ``seconds_runs`` (the indexes of every run), ``seconds_analysis`` (effects, ANOVA,
-    correlations) and ``seconds_ofat`` (the one-factor-at-a-time curves)."""
+    """Results of a factorial study (:func:`run_factorial`).
+
+    One row per (bike, run), the critical speeds in long format, and per bicycle the
+    factorial analysis and the one-factor-at-a-time curves (the study of Doria & Roa 2017,
+    doi:10.1080/00423114.2017.1403032).
+
+    Attributes
+    ----------
+    design : FactorialDesign
+        The design evaluated (2^k runs in Yates order).
+    runs : pandas.DataFrame
+        One row per (bike, run): ``run``, ``bike``, one column per factor (its physical
+        level), the index fields :data:`INDEX_FIELDS` (speeds [m/s], areas [1/s * m/s],
+        ``wobble_unstable`` 0/1), ``tolerance``, ``n_solves`` and ``error`` (empty if the run
+        succeeded).
+    critical_speeds : pandas.DataFrame
+        One row per critical speed: ``bike``, ``run``, ``mode`` (weave, capsize, wobble),
+        ``speed`` [m/s] and ``direction`` (e.g. ``stabilises``, ``real_to_complex``).
+    analyses : dict of str to FactorialAnalysis
+        Bicycle name -> effects, ANOVA and correlations of the index fields.
+    ofat : pandas.DataFrame
+        One-factor-at-a-time curves: ``bike``, ``factor``, ``value`` (physical level) and
+        the index fields, ``ofat_levels`` rows per factor and bicycle.
+    v_min, v_max : float
+        Speed range of the indexes [m/s].
+    meta : dict of str to float
+        Wall-clock seconds of the stages of :func:`run_factorial`: ``seconds_runs`` (the
+        indexes of every run), ``seconds_analysis`` (effects, ANOVA, correlations) and
+        ``seconds_ofat`` (the one-factor-at-a-time curves).
+    vehicles : dict of str to str
+        Bicycle name -> :meth:`Vehicle.describe` of the base vehicle (its parts not varied).
+    model : {"extended", "rigid"}
+        Model kind evaluated.
+
+    Examples
+    --------
+    >>> from bikestab import Bicycle
+    >>> from bikestab.studies.doe import FactorialDesign
+    >>> design = FactorialDesign.from_mapping({"C_alpha": {"low": 10.0, "high": 14.0},
+    ...                                        "k_beta": {"low": 2100.0, "high": 3500.0}})
+    >>> study = run_factorial([Bicycle.benchmark()], design, speeds=(0.5, 10.0), ofat_levels=3)
+    >>> study.runs[["C_alpha", "k_beta", "weave_speed"]].round(4).values.tolist()
+    [[10.0, 2100.0, 7.8118], [14.0, 2100.0, 7.7434], [10.0, 3500.0, 7.7073], [14.0, 3500.0, 7.6349]]
+    >>> study.ofat.shape, list(study.analyses)
+    ((6, 10), ['benchmark'])
+    """
 
     design: FactorialDesign
     runs: pd.DataFrame
@@ -74,8 +115,56 @@ def run_factorial(
     ofat_levels: int = 21,
     threads: int | None = None,
 ) -> FactorialStudy:
-    """Evaluate every run of ``design`` for every vehicle (a :class:`Bicycle` gets the
-    nominal parts) and analyse it; the factors override the vehicle's own parts."""
+    """Evaluate every run of ``design`` for every vehicle and analyse it.
+
+    A :class:`Bicycle` gets the nominal tyres and compliance (Doria & Roa 2017,
+    doi:10.1080/00423114.2017.1403032); the factors override the vehicle's own parts (any
+    tyre, compliance or bicycle parameter, or ``c_delta``). Each run's stability indexes come
+    from one batched Rust call (:func:`bikestab.studies.batch.evaluate_points`), then
+    :func:`bikestab.studies.doe.analyse` computes effects, ANOVA and correlations, and each
+    factor is swept alone between its levels with the others nominal.
+
+    Parameters
+    ----------
+    bikes : Sequence of Bicycle or Vehicle
+        The base vehicles; their names label the rows.
+    design : FactorialDesign
+        The 2^k design; factor names are parameter names, levels in their SI units.
+    speeds : tuple of (float, float), default (0.0, 25.0)
+        Speed range of the indexes [m/s] (order does not matter).
+    model : {"extended", "rigid"}, default "extended"
+        Model kind (:data:`FACTORIAL_KINDS`; the factors are tyre and compliance properties).
+    rtol : float, default 1e-8
+        Relative tolerance of the indexes.
+    ofat_levels : int, default 21
+        Points per factor of the one-factor-at-a-time curves.
+    threads : int or None, default None
+        Worker threads (results do not depend on it).
+
+    Returns
+    -------
+    FactorialStudy
+        ``runs`` with ``len(bikes) * 2^k`` rows, ``critical_speeds``, ``analyses``, ``ofat``
+        with ``len(bikes) * k * ofat_levels`` rows, and timings in ``meta``. A run that failed
+        has NaN indexes and its message in ``error``.
+
+    Raises
+    ------
+    InvalidParameterError
+        ``model`` is not one of :data:`FACTORIAL_KINDS`.
+
+    Examples
+    --------
+    >>> from bikestab import Bicycle
+    >>> from bikestab.studies.doe import FactorialDesign
+    >>> design = FactorialDesign.from_mapping({"C_alpha": {"low": 10.0, "high": 14.0},
+    ...                                        "k_beta": {"low": 2100.0, "high": 3500.0}})
+    >>> study = run_factorial([Bicycle.benchmark()], design, speeds=(0.5, 10.0), ofat_levels=3)
+    >>> study.runs.shape, study.analyses["benchmark"].effects["weave_speed"].round(4).tolist()
+    ((4, 14), [-0.0704, -0.1065, -0.002])
+    >>> study.critical_speeds.iloc[1][["mode", "direction"]].tolist(), round(float(study.critical_speeds.iloc[1]["speed"]), 4)
+    (['weave', 'stabilises'], 7.8118)
+    """
     check_kind(model, "model", FACTORIAL_KINDS)
     vehicles = [Vehicle.load(b) for b in bikes]
     v_min, v_max = float(min(speeds)), float(max(speeds))
@@ -155,7 +244,35 @@ def _ofat(
 
 
 def write_outputs(study: FactorialStudy, out: Path) -> list[Path]:
-    """Write the CSV tables (runs, critical_speeds, effects, anova, correlations, ofat)."""
+    """Write the CSV tables of a study (runs, critical_speeds, effects, anova, correlations, ofat).
+
+    Parameters
+    ----------
+    study : FactorialStudy
+        The result of :func:`run_factorial`.
+    out : pathlib.Path
+        Output directory, created if missing; files are overwritten.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written: ``runs.csv`` and ``critical_speeds.csv`` (the frames of
+        :class:`FactorialStudy`), ``effects.csv``, ``anova.csv``, ``correlations.csv`` (the
+        analyses, a ``bike`` column first) and ``ofat.csv``; floats with 12 significant digits.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from bikestab import Bicycle
+    >>> from bikestab.studies.doe import FactorialDesign
+    >>> design = FactorialDesign.from_mapping({"C_alpha": {"low": 10.0, "high": 14.0},
+    ...                                        "k_beta": {"low": 2100.0, "high": 3500.0}})
+    >>> study = run_factorial([Bicycle.benchmark()], design, speeds=(0.5, 10.0), ofat_levels=3)
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     print([p.name for p in write_outputs(study, Path(tmp))])
+    ['runs.csv', 'critical_speeds.csv', 'effects.csv', 'anova.csv', 'correlations.csv', 'ofat.csv']
+    """
     out.mkdir(parents=True, exist_ok=True)
     written = []
 
@@ -192,8 +309,45 @@ def _top_effects(a: FactorialAnalysis, index: str, k: int = 3, main: bool = True
 
 
 def write_figures(study: FactorialStudy, out: Path, bikes: Sequence[Bicycle | Vehicle], model: str) -> list[Path]:
-    """Correlation bar charts (per bicycle, one panel per index), the nominal real-part
-    curves with the stability areas shaded, and the one-factor-at-a-time curves."""
+    """Figures of a study: per bicycle the correlation bar charts, the nominal real-part curves
+    and the one-factor-at-a-time curves.
+
+    The correlation chart has one panel per index (Pearson r of each factor, [-1, 1]); the
+    nominal figure is the real parts of the eigenvalues [1/s] against speed [m/s] at the
+    factors' nominal levels with the stability areas shaded; the one-factor figure plots each
+    index against the coded factor level (-1 low, +1 high). Needs matplotlib.
+
+    Parameters
+    ----------
+    study : FactorialStudy
+        The result of :func:`run_factorial`.
+    out : pathlib.Path
+        Output directory, created if missing.
+    bikes : Sequence of Bicycle or Vehicle
+        The vehicles of the study (the same as given to :func:`run_factorial`).
+    model : {"extended", "rigid"}
+        Model kind of the nominal curves.
+
+    Returns
+    -------
+    list of pathlib.Path
+        ``correlations_NAME.png``, ``nominal_NAME.png`` and ``ofat_NAME.png`` per bicycle.
+
+    Examples
+    --------
+    Drawing takes about two seconds, so the call is not run here:
+
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from bikestab import Bicycle
+    >>> from bikestab.studies.doe import FactorialDesign
+    >>> design = FactorialDesign.from_mapping({"C_alpha": {"low": 10.0, "high": 14.0},
+    ...                                        "k_beta": {"low": 2100.0, "high": 3500.0}})
+    >>> study = run_factorial([Bicycle.benchmark()], design, speeds=(0.5, 10.0), ofat_levels=3)
+    >>> with tempfile.TemporaryDirectory() as tmp:  # doctest: +SKIP
+    ...     print([p.name for p in write_figures(study, Path(tmp), [Bicycle.benchmark()], "extended")])
+    ['correlations_benchmark.png', 'nominal_benchmark.png', 'ofat_benchmark.png']
+    """
     from bikestab.plots import _pyplot
 
     plt = _pyplot()
@@ -255,10 +409,42 @@ def write_figures(study: FactorialStudy, out: Path, bikes: Sequence[Bicycle | Ve
 
 
 def write_report(study: FactorialStudy, out: Path, seconds: float, command: str) -> Path:
-    """``report.md``: per bicycle the most influential factors per index with signs, the
-    ANOVA shares, the largest interactions and how many runs have an unstable wobble.
-    ``seconds``: the evaluation time quoted (the CLI passes the indexes of all runs,
-    ``study.meta['seconds_runs']``; the one-factor curves are quoted from ``meta``)."""
+    """Write ``report.md``: per bicycle the most influential factors per index with signs,
+    the ANOVA shares, the largest interactions and how many runs have an unstable wobble.
+
+    Parameters
+    ----------
+    study : FactorialStudy
+        The result of :func:`run_factorial`.
+    out : pathlib.Path
+        Output directory (must exist; :func:`write_outputs` creates it).
+    seconds : float
+        The evaluation time quoted [s] (the CLI passes the indexes of all runs,
+        ``study.meta['seconds_runs']``; the one-factor curves are quoted from ``meta``).
+    command : str
+        The command line quoted at the top of the report.
+
+    Returns
+    -------
+    pathlib.Path
+        ``out / "report.md"``; it links the figures of :func:`write_figures`.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from bikestab import Bicycle
+    >>> from bikestab.studies.doe import FactorialDesign
+    >>> design = FactorialDesign.from_mapping({"C_alpha": {"low": 10.0, "high": 14.0},
+    ...                                        "k_beta": {"low": 2100.0, "high": 3500.0}})
+    >>> study = run_factorial([Bicycle.benchmark()], design, speeds=(0.5, 10.0), ofat_levels=3)
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     text = write_report(study, Path(tmp), 0.1, "bikestab study factorial").read_text()
+    >>> print(text.splitlines()[0])
+    # Factorial study of tyre and compliance properties
+    >>> [line for line in text.splitlines() if line.startswith("- runs with")]
+    ['- runs with an unstable wobble somewhere in the range: 0 of 4']
+    """
     n_runs = len(study.design.runs())
     lines = [
         "# Factorial study of tyre and compliance properties",
