@@ -25,7 +25,7 @@ import bikestab
 MODULES = (
     "bicycle", "whipple", "tyres", "speeds", "modes", "sim", "disturbance", "extended", "plots", "vehicle", "kinds",
     "tables", "loading",
-    "studies.doe", "studies.batch", "studies.factorial", "calspan", "errors",
+    "studies.doe", "studies.batch", "studies.factorial", "studies.ebike", "calspan", "errors",
 )
 
 

@@ -162,8 +162,9 @@ def run_factorial(
     >>> study = run_factorial([Bicycle.benchmark()], design, speeds=(0.5, 10.0), ofat_levels=3)
     >>> study.runs.shape, study.analyses["benchmark"].effects["weave_speed"].round(4).tolist()
     ((4, 14), [-0.0704, -0.1065, -0.002])
-    >>> study.critical_speeds.iloc[1][["mode", "direction"]].tolist(), round(float(study.critical_speeds.iloc[1]["speed"]), 4)
-    (['weave', 'stabilises'], 7.8118)
+    >>> row = study.critical_speeds.iloc[1]
+    >>> row["mode"], row["direction"], round(float(row["speed"]), 4)
+    ('weave', 'stabilises', 7.8118)
     """
     check_kind(model, "model", FACTORIAL_KINDS)
     vehicles = [Vehicle.load(b) for b in bikes]
