@@ -48,8 +48,37 @@ SADDLE_FORCE_HZ = 2.0
 
 
 def label_weave_wobble(model: Extended, speeds: np.ndarray) -> dict[str, np.ndarray]:
-    """Eigenvalue (upper half plane) of weave and wobble at each speed: ``{"weave": (n,),
-    "wobble": (n,)}`` complex arrays (NaN where absent)."""
+    """Eigenvalue (upper half plane) of weave and wobble at each speed.
+
+    The labels are those of the mode-tracking layer (``model.sweep``: eigenvector
+    composition at fixed label speeds, then continuity), so they do not depend on the speeds
+    or the range asked for.
+
+    Parameters
+    ----------
+    model : Extended
+        The motorcycle model (extended or rigid-front, Doria & Roa 2017,
+        doi:10.1080/00423114.2017.1403032, with the vehicle's own tyres and damper).
+    speeds : numpy.ndarray
+        Forward speeds [m/s], shape ``(n,)``.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        ``{"weave": (n,), "wobble": (n,)}`` complex eigenvalues [1/s] (NaN where the mode is
+        absent).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from bikestab import Vehicle
+    >>> model = Vehicle.load("electra_glide").model("rigid")
+    >>> lam = label_weave_wobble(model, np.array([30.0, 40.0]))
+    >>> np.round(lam["weave"], 4).tolist()
+    [(-0.0493+10.9093j), (0.4833+11.8708j)]
+    >>> np.round(lam["wobble"], 4).tolist()
+    [(-1.0085+26.4014j), (0.2223+26.7394j)]
+    """
     speeds = np.asarray(speeds, dtype=float)
     # Labels from the modes layer (eigenvector composition at the fixed label speeds, and
     # continuity): the same whatever the speeds and range (tests/test_motorcycle.py).
@@ -59,8 +88,37 @@ def label_weave_wobble(model: Extended, speeds: np.ndarray) -> dict[str, np.ndar
 
 
 def mode_table(model: Extended, speeds: Any, variant: str) -> pd.DataFrame:
-    """Long table: variant, v [m/s], v_mph, mode, real [1/s], freq_hz (damped), zeta
-    (damping ratio -Re/|lambda|), t_half_s (ln2/-Re when decaying), t_double_s."""
+    """Long table of weave and wobble at ``speeds`` for one model variant.
+
+    Parameters
+    ----------
+    model : Extended
+        The motorcycle model.
+    speeds : array_like
+        Forward speeds [m/s], shape ``(n,)``.
+    variant : str
+        Label written in the ``variant`` column.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``2 n`` rows (weave first, then wobble): ``variant``, ``v`` [m/s], ``v_mph`` [mph], ``mode`` (``weave``, ``wobble``),
+        ``real`` [1/s], ``freq_hz`` (damped frequency) [Hz], ``zeta`` (damping ratio
+        ``-Re/|lambda|``) [-], ``t_half_s`` (``ln 2 / -Re`` when decaying, else inf) [s] and
+        ``t_double_s`` (``ln 2 / Re`` when growing, else inf) [s].
+
+    Examples
+    --------
+    >>> from bikestab import Vehicle
+    >>> model = Vehicle.load("electra_glide").model("rigid")
+    >>> df = mode_table(model, [30.0, 40.0], "rigid front")
+    >>> for row in df[["mode", "v", "real", "freq_hz"]].round(4).values.tolist():
+    ...     print(row)
+    ['weave', 30.0, -0.0493, 1.7363]
+    ['weave', 40.0, 0.4833, 1.8893]
+    ['wobble', 30.0, -1.0085, 4.2019]
+    ['wobble', 40.0, 0.2223, 4.2557]
+    """
     speeds = np.asarray(speeds, dtype=float)
     rows = []
     for mode, lam in label_weave_wobble(model, speeds).items():
@@ -83,7 +141,26 @@ def mode_table(model: Extended, speeds: Any, variant: str) -> pd.DataFrame:
 
 
 def variants(veh: Vehicle) -> dict[str, Extended]:
-    """The models compared: rigid front (primary) and the assumed twist compliance."""
+    """The models compared: rigid front (primary) and, if the vehicle has one, the assumed
+    twist compliance.
+
+    Parameters
+    ----------
+    veh : Vehicle
+        The motorcycle with its own tyres, damper and (optional) compliance.
+
+    Returns
+    -------
+    dict of str to Extended
+        ``"rigid front"`` -> ``veh.model("rigid")`` and, when ``veh.compliance`` is set,
+        ``"compliant front"`` -> ``veh.model("extended")``.
+
+    Examples
+    --------
+    >>> from bikestab import Vehicle
+    >>> list(variants(Vehicle.load("electra_glide")))
+    ['rigid front', 'compliant front']
+    """
     out = {"rigid front": veh.model("rigid")}
     if veh.compliance is not None:
         out["compliant front"] = veh.model("extended")
@@ -91,9 +168,37 @@ def variants(veh: Vehicle) -> dict[str, Extended]:
 
 
 def saddle_pulse(model: Extended, v: float, saddle: tuple[float, float], t_end: float = 60.0) -> dict[str, Any]:
-    """Response to one cycle of a 2 Hz, 100 lbf lateral force at the saddle at speed ``v``
-    (constant speed, linear tyres, exact path): the roll metrics of DESIGN.md "Time domain"
-    (``t_half`` or ``t_double`` [s], envelope ``exponent`` [1/s], ``frequency`` [Hz])."""
+    """Response to one cycle of a 2 Hz, 100 lbf lateral force at the saddle at speed ``v``.
+
+    Constant speed, linear tyres, exact path (``model.simulate`` with
+    :meth:`Disturbance.saddle_sine`, time step 0.005 s); the roll metrics of DESIGN.md
+    "Time domain" from :meth:`Response.metrics`.
+
+    Parameters
+    ----------
+    model : Extended
+        The motorcycle model.
+    v : float
+        Forward speed [m/s].
+    saddle : tuple of (float, float)
+        Point of the force ``(x, z)`` in benchmark axes [m] (z < 0 above the ground).
+    t_end : float, default 60.0
+        Simulated time [s].
+
+    Returns
+    -------
+    dict of str to Any
+        ``status`` (``"done"``), ``t_half`` or ``t_double`` (the other NaN) [s], envelope
+        ``exponent`` [1/s], ``frequency`` [Hz] and the number of roll ``peaks``.
+
+    Examples
+    --------
+    >>> from bikestab import Vehicle
+    >>> veh = Vehicle.load("electra_glide")
+    >>> r = saddle_pulse(veh.model("rigid"), 80 * MPH, veh.saddle, t_end=10.0)
+    >>> r["status"], round(r["frequency"], 3), round(r["exponent"], 3)  # [Hz], [1/s]: weave grows
+    ('done', 1.809, 0.258)
+    """
     from bikestab.sim import Disturbance
 
     res = model.simulate(
@@ -107,7 +212,28 @@ def saddle_pulse(model: Extended, v: float, saddle: tuple[float, float], t_end: 
 
 def sign_sensitivity(speeds: Any) -> pd.DataFrame:
     """Weave and wobble with the opposite product-of-inertia convention (assumption A3 of
-    :mod:`bikestab.calspan`), converted again from the bundled data sheet, rigid front."""
+    :mod:`bikestab.calspan`), converted again from the bundled data sheet, rigid front.
+
+    Parameters
+    ----------
+    speeds : array_like
+        Forward speeds [m/s], shape ``(n,)``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The :func:`mode_table` (variant ``"rigid front, products flipped"``, ``2 n`` rows):
+        ``variant``, ``v`` [m/s], ``v_mph`` [mph], ``mode`` (``weave``, ``wobble``),
+        ``real`` [1/s], ``freq_hz`` (damped frequency) [Hz], ``zeta`` (damping ratio
+        ``-Re/|lambda|``) [-], ``t_half_s`` (``ln 2 / -Re`` when decaying, else inf) [s] and
+        ``t_double_s`` (``ln 2 / Re`` when growing, else inf) [s].
+
+    Examples
+    --------
+    >>> df = sign_sensitivity([35.0])
+    >>> df[["mode", "real"]].round(4).values.tolist()  # [1/s]
+    [['weave', 0.5083], ['wobble', -0.3054]]
+    """
     from bikestab import calspan
     from bikestab.bicycle import Bicycle
     from bikestab.tyres import Tyre
@@ -123,9 +249,36 @@ def sign_sensitivity(speeds: Any) -> pd.DataFrame:
 
 
 def sensitivity(veh: Vehicle, speeds: Any) -> pd.DataFrame:
-    """Rigid-front weave and wobble at ``speeds`` when one assumed input changes: the
-    product-of-inertia sign (A3), relaxation length (A11), pneumatic trail (A10), the
-    steering damper, and a twisting moment C_Mgamma the data does not give."""
+    """Rigid-front weave and wobble at ``speeds`` when one assumed input changes.
+
+    The cases: as converted, relaxation length ``sigma_alpha`` 0.15 and 0.10 m (A11),
+    pneumatic trail 0 and 0.05 m (A10), no steering damper, a twisting moment
+    ``C_Mgamma`` = 0.02 m/rad the data does not give, and the product-of-inertia sign (A3,
+    :func:`sign_sensitivity`) - the assumptions of :mod:`bikestab.calspan`.
+
+    Parameters
+    ----------
+    veh : Vehicle
+        The motorcycle (its tyre is changed on both wheels).
+    speeds : array_like
+        Forward speeds [m/s], shape ``(n,)``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The :func:`mode_table` of every case, ``16 n`` rows, the case in ``variant``:
+        ``variant``, ``v`` [m/s], ``v_mph`` [mph], ``mode`` (``weave``, ``wobble``),
+        ``real`` [1/s], ``freq_hz`` (damped frequency) [Hz], ``zeta`` (damping ratio
+        ``-Re/|lambda|``) [-], ``t_half_s`` (``ln 2 / -Re`` when decaying, else inf) [s] and
+        ``t_double_s`` (``ln 2 / Re`` when growing, else inf) [s].
+
+    Examples
+    --------
+    >>> from bikestab import Vehicle
+    >>> df = sensitivity(Vehicle.load("electra_glide"), [35.0])
+    >>> df[df["variant"] == "no steering damper"][["mode", "real"]].round(4).values.tolist()  # [1/s]
+    [['weave', 0.1356], ['wobble', 0.8349]]
+    """
     t = veh.tyre
 
     def tyre(**change: float) -> Any:
@@ -149,7 +302,40 @@ def sensitivity(veh: Vehicle, speeds: Any) -> pd.DataFrame:
 
 
 def run(out: str | Path, name: str = "electra_glide", quick: bool = False) -> dict[str, pd.DataFrame]:
-    """The study: CSV tables and a figure in ``out``; returns the tables."""
+    """The motorcycle study: CSV tables and a figure in ``out``; returns the tables.
+
+    Weave and wobble of every :func:`variants` model at 20-45 m/s and at the Calspan speeds
+    :data:`MARKS_MPH`, what the Calspan study reports (Roland 1973), the sensitivity to the
+    assumptions and the saddle-pulse responses. Needs matplotlib.
+
+    Parameters
+    ----------
+    out : str or pathlib.Path
+        Output directory, created if missing: ``motorcycle_{modes,marks,calspan,sensitivity,
+        saddle_pulse}.csv`` and ``motorcycle_modes.png``.
+    name : str, default "electra_glide"
+        Bundled vehicle name or vehicle file (:meth:`Vehicle.load`).
+    quick : bool, default False
+        26 speeds instead of 251 (for tests).
+
+    Returns
+    -------
+    dict of str to pandas.DataFrame
+        ``modes`` and ``marks`` (:func:`mode_table` columns), ``calspan`` (``v_mph``, ``v``,
+        ``mode``, ``real`` [1/s], ``freq_hz`` [Hz], ``note``), ``sensitivity``
+        (:func:`sensitivity` at the marks) and ``saddle_pulse`` (``variant``, ``v``,
+        ``v_mph`` and the keys of :func:`saddle_pulse`).
+
+    Examples
+    --------
+    The quick run takes about a second (simulations and a figure), so it is not run here:
+
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as tmp:  # doctest: +SKIP
+    ...     tables = run(tmp, quick=True)
+    >>> [df.shape for df in tables.values()]  # doctest: +SKIP
+    [(104, 9), (12, 9), (4, 6), (48, 9), (6, 9)]
+    """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     veh = Vehicle.load(name)
@@ -212,7 +398,32 @@ def run(out: str | Path, name: str = "electra_glide", quick: bool = False) -> di
 
 
 def summary(tables: dict[str, pd.DataFrame]) -> str:
-    """Model vs Calspan at the marked speeds."""
+    """Model vs Calspan at the marked speeds, one line per (variant, speed, mode).
+
+    Parameters
+    ----------
+    tables : dict of str to pandas.DataFrame
+        The tables of :func:`run`; reads ``marks`` (:func:`mode_table` columns) and
+        ``calspan`` (``v_mph``, ``mode``, ``note``).
+
+    Returns
+    -------
+    str
+        Per row of ``marks``: frequency [Hz], real part [1/s], damping ratio and the halving
+        (T1/2) or doubling (T2) time [s]; then one line per Calspan observation.
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> from bikestab import Vehicle
+    >>> model = Vehicle.load("electra_glide").model("rigid")
+    >>> tables = {"marks": mode_table(model, [80 * MPH], "rigid front"),
+    ...           "calspan": pd.DataFrame([{"v_mph": 80.0, "mode": "weave", "note": CALSPAN[80.0]["note"]}])}
+    >>> print(summary(tables))
+    rigid front       80.0 mph weave   1.832 Hz  Re +0.3220 1/s  zeta -0.0280  T2 2.2 s
+    rigid front       80.0 mph wobble  4.227 Hz  Re -0.2611 1/s  zeta +0.0098  T1/2 2.7 s
+    Calspan           80.0 mph weave  roll amplitude halves after 21.3 s; steer leads roll ~110 deg
+    """
     lines = []
     for r in tables["marks"].itertuples():
         th = f"T1/2 {r.t_half_s:.1f} s" if r.real < 0 else f"T2 {r.t_double_s:.1f} s"
