@@ -102,7 +102,8 @@ def mode_table(model: Extended, speeds: Any, variant: str) -> pd.DataFrame:
     Returns
     -------
     pandas.DataFrame
-        ``2 n`` rows (weave first, then wobble): ``variant``, ``v`` [m/s], ``v_mph`` [mph], ``mode`` (``weave``, ``wobble``),
+        ``2 n`` rows (weave first, then wobble):
+        ``variant``, ``v`` [m/s], ``v_mph`` [mph], ``mode`` (``weave``, ``wobble``),
         ``real`` [1/s], ``freq_hz`` (damped frequency) [Hz], ``zeta`` (damping ratio
         ``-Re/|lambda|``) [-], ``t_half_s`` (``ln 2 / -Re`` when decaying, else inf) [s] and
         ``t_double_s`` (``ln 2 / Re`` when growing, else inf) [s].
