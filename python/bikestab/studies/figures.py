@@ -18,8 +18,41 @@ def _band(ax: Any, x: np.ndarray, df: pd.DataFrame, label: str, color: str) -> N
 
 
 def plot_stable_bands(tables: dict[str, pd.DataFrame], title: str = "", v_max: float = 12.0) -> Any:
-    """Four panels: self-stable speed band (shaded; solid line weave speed, dashed capsize
-    speed) against trail, steer-axis tilt, hub-motor mass and battery mass per mount."""
+    """Four panels of the self-stable speed band of the e-bike study.
+
+    Against trail, steer-axis tilt, hub-motor mass (front and rear) and battery mass per
+    mount: the band between weave and capsize speed shaded (solid line weave speed, dashed
+    capsize speed; Whipple model, Meijaard et al. 2007, doi:10.1098/rspa.2007.1857).
+
+    Parameters
+    ----------
+    tables : dict of str to pandas.DataFrame
+        ``trail``, ``tilt``, ``hub_motor`` and ``battery``: the frames of
+        :func:`bikestab.studies.ebike.trail_sweep`, ``tilt_sweep``, ``hub_motor_sweep`` and
+        ``battery_sweep`` (speeds in m/s).
+    title : str, default ""
+        Figure title (a legend line is appended); none if empty.
+    v_max : float, default 12.0
+        Upper speed limit of the top panels [m/s] (the bottom panels zoom on 3.5-7.5 m/s).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        2 x 2 axes: trail [cm], tilt [deg], hub-motor mass [kg], battery mass [kg] against
+        speed [m/s].
+
+    Examples
+    --------
+    >>> from bikestab import Bicycle
+    >>> from bikestab.studies import ebike
+    >>> b = Bicycle.benchmark()
+    >>> tables = {"trail": ebike.trail_sweep(b, [0.06, 0.08]), "tilt": ebike.tilt_sweep(b, [15.0, 18.0]),
+    ...           "hub_motor": ebike.hub_motor_sweep(b, [0.0, 4.0]), "battery": ebike.battery_sweep(b, [5.0])}
+    >>> fig = plot_stable_bands(tables, title="benchmark")
+    >>> [ax.get_xlabel() for ax in fig.axes]
+    ['trail c [cm]', 'steer-axis tilt [deg]', 'hub-motor mass [kg]', 'battery mass [kg]']
+    >>> import matplotlib.pyplot as plt; plt.close(fig)
+    """
     plt = _pyplot()
     fig, axes = plt.subplots(2, 2, figsize=(10, 7.5))
     t = tables["trail"]
@@ -60,7 +93,40 @@ def plot_battery_map(
     m: float,
 ) -> Any:
     """Colour map of the self-stable speed range over the battery centre (x, z), with the
-    wheels, a frame outline, the rear-frame centre of mass and the named mounts."""
+    wheels, a frame outline, the rear-frame centre of mass and the named mounts.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        The frame of :func:`bikestab.studies.ebike.battery_map` (columns ``x``, ``z`` [m]
+        and ``self_stable_range`` [m/s], a full grid).
+    bike : Bicycle
+        The base bicycle (wheels, ``xB``, ``zB`` and its name in the title).
+    mounts : dict of str to Mount
+        Named mounts drawn as dots (:func:`bikestab.studies.ebike.battery_mounts`).
+    points : dict of str to tuple of (float, float)
+        Frame points ``(x, z)`` [m] for the outline
+        (:func:`bikestab.studies.ebike.frame_points`).
+    m : float
+        Battery mass [kg], quoted in the title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One map axis (battery centre x [m] against height -z [m]) and its colour bar
+        (self-stable range [m/s]).
+
+    Examples
+    --------
+    >>> from bikestab import Bicycle
+    >>> from bikestab.studies import ebike
+    >>> b = Bicycle.benchmark()
+    >>> df = ebike.battery_map(b, 5.0, [0.2, 0.5, 0.8], [-0.8, -0.5])
+    >>> fig = plot_battery_map(df, b, ebike.battery_mounts(b), ebike.frame_points(b), m=5.0)
+    >>> len(fig.axes), fig.axes[0].get_title()
+    (2, 'benchmark + 5 kg battery: self-stable range (Whipple)')
+    >>> import matplotlib.pyplot as plt; plt.close(fig)
+    """
     plt = _pyplot()
     xs, zs = np.sort(df.x.unique()), np.sort(df.z.unique())
     grid = df.pivot(index="z", columns="x", values="self_stable_range").loc[zs, xs].to_numpy()
@@ -97,9 +163,39 @@ def plot_battery_map(
 def plot_motorcycle(
     df: pd.DataFrame, marks: dict[str, float], data: pd.DataFrame | None = None, title: str = ""
 ) -> Any:
-    """Weave and wobble frequency [Hz] and real part [1/s] against speed, one line per
-    model variant, vertical marks at ``marks`` (label -> speed m/s); ``data`` points
-    (columns v, mode, freq_hz, real) drawn as crosses."""
+    """Weave and wobble frequency and real part against speed, one colour per model variant.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        The long table of :func:`bikestab.studies.motorcycle.mode_table` (columns
+        ``variant``, ``v`` [m/s], ``mode``, ``freq_hz`` [Hz], ``real`` [1/s]); weave solid,
+        wobble dashed.
+    marks : dict of str to float
+        Label -> speed [m/s] of the dotted vertical marks.
+    data : pandas.DataFrame or None, default None
+        Points drawn as black crosses (columns ``v`` [m/s], ``freq_hz`` [Hz], ``real``
+        [1/s]), e.g. what the Calspan study reports.
+    title : str, default ""
+        Title of the top panel.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two axes sharing speed [m/s]: frequency [Hz] on top, real part [1/s] below.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from bikestab import Vehicle
+    >>> from bikestab.studies.motorcycle import MPH, mode_table
+    >>> model = Vehicle.load("electra_glide").model("rigid")
+    >>> df = mode_table(model, np.linspace(20.0, 45.0, 6), "rigid front")
+    >>> fig = plot_motorcycle(df, {"80 mph": 80 * MPH}, title="electra_glide")
+    >>> [ax.get_ylabel() for ax in fig.axes]
+    ['frequency [Hz]', 'real part [1/s]']
+    >>> import matplotlib.pyplot as plt; plt.close(fig)
+    """
     plt = _pyplot()
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(7.5, 7), sharex=True)
     styles = {"weave": "-", "wobble": "--"}
