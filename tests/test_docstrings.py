@@ -25,7 +25,7 @@ import bikestab
 MODULES = (
     "bicycle", "whipple", "tyres", "speeds", "modes", "sim", "disturbance", "extended", "plots", "vehicle", "kinds",
     "tables", "loading",
-    "studies.doe", "studies.batch", "studies.factorial", "studies.ebike", "studies.motorcycle", "studies.figures", "calspan", "errors",
+    "studies.doe", "studies.batch", "studies.factorial", "studies.ebike", "studies.motorcycle", "studies.figures", "explorer.compute", "calspan", "errors",
 )
 
 

@@ -56,6 +56,18 @@ MAX_UPLOAD = 1_000_000
 def format_speed(v: float | None) -> str:
     """How the explorer prints a speed: ``'4.292383 m/s'``, or ``'none in range'``.
 
+    Parameters
+    ----------
+    v : float or None
+        Speed [m/s]; None or not finite means no such speed in the range.
+
+    Returns
+    -------
+    str
+        Six decimals and the unit, or ``'none in range'``.
+
+    Examples
+    --------
     >>> format_speed(4.2923825363)
     '4.292383 m/s'
     >>> format_speed(float("nan"))
@@ -67,7 +79,20 @@ def format_speed(v: float | None) -> str:
 
 
 class InputError(ValueError):
-    """Bad values, as ``{control id: message}``."""
+    """Bad values of a form, as ``{control id: message}``; a ``ValueError``.
+
+    Parameters
+    ----------
+    errors : dict of str to str
+        Control id (``"v_max"``, ``"C_alpha"``, ``"bike"``, ``"form"``, ...) -> the message
+        shown beside it; also the ``errors`` attribute.
+
+    Examples
+    --------
+    >>> e = InputError({"v_max": "v_max = 200: must be <= 100 m/s"})
+    >>> e.errors, str(e)
+    ({'v_max': 'v_max = 200: must be <= 100 m/s'}, 'v_max: v_max = 200: must be <= 100 m/s')
+    """
 
     def __init__(self, errors: dict[str, str]) -> None:
         super().__init__("; ".join(f"{k}: {v}" for k, v in errors.items()))
@@ -76,8 +101,24 @@ class InputError(ValueError):
 
 # -- defaults -------------------------------------------------------------------------
 def defaults() -> dict[str, Any]:
-    """What the page needs to fill its controls: bundled bicycles, and the benchmark's
-    values with its own (the nominal, Doria & Roa 2017, Table 4) tyre and compliance."""
+    """What the page needs to fill its controls: the bundled bicycles, and the benchmark's
+    values with its own (the nominal, Doria & Roa 2017, doi:10.1080/00423114.2017.1403032,
+    Table 4) tyre and compliance.
+
+    Returns
+    -------
+    dict of str to Any
+        ``bikes`` (bundled names), ``bike`` (``"benchmark"``), the keys of
+        :func:`vehicle_controls` (``params``, ``tyre``, ``compliance``, ``c_delta``,
+        ``sources``), ``battery`` and ``hubs`` (zero masses), ``model`` (``"whipple"``),
+        ``v_min``, ``v_max`` [m/s], ``tyre_names`` and ``compliance_names``.
+
+    Examples
+    --------
+    >>> d = defaults()
+    >>> d["model"], d["v_min"], d["v_max"], d["tyre"]["C_alpha"], "electra_glide" in d["bikes"]
+    ('whipple', 0.0, 25.0, 12.753, True)
+    """
     return {
         "bikes": bundled_names(),
         "bike": "benchmark",
@@ -93,14 +134,51 @@ def defaults() -> dict[str, Any]:
 
 
 def bike_controls(bike: Bicycle) -> dict[str, float]:
-    """The values of the bicycle's own controls."""
+    """The values of the bicycle's own controls (:data:`BIKE_FIELDS`).
+
+    Parameters
+    ----------
+    bike : Bicycle
+        The bicycle.
+
+    Returns
+    -------
+    dict of str to float
+        ``w``, ``c`` [m], ``lam`` [rad], ``mR``, ``mB``, ``mH``, ``mF`` [kg].
+
+    Examples
+    --------
+    >>> from bikestab import Bicycle
+    >>> bike_controls(Bicycle.benchmark())
+    {'w': 1.02, 'c': 0.08, 'lam': 0.3141592653589793, 'mR': 2.0, 'mB': 85.0, 'mH': 4.0, 'mF': 3.0}
+    """
     return {k: bike[k] for k in BIKE_FIELDS}
 
 
 def vehicle_controls(veh: Vehicle) -> dict[str, Any]:
-    """The values of a vehicle's controls: ``params`` (bicycle), ``tyre`` (the front tyre;
-    ``sigma_gamma`` None = blank when it is 0.1 ``sigma_alpha``), ``compliance`` (nominal
-    when the vehicle has none) and ``c_delta``, and ``sources``."""
+    """The values of a vehicle's controls.
+
+    Parameters
+    ----------
+    veh : Vehicle
+        The vehicle (bicycle, tyres, compliance, damper).
+
+    Returns
+    -------
+    dict of str to Any
+        ``params`` (:func:`bike_controls`), ``tyre`` (the front tyre by
+        :data:`bikestab.tyres.TYRE_NAMES`; ``sigma_gamma`` None = blank when it is 0.1
+        ``sigma_alpha``), ``compliance`` (``k_beta`` [N m/rad], ``c_beta`` [N m s/rad],
+        ``h_beta`` [m]; nominal when the vehicle has none), ``c_delta`` [N m s/rad] and
+        ``sources`` (part -> where it came from).
+
+    Examples
+    --------
+    >>> from bikestab import Vehicle
+    >>> c = vehicle_controls(Vehicle.named("electra_glide"))
+    >>> round(c["tyre"]["C_alpha"], 3), c["tyre"]["sigma_gamma"], round(c["c_delta"], 4)
+    (5.787, None, 3.8194)
+    """
     tyre: dict[str, Any] = veh.front_tyre.to_dict()
     if Tyre(**{**tyre, "sigma_gamma": None}) == veh.front_tyre:
         tyre["sigma_gamma"] = None  # blank = 0.1 sigma_alpha
@@ -163,9 +241,33 @@ def _parse_upload(filename: str, text: str) -> Vehicle:
 
 
 def base_vehicle(source: Mapping[str, Any] | None) -> Vehicle:
-    """The vehicle chosen in the page: ``{"name": "benchmark"}`` (bundled) or
-    ``{"filename": "my.toml", "text": "..."}`` (an uploaded vehicle TOML, BicycleParameters
-    YAML or ``*Benchmark.txt`` file), as :meth:`Vehicle.load` reads it."""
+    """The vehicle chosen in the page, as :meth:`Vehicle.load` reads it.
+
+    Parameters
+    ----------
+    source : Mapping[str, Any] or None
+        ``{"name": "benchmark"}`` (bundled; None means the benchmark) or
+        ``{"filename": "my.toml", "text": "..."}`` (an uploaded vehicle TOML,
+        BicycleParameters YAML or ``*Benchmark.txt`` file, at most :data:`MAX_UPLOAD`
+        characters).
+
+    Returns
+    -------
+    Vehicle
+        The vehicle with its own tyres, compliance and damper (nominal where the file has
+        none); messages name the uploaded file, not a temporary path.
+
+    Raises
+    ------
+    ValueError
+        Not a mapping, an unknown bundled name, an unknown file type, a file too large or
+        one that does not load.
+
+    Examples
+    --------
+    >>> print(base_vehicle({"name": "electra_glide"}).describe("rigid"))
+    tyres: from electra_glide; compliance: none (rigid front); c_delta: 3.8194 N m s/rad (from electra_glide)
+    """
     source = source or {"name": "benchmark"}
     if not isinstance(source, Mapping):
         raise ValueError("bike: expected a bundled name or an uploaded file")
@@ -176,14 +278,58 @@ def base_vehicle(source: Mapping[str, Any] | None) -> Vehicle:
 
 
 def base_bicycle(source: Mapping[str, Any] | None) -> Bicycle:
-    """The bicycle of :func:`base_vehicle`."""
+    """The bicycle of :func:`base_vehicle`.
+
+    Parameters
+    ----------
+    source : Mapping[str, Any] or None
+        As for :func:`base_vehicle`.
+
+    Returns
+    -------
+    Bicycle
+        The vehicle's bicycle (benchmark parameters, SI units).
+
+    Raises
+    ------
+    ValueError
+        As :func:`base_vehicle`.
+
+    Examples
+    --------
+    >>> b = base_bicycle(None)
+    >>> b.name, b["w"]
+    ('benchmark', 1.02)
+    """
     return base_vehicle(source).bike
 
 
 @dataclass(frozen=True)
 class Setup:
-    """A validated form: the bicycle after every change, the vehicle (that bicycle with
-    the tyres, compliance and damper used), the model and the speeds."""
+    """A validated form (:func:`parse`): the bicycle after every change, the vehicle, the
+    model and the speeds.
+
+    Attributes
+    ----------
+    bike : Bicycle
+        The bicycle after the explorer's changes (parameters, battery, hub motors).
+    model_name : {"whipple", "extended", "rigid"}
+        Model kind.
+    model : Whipple or Extended
+        The model built by :meth:`Vehicle.model`.
+    v_min, v_max : float
+        Speed range [m/s].
+    n_speeds : int
+        Number of plotted speeds (:data:`N_SPEEDS`).
+    vehicle : Vehicle or None
+        That bicycle with the tyres, compliance and damper used.
+
+    Examples
+    --------
+    >>> s = parse({"model": "rigid", "v_max": 10})
+    >>> s.model_name, s.v_min, s.v_max, s.n_speeds, type(s.model).__name__
+    ('rigid', 0.0, 10.0, 251, 'Extended')
+    """
 
     bike: Bicycle
     model_name: str
@@ -195,7 +341,42 @@ class Setup:
 
 
 def parse(state: Mapping[str, Any]) -> Setup:
-    """Validate a form's state; raise :class:`InputError` with every message found."""
+    """Validate a form's state into a :class:`Setup`.
+
+    Parameters
+    ----------
+    state : Mapping[str, Any]
+        The form's state as the browser sends it (JSON object): ``bike`` (``{"name": ...}``
+        or ``{"filename": ..., "text": ...}``, :func:`base_vehicle`), ``params`` (the
+        :data:`BIKE_FIELDS` [m], [rad], [kg]), ``battery`` (``battery_m`` [kg],
+        ``battery_x``, ``battery_z`` [m]), ``hubs`` (mass [kg] and ``Ixx``, ``Iyy``
+        [kg m^2] per wheel), ``model`` (``"whipple"``, ``"extended"`` or ``"rigid"``),
+        ``v_min``, ``v_max`` [m/s] (``0 <= v_min < v_max <= V_LIMIT``), ``tyre``,
+        ``compliance`` and ``c_delta`` [N m s/rad]. Numbers may be strings; absent values
+        are the defaults (the vehicle's own parts, 0-25 m/s).
+
+    Returns
+    -------
+    Setup
+        The bicycle, vehicle, model and speeds.
+
+    Raises
+    ------
+    InputError
+        With every message found, keyed by control id (the ``field`` of an
+        :class:`bikestab.InvalidParameterError` when it names a control).
+
+    Examples
+    --------
+    >>> s = parse({"bike": {"name": "benchmark"}, "model": "whipple", "v_max": 10})
+    >>> s.model_name, s.v_max, type(s.model).__name__
+    ('whipple', 10.0, 'Whipple')
+    >>> try:
+    ...     parse({"v_max": "fast", "model": "boat"})
+    ... except InputError as e:
+    ...     print(e.errors)
+    {'v_max': "v_max = 'fast': not a number", 'model': "model = 'boat': expected one of whipple, extended, rigid"}
+    """
     if not isinstance(state, Mapping):
         raise InputError({"form": "expected a JSON object"})
     errors: dict[str, str] = {}
@@ -307,17 +488,37 @@ def parse(state: Mapping[str, Any]) -> Setup:
 
 # -- analysis ---------------------------------------------------------------------------
 def modal_summary(setup: Setup) -> dict[str, Any]:
-    """Curves, critical speeds, stable bands and indexes of one setup, all from the core:
+    """Curves, critical speeds, stable bands and indexes of one setup, all from the core.
 
-    - ``eigenvalues`` (n_speeds, n) and ``labels`` (n): the tracked curves of
-      ``model.sweep(speeds)`` and the mode of each (``Sweep.curve_labels``);
-    - ``stable_intervals``: ``Indexes.self_stable_intervals`` of ``sweep.indexes(v_min,
-      v_max)``; ``changes``: their ends inside the range, each with the mode whose
-      critical speed it is (``Indexes.critical``) and its frequency;
-    - ``weave_speed``, ``capsize_speed``, ``coalescence_speed``:
-      :func:`bikestab.tables.critical_speeds` (exact quartic speeds for Whipple, the
-      labelled speeds of the modes layer otherwise), as every face reports them;
-    - ``indexes``: the five stability indexes.
+    Parameters
+    ----------
+    setup : Setup
+        A validated form (:func:`parse`).
+
+    Returns
+    -------
+    dict of str to Any
+        - ``speeds`` ``(n_speeds,)`` [m/s];
+        - ``eigenvalues`` ``(n_speeds, n)`` complex [1/s] and ``labels`` (n): the tracked
+          curves of ``model.sweep(speeds)`` and the mode of each (``Sweep.curve_labels``);
+        - ``stable_intervals``: ``Indexes.self_stable_intervals`` of ``sweep.indexes(v_min,
+          v_max)`` as ``[[start, end], ...]`` [m/s]; ``changes``: their ends inside the
+          range, each with ``speed`` [m/s], ``crossing``, the ``mode`` whose critical speed
+          it is (``Indexes.critical``), ``frequency_hz`` [Hz] and ``kind``;
+        - ``weave_speed``, ``capsize_speed``, ``coalescence_speed`` [m/s] and ``events``:
+          :func:`bikestab.tables.critical_speeds` (exact quartic speeds for Whipple,
+          Meijaard et al. 2007, doi:10.1098/rspa.2007.1857; the labelled speeds of the
+          modes layer otherwise), as every face reports them;
+        - ``indexes``: ``weave_area``, ``capsize_area``, ``wobble_area`` (None for
+          Whipple), ``self_stability_area`` [1/s * m/s] and ``self_stability_range`` [m/s].
+
+    Examples
+    --------
+    >>> r = modal_summary(parse({"v_max": 10}))
+    >>> r["eigenvalues"].shape, r["labels"]
+    ((251, 4), ['weave', 'weave', 'capsize', 'castering'])
+    >>> [[round(a, 4), round(b, 4)] for a, b in r["stable_intervals"]]
+    [[4.2924, 6.0243]]
     """
     speeds = np.linspace(setup.v_min, setup.v_max, setup.n_speeds)
     sweep = setup.model.sweep(speeds)
@@ -370,9 +571,42 @@ def _clean(x: float) -> float | None:
 
 
 def compute(state: Mapping[str, Any]) -> dict[str, Any]:
-    """Validate ``state`` and analyse it. Returns ``{"ok": False, "errors": {...}}`` for
-    bad values, else ``{"ok": True, ...}`` with the curves (base64 little-endian float64,
-    row-major ``(n_speeds, n_eigenvalues)``) and the numbers as text and values."""
+    """Validate ``state`` and analyse it: the explorer's compute endpoint.
+
+    Nothing a user types raises: bad values come back as ``errors``.
+
+    Parameters
+    ----------
+    state : Mapping[str, Any]
+        The form's state as the browser sends it (JSON object): ``bike`` (``{"name": ...}``
+        or ``{"filename": ..., "text": ...}``, :func:`base_vehicle`), ``params`` (the
+        :data:`BIKE_FIELDS` [m], [rad], [kg]), ``battery`` (``battery_m`` [kg],
+        ``battery_x``, ``battery_z`` [m]), ``hubs`` (mass [kg] and ``Ixx``, ``Iyy``
+        [kg m^2] per wheel), ``model`` (``"whipple"``, ``"extended"`` or ``"rigid"``),
+        ``v_min``, ``v_max`` [m/s] (``0 <= v_min < v_max <= V_LIMIT``), ``tyre``,
+        ``compliance`` and ``c_delta`` [N m s/rad]. Numbers may be strings; absent values
+        are the defaults (the vehicle's own parts, 0-25 m/s).
+
+    Returns
+    -------
+    dict of str to Any
+        ``{"ok": False, "errors": {control id: message}}`` for bad values, else
+        ``{"ok": True, ...}`` with the curves ``speeds`` [m/s], ``real`` [1/s] and
+        ``frequency`` [Hz] (base64 little-endian float64, row-major
+        ``(n_speeds, n_eigenvalues)``), ``n_speeds``, ``n_eigenvalues``, ``labels``, the
+        critical speeds [m/s] (None when absent) and ``critical`` events, ``vehicle`` (what
+        the model used), ``text`` (the numbers as shown), ``changes``,
+        ``stable_intervals``, ``indexes`` (:func:`modal_summary`), ``params`` and
+        ``effective`` (every bicycle parameter).
+
+    Examples
+    --------
+    >>> r = compute({"bike": {"name": "benchmark"}, "v_max": 10})
+    >>> r["ok"], r["text"]["weave_speed"], r["text"]["stable_range"], r["n_eigenvalues"]
+    (True, '4.292383 m/s', '1.731879 m/s', 4)
+    >>> compute({"v_max": -1})
+    {'ok': False, 'errors': {'v_max': 'v_max = -1: must be > v_min = 0 m/s'}}
+    """
     try:
         setup = parse(state)
         res = modal_summary(setup)
@@ -420,10 +654,42 @@ def compute(state: Mapping[str, Any]) -> dict[str, Any]:
 
 # -- downloads --------------------------------------------------------------------------
 def export_toml(state: Mapping[str, Any]) -> str:
-    """The current vehicle (the bicycle after every change, with the tyres, compliance and
-    damper used) as a vehicle file: ``Vehicle.from_file`` reads it back as the same vehicle,
-    ``Bicycle.from_file`` as the same bicycle; the model and speeds are recorded as
-    comments. Raises :class:`InputError`."""
+    """The current vehicle as a vehicle file (the explorer's TOML download).
+
+    The bicycle after every change, with the tyres, compliance and damper used:
+    ``Vehicle.from_file`` reads it back as the same vehicle, ``Bicycle.from_file`` as the
+    same bicycle; the model and speeds are recorded as comments.
+
+    Parameters
+    ----------
+    state : Mapping[str, Any]
+        The form's state as the browser sends it (JSON object): ``bike`` (``{"name": ...}``
+        or ``{"filename": ..., "text": ...}``, :func:`base_vehicle`), ``params`` (the
+        :data:`BIKE_FIELDS` [m], [rad], [kg]), ``battery`` (``battery_m`` [kg],
+        ``battery_x``, ``battery_z`` [m]), ``hubs`` (mass [kg] and ``Ixx``, ``Iyy``
+        [kg m^2] per wheel), ``model`` (``"whipple"``, ``"extended"`` or ``"rigid"``),
+        ``v_min``, ``v_max`` [m/s] (``0 <= v_min < v_max <= V_LIMIT``), ``tyre``,
+        ``compliance`` and ``c_delta`` [N m s/rad]. Numbers may be strings; absent values
+        are the defaults (the vehicle's own parts, 0-25 m/s).
+
+    Returns
+    -------
+    str
+        TOML text (SI units, benchmark parameter names).
+
+    Raises
+    ------
+    InputError
+        The state is invalid (as :func:`parse`).
+
+    Examples
+    --------
+    >>> for line in export_toml({"v_max": 10}).splitlines()[:3]:
+    ...     print(line)
+    # bikestab explorer: model whipple, speeds 0-10 m/s
+    # bike: from benchmark; Whipple model (no tyres, compliance or damper)
+    name = "benchmark"
+    """
     setup = parse(state)
     veh = setup.vehicle if setup.vehicle is not None else Vehicle.from_bicycle(setup.bike)
     head = [
@@ -435,7 +701,37 @@ def export_toml(state: Mapping[str, Any]) -> str:
 
 def export_csv(state: Mapping[str, Any]) -> str:
     """The eigenvalues at the plotted speeds as CSV, exactly what ``bikestab eig --out``
-    writes (``v, re1, im1, ...``, each row sorted by real part). Raises :class:`InputError`."""
+    writes.
+
+    Parameters
+    ----------
+    state : Mapping[str, Any]
+        The form's state as the browser sends it (JSON object): ``bike`` (``{"name": ...}``
+        or ``{"filename": ..., "text": ...}``, :func:`base_vehicle`), ``params`` (the
+        :data:`BIKE_FIELDS` [m], [rad], [kg]), ``battery`` (``battery_m`` [kg],
+        ``battery_x``, ``battery_z`` [m]), ``hubs`` (mass [kg] and ``Ixx``, ``Iyy``
+        [kg m^2] per wheel), ``model`` (``"whipple"``, ``"extended"`` or ``"rigid"``),
+        ``v_min``, ``v_max`` [m/s] (``0 <= v_min < v_max <= V_LIMIT``), ``tyre``,
+        ``compliance`` and ``c_delta`` [N m s/rad]. Numbers may be strings; absent values
+        are the defaults (the vehicle's own parts, 0-25 m/s).
+
+    Returns
+    -------
+    str
+        Header ``v, re1, im1, ...``, then one row per plotted speed: ``v`` [m/s] and the
+        eigenvalues [1/s], each row sorted by real part.
+
+    Raises
+    ------
+    InputError
+        The state is invalid (as :func:`parse`), or the core failed numerically.
+
+    Examples
+    --------
+    >>> lines = export_csv({"v_max": 10}).splitlines()
+    >>> lines[0], len(lines)
+    ('v,re1,im1,re2,im2,re3,im3,re4,im4', 252)
+    """
     setup = parse(state)
     speeds = np.linspace(setup.v_min, setup.v_max, setup.n_speeds)
     try:
