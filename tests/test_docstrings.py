@@ -24,8 +24,10 @@ import bikestab
 #: Library modules whose public names must all be documented (besides ``bikestab.__all__``).
 MODULES = (
     "bicycle", "whipple", "tyres", "speeds", "modes", "sim", "disturbance", "extended", "plots", "vehicle", "kinds",
-    "tables", "loading",
-    "studies.doe", "studies.batch", "studies.factorial", "studies.ebike", "studies.motorcycle", "studies.figures", "explorer.compute", "calspan", "errors",
+    "tables", "loading", "calspan", "errors",
+    "studies.batch", "studies.doe", "studies.factorial", "studies.grid", "studies.ebike", "studies.motorcycle",
+    "studies.figures",
+    "explorer.compute",
 )
 
 
@@ -63,7 +65,8 @@ def _arguments(obj: Any) -> list[str]:
         sig = inspect.signature(obj)
     except (TypeError, ValueError):  # pragma: no cover - builtins without a signature
         return []
-    return [p for p in sig.parameters if p not in ("self", "cls")]
+    # Private arguments (``_on_chunk``: a test hook) are not part of the public signature.
+    return [p for p in sig.parameters if p not in ("self", "cls") and not p.startswith("_")]
 
 
 def _returns_something(func: Callable[..., Any]) -> bool:
@@ -168,6 +171,14 @@ def test_walk_finds_the_entry_points() -> None:
         "bikestab.simulate",
         "bikestab.studies.doe.analyse",
         "bikestab.plots.plot_sweep",
+        # Submodules of the studies and explorer wings, and the leaves calspan and errors.
+        "bikestab.studies.grid.grid",
+        "bikestab.studies.grid.GridSpec.chunk_points",
+        "bikestab.studies.factorial.FactorialStudy",
+        "bikestab.studies.ebike.battery_map",
+        "bikestab.explorer.compute.compute",
+        "bikestab.calspan.convert",
+        "bikestab.errors.invalid",
     ):
         assert expected in names
     assert len(names) >= 120
@@ -187,6 +198,25 @@ def _example(x: float, y: int = 1) -> float:
     2.0
     """
     return x + y
+
+
+def _hooked(x: float, _hook: object = None) -> None:
+    """Do nothing.
+
+    Parameters
+    ----------
+    x : float
+        A value [m].
+
+    Examples
+    --------
+    >>> _hooked(1.0)
+    """
+
+
+def test_private_arguments_need_no_entry() -> None:
+    """An underscore argument (a test hook such as ``grid(_on_chunk=...)``) is not public."""
+    assert problems(_hooked, "function") == []
 
 
 def test_checker_flags_a_lost_section() -> None:

@@ -37,7 +37,41 @@ MODELS = MODEL_KINDS
 
 @dataclass(frozen=True)
 class GridSpec:
-    """Everything that defines a grid's results (and so its checkpoint)."""
+    """Everything that defines a grid's results (and so its checkpoint): built by
+    :func:`make_spec`.
+
+    Attributes
+    ----------
+    model : {"whipple", "extended", "rigid"}
+        Model kind.
+    bike : dict of str to float
+        Base benchmark parameters (SI units).
+    front_tyre, rear_tyre : dict of str to float
+        Base tyre parameters (:data:`bikestab.tyres.TYRE_NAMES`), plus
+        ``_sigma_gamma_default`` (1.0 when ``sigma_gamma`` is ``0.1 sigma_alpha`` and so
+        follows a varied ``sigma_alpha``).
+    compliance : dict of str to float
+        Base compliance (``k_beta`` [N m/rad], ``c_beta`` [N m s/rad], ``h_beta`` [m]).
+    c_delta : float
+        Base steering damper [N m s/rad].
+    axes : tuple of (str, tuple of float)
+        ``(name, levels)`` per grid dimension, in order.
+    v_min, v_max : float
+        Speed range of the indexes [m/s].
+    rtol : float
+        Relative tolerance of the indexes.
+    chunk_size : int
+        Points per chunk.
+    extra : tuple of (str, Any), default ()
+        Further settings that change the results (part of the digest).
+
+    Examples
+    --------
+    >>> from bikestab import Bicycle
+    >>> spec = make_spec(Bicycle.benchmark(), {"c": [0.06, 0.08, 0.1], "lam": [0.3, 0.35]}, chunk_size=4)
+    >>> spec.model, spec.shape, spec.size, spec.n_chunks
+    ('whipple', (3, 2), 6, 2)
+    """
 
     model: str
     bike: dict[str, float]
@@ -68,12 +102,48 @@ class GridSpec:
         return -(-self.size // self.chunk_size)
 
     def digest(self) -> str:
-        """SHA-256 of the specification (identifies a checkpoint)."""
+        """SHA-256 of the specification (identifies a checkpoint).
+
+        Returns
+        -------
+        str
+            64 hexadecimal digits; equal specifications give equal digests.
+
+        Examples
+        --------
+        >>> from bikestab import Bicycle
+        >>> spec = make_spec(Bicycle.benchmark(), {"c": [0.06, 0.08, 0.1], "lam": [0.3, 0.35]}, chunk_size=4)
+        >>> same = make_spec(Bicycle.benchmark(), {"c": [0.06, 0.08, 0.1], "lam": [0.3, 0.35]}, chunk_size=4)
+        >>> other = make_spec(Bicycle.benchmark(), {"c": [0.06]})
+        >>> len(spec.digest()), spec.digest() == same.digest(), spec.digest() == other.digest()
+        (64, True, False)
+        """
         text = json.dumps({k: getattr(self, k) for k in self.__dataclass_fields__}, sort_keys=True, default=repr)
         return hashlib.sha256(text.encode()).hexdigest()
 
     def chunk_points(self, i: int) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-        """Flat point indices of chunk ``i`` and the parameter arrays of its points."""
+        """Flat point indices of chunk ``i`` and the parameter arrays of its points.
+
+        Parameters
+        ----------
+        i : int
+            Chunk index, ``0 <= i < n_chunks``.
+
+        Returns
+        -------
+        flat : numpy.ndarray
+            Flat (C-order) point indices of the chunk, shape ``(m,)``, ``m <= chunk_size``.
+        values : dict of str to numpy.ndarray
+            Axis name -> its level at each point, shape ``(m,)`` (SI units).
+
+        Examples
+        --------
+        >>> from bikestab import Bicycle
+        >>> spec = make_spec(Bicycle.benchmark(), {"c": [0.06, 0.08, 0.1], "lam": [0.3, 0.35]}, chunk_size=4)
+        >>> flat, values = spec.chunk_points(1)
+        >>> flat.tolist(), values["c"].tolist(), values["lam"].tolist()
+        ([4, 5], [0.1, 0.1], [0.3, 0.35])
+        """
         lo = i * self.chunk_size
         flat = np.arange(lo, min(lo + self.chunk_size, self.size))
         values: dict[str, np.ndarray] = {}
@@ -85,8 +155,37 @@ class GridSpec:
 
 
 def evaluate_chunk(spec: GridSpec, i: int, threads: int | None = None) -> dict[str, np.ndarray]:
-    """Evaluate chunk ``i`` of ``spec``: a dict of 1-D arrays, one value per point (plus
-    ``point``, the flat point index). Pure: the same inputs give the same bits."""
+    """Evaluate chunk ``i`` of ``spec``. Pure: the same inputs give the same bits.
+
+    Parameters
+    ----------
+    spec : GridSpec
+        The grid.
+    i : int
+        Chunk index, ``0 <= i < spec.n_chunks``.
+    threads : int or None, default None
+        Worker threads (results do not depend on it).
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        1-D arrays, one value per point of the chunk: the fields of
+        :func:`bikestab.studies.batch.evaluate_points` without the ``event_*`` arrays
+        (speeds [m/s], areas [1/s * m/s]), plus ``point``, the flat point index.
+
+    Raises
+    ------
+    RuntimeError
+        A point failed (strict evaluation).
+
+    Examples
+    --------
+    >>> from bikestab import Bicycle
+    >>> spec = make_spec(Bicycle.benchmark(), {"c": [0.06, 0.08, 0.1], "lam": [0.3, 0.35]}, chunk_size=4)
+    >>> out = evaluate_chunk(spec, 1)
+    >>> out["point"].tolist(), out["weave_speed"].round(4).tolist(), out["capsize_speed"].round(4).tolist()
+    ([4, 5], [4.453, 4.6578], [6.5313, 6.7209])
+    """
     from bikestab.studies.batch import evaluate_points, parameter_arrays
 
     flat, values = spec.chunk_points(i)
@@ -171,9 +270,44 @@ def grid_vehicle(
     compliance: Compliance | None = None,
     c_delta: float | None = None,
 ) -> Vehicle:
-    """The vehicle a grid starts from: ``bike`` (a :class:`Vehicle`, a :class:`Bicycle`
-    with the nominal parts, or a name/file for :meth:`Vehicle.load`) with the given
-    parts as overrides (None: the vehicle's own) and model kind ``model``."""
+    """The vehicle a grid starts from, with the given parts as overrides.
+
+    Parameters
+    ----------
+    bike : Bicycle or Vehicle or str
+        A :class:`Vehicle`, a :class:`Bicycle` (with the nominal parts) or a bundled
+        name/file for :meth:`Vehicle.load`.
+    model : {"whipple", "extended", "rigid"} or None, default None
+        Model kind; None: the vehicle's own kind. ``"extended"`` on a vehicle without
+        compliance becomes ``"rigid"`` (as :meth:`Vehicle.model`).
+    tyre : Tyre or tuple of (Tyre, Tyre) or None, default None
+        One tyre for both wheels or ``(front, rear)``; None: the vehicle's own.
+    compliance : Compliance or None, default None
+        Frame compliance; None: the vehicle's own.
+    c_delta : float or None, default None
+        Steering damper [N m s/rad]; None: the vehicle's own.
+
+    Returns
+    -------
+    Vehicle
+        The vehicle with the overrides and its model kind set.
+
+    Raises
+    ------
+    TypeError
+        ``bike`` is not a Bicycle, Vehicle, name or path.
+    InvalidParameterError
+        ``model`` is not a model kind, or an override is out of range.
+
+    Examples
+    --------
+    >>> from bikestab import Bicycle
+    >>> v = grid_vehicle("electra_glide", "extended")
+    >>> v.kind, round(v.c_delta, 4)
+    ('extended', 3.8194)
+    >>> grid_vehicle(Bicycle.benchmark()).kind
+    'whipple'
+    """
     if not isinstance(bike, (Bicycle, Vehicle, str, Path)):
         raise TypeError(f"bike must be a Bicycle or a Vehicle, got {type(bike).__name__}")
     veh = Vehicle.load(bike)
@@ -201,7 +335,62 @@ def make_spec(
     rtol: float = 1e-8,
     chunk_size: int = 4096,
 ) -> GridSpec:
-    """Validate the arguments of :func:`grid` and build its :class:`GridSpec`."""
+    """Validate the arguments of :func:`grid` and build its :class:`GridSpec`.
+
+    Parameters
+    ----------
+    bike : Bicycle or Vehicle
+        The base vehicle: a :class:`Vehicle` (its tyres, compliance and damper are the base
+        values) or a :class:`Bicycle` (the nominal ones, Doria & Roa 2017,
+        doi:10.1080/00423114.2017.1403032).
+    params : Mapping[str, Iterable[float]]
+        Parameter name -> its levels (finite, at least one each), in SI units: any bicycle
+        parameter (Meijaard et al. 2007, doi:10.1098/rspa.2007.1857), ``c_delta``
+        [N m s/rad], and for the tyre models any tyre name (both tyres) and, for
+        ``"extended"``, any compliance name. The grid is their Cartesian product, the last
+        parameter varying fastest.
+    model : {"whipple", "extended", "rigid"} or None, default None
+        Model kind; None: the vehicle's own kind. ``"extended"`` on a vehicle without
+        compliance becomes ``"rigid"`` (as :meth:`Vehicle.model`).
+    tyre : Tyre or tuple of (Tyre, Tyre) or None, default None
+        One tyre for both wheels or ``(front, rear)``; None: the vehicle's own.
+    compliance : Compliance or None, default None
+        Frame compliance; None: the vehicle's own.
+    c_delta : float or None, default None
+        Steering damper [N m s/rad]; None: the vehicle's own.
+    speeds : tuple of (float, float) or array_like, default (0.0, 25.0)
+        The range ``[v_min, v_max]`` of the indexes [m/s] (its min and max; finite,
+        ``v_min < v_max``).
+    rtol : float, default 1e-8
+        Relative tolerance of the indexes, in (0, 1).
+    chunk_size : int, default 4096
+        Points per Rust call (and per checkpoint file), >= 1.
+
+    Returns
+    -------
+    GridSpec
+        The specification (the base vehicle's parts as dicts, the axes, speeds, tolerance).
+
+    Raises
+    ------
+    ValueError
+        A parameter not of the model (the message lists the allowed ones), no or non-finite
+        levels, a bad speed range, ``rtol`` outside (0, 1) or ``chunk_size < 1``.
+    TypeError
+        ``bike`` is of the wrong type.
+
+    Examples
+    --------
+    >>> from bikestab import Bicycle
+    >>> spec = make_spec(Bicycle.benchmark(), {"c": [0.06, 0.08, 0.1], "lam": [0.3, 0.35]}, chunk_size=4)
+    >>> spec.axes, spec.v_max
+    ((('c', (0.06, 0.08, 0.1)), ('lam', (0.3, 0.35))), 25.0)
+    >>> try:
+    ...     make_spec(Bicycle.benchmark(), {"C_alpha": [10.0]})
+    ... except ValueError as e:
+    ...     print(str(e)[:68])
+    grid parameter 'C_alpha' is not a parameter of the whipple model; al
+    """
     veh = grid_vehicle(bike, model, tyre, compliance, c_delta)
     model = veh.kind
     allowed = set(PARAMETER_NAMES) | {"c_delta"}
@@ -264,20 +453,81 @@ def grid(
 ) -> Any:
     """Evaluate the stability indexes over a dense grid of parameter values.
 
-    ``bike``: a :class:`Vehicle` (its tyres, compliance and damper are the base values)
-    or a :class:`Bicycle` (the nominal ones); ``model`` (default the vehicle's kind),
-    ``tyre`` (one :class:`Tyre` or ``(front, rear)``), ``compliance`` and ``c_delta``
-    override the vehicle's own. ``params`` maps parameter names (bicycle, tyre (both
-    tyres), compliance names, or ``c_delta``) to their levels; ``speeds`` gives the range
-    ``[v_min, v_max]`` of the indexes (its min and max). Returns an ``xarray.Dataset``
-    with one dimension per parameter (or, without xarray or with ``as_frame=True``, a
-    pandas DataFrame with one row per point); its ``attrs["vehicle"]`` says which tyres,
-    compliance and damper were used.
+    The grid is evaluated in chunks of ``chunk_size`` points, each one Rust call
+    (:func:`evaluate_chunk`), optionally checkpointed or on a dask cluster; only the
+    indexes and critical speeds are kept.
 
-    >>> import numpy as np
+    Parameters
+    ----------
+    bike : Bicycle or Vehicle
+        The base vehicle: a :class:`Vehicle` (its tyres, compliance and damper are the base
+        values) or a :class:`Bicycle` (the nominal ones, Doria & Roa 2017,
+        doi:10.1080/00423114.2017.1403032).
+    params : Mapping[str, Iterable[float]]
+        Parameter name -> its levels (finite, at least one each), in SI units: any bicycle
+        parameter (Meijaard et al. 2007, doi:10.1098/rspa.2007.1857), ``c_delta``
+        [N m s/rad], and for the tyre models any tyre name (both tyres) and, for
+        ``"extended"``, any compliance name. The grid is their Cartesian product, the last
+        parameter varying fastest.
+    model : {"whipple", "extended", "rigid"} or None, default None
+        Model kind; None: the vehicle's own kind. ``"extended"`` on a vehicle without
+        compliance becomes ``"rigid"`` (as :meth:`Vehicle.model`).
+    tyre : Tyre or tuple of (Tyre, Tyre) or None, default None
+        One tyre for both wheels or ``(front, rear)``; None: the vehicle's own.
+    compliance : Compliance or None, default None
+        Frame compliance; None: the vehicle's own.
+    c_delta : float or None, default None
+        Steering damper [N m s/rad]; None: the vehicle's own.
+    speeds : tuple of (float, float) or array_like, default (0.0, 25.0)
+        The range ``[v_min, v_max]`` of the indexes [m/s] (its min and max; finite,
+        ``v_min < v_max``).
+    rtol : float, default 1e-8
+        Relative tolerance of the indexes, in (0, 1).
+    chunk_size : int, default 4096
+        Points per Rust call (and per checkpoint file), >= 1.
+    checkpoint : str or pathlib.Path or None, default None
+        Folder of finished chunks: an interrupted run resumes there with identical results
+        (a folder of another grid is refused).
+    client : dask.distributed.Client or None, default None
+        Evaluate the chunks on this cluster instead of here.
+    progress : bool or None, default None
+        Progress bar; None shows it from 4 chunks on.
+    threads : int or None, default None
+        Worker threads for local evaluation (results do not depend on it).
+    as_frame : bool or None, default None
+        True: a DataFrame; False: an ``xarray.Dataset`` (ImportError without xarray);
+        None: a Dataset if xarray is installed, else a DataFrame.
+
+    Returns
+    -------
+    xarray.Dataset or pandas.DataFrame
+        A Dataset with one dimension per parameter (coordinates: the levels), or a
+        DataFrame with one row per point (a MultiIndex of the levels); the variables are
+        the fields of :func:`evaluate_chunk` without ``point``: for the Whipple model
+        ``weave_speed``, ``capsize_speed``, ``self_stable_start``, ``self_stable_end``,
+        ``self_stability_range`` [m/s] and ``n_intervals``; otherwise the indexes (areas
+        [1/s * m/s], ``self_stability_range``, ``weave_speed`` [m/s], ``wobble_unstable``,
+        ``tolerance``, ``n_solves``, ``error``). ``attrs``: ``model``, ``vehicle`` (which
+        tyres, compliance and damper were used) and, for a Dataset, ``v_min``, ``v_max``,
+        ``rtol``.
+
+    Raises
+    ------
+    ValueError
+        As :func:`make_spec`, or a checkpoint of another grid.
+    RuntimeError
+        A point failed.
+
+    Examples
+    --------
+    >>> from bikestab import Bicycle
     >>> ds = grid(Bicycle.benchmark(), {"c": [0.06, 0.08]}, as_frame=True, progress=False)
     >>> [round(x, 6) for x in ds["weave_speed"]]
     [4.044865, 4.292383]
+    >>> df = grid(Bicycle.benchmark(), {"C_alpha": [10.0, 14.0]}, model="rigid", speeds=(0.5, 10.0),
+    ...           as_frame=True, progress=False)
+    >>> df["weave_speed"].round(4).tolist(), df.attrs["model"]
+    ([7.5139, 7.4348], 'rigid')
     """
     veh = grid_vehicle(bike, model, tyre, compliance, c_delta)
     spec = make_spec(veh, params, None, None, None, None, speeds, rtol, chunk_size)
@@ -330,6 +580,38 @@ def grid_from_spec(path: str | Path, checkpoint: str | Path | None = None, threa
         [params]                    # any bicycle, tyre or compliance parameter, or c_delta
         c = [0.04, 0.06, 0.08]                          # explicit levels
         lam = { start = 0.2, stop = 0.4, num = 11 }     # or evenly spaced, stop included
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The TOML grid specification.
+    checkpoint : str or pathlib.Path or None, default None
+        Checkpoint folder, as for :func:`grid`.
+    threads : int or None, default None
+        Worker threads.
+
+    Returns
+    -------
+    pandas.DataFrame
+        As :func:`grid` with ``as_frame=True``: one row per point, a MultiIndex of the
+        levels, the index fields as columns.
+
+    Raises
+    ------
+    ValueError
+        An unknown key, a ``params`` table without levels or with a malformed range, a bad
+        model kind, or anything :func:`grid` refuses (messages name the file).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     path = Path(tmp) / "grid.toml"
+    ...     _ = path.write_text(chr(10).join(['bike = "benchmark"', "[params]", "c = [0.06, 0.08]"]))
+    ...     df = grid_from_spec(path)
+    >>> df["weave_speed"].round(4).tolist(), df["capsize_speed"].round(4).tolist()
+    ([4.0449, 4.2924], [5.4243, 6.0243])
     """
     p = Path(path)
     doc = read_toml(p, "grid spec")
