@@ -172,7 +172,7 @@ def saddle_pulse(model: Extended, v: float, saddle: tuple[float, float], t_end: 
     """Response to one cycle of a 2 Hz, 100 lbf lateral force at the saddle at speed ``v``.
 
     Constant speed, linear tyres, exact path (``model.simulate`` with
-    :meth:`Disturbance.saddle_sine`, time step 0.005 s); the roll metrics of DESIGN.md
+    :meth:`Disturbance.saddle_sine`, output every 0.005 s); the roll metrics of DESIGN.md
     "Time domain" from :meth:`Response.metrics`.
 
     Parameters
