@@ -69,7 +69,7 @@ def test_sigkill_mid_run_then_resume_gives_identical_results(tmp_path) -> None:
 
 def test_checkpoint_of_another_grid_is_refused(tmp_path) -> None:
     grid(Bicycle.benchmark(), {"c": [0.05, 0.06]}, checkpoint=tmp_path, progress=False)
-    with pytest.raises(ValueError, match="different grid"):
+    with pytest.raises(ValueError, match="another grid: params.c = "):
         grid(Bicycle.benchmark(), {"c": [0.05, 0.07]}, checkpoint=tmp_path, progress=False)
 
 

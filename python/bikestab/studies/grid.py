@@ -14,9 +14,11 @@ to a cluster instead of evaluating them here.
 from __future__ import annotations
 
 import hashlib
+import io
 import json
 import os
 import tempfile
+import warnings
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -26,6 +28,7 @@ import numpy as np
 import pandas as pd
 
 from bikestab.bicycle import PARAMETER_NAMES, Bicycle
+from bikestab.errors import invalid
 from bikestab.kinds import MODEL_KINDS, check_kind
 from bikestab.loading import read_toml
 from bikestab.tyres import COMPLIANCE_NAMES, TYRE_NAMES, Compliance, Tyre
@@ -67,10 +70,18 @@ class GridSpec:
         """Number of chunks."""
         return -(-self.size // self.chunk_size)
 
+    def fields(self) -> dict[str, Any]:
+        """Everything the results depend on as plain JSON values, the package version
+        (``bikestab.__version__``) included: what a checkpoint records and compares."""
+        import bikestab
+
+        d = json.loads(json.dumps({k: getattr(self, k) for k in self.__dataclass_fields__}, default=repr))
+        d["version"] = bikestab.__version__
+        return d
+
     def digest(self) -> str:
-        """SHA-256 of the specification (identifies a checkpoint)."""
-        text = json.dumps({k: getattr(self, k) for k in self.__dataclass_fields__}, sort_keys=True, default=repr)
-        return hashlib.sha256(text.encode()).hexdigest()
+        """SHA-256 of :meth:`fields` (identifies a checkpoint and every chunk of it)."""
+        return hashlib.sha256(json.dumps(self.fields(), sort_keys=True).encode()).hexdigest()
 
     def chunk_points(self, i: int) -> tuple[np.ndarray, dict[str, np.ndarray]]:
         """Flat point indices of chunk ``i`` and the parameter arrays of its points."""
@@ -100,40 +111,159 @@ def evaluate_chunk(spec: GridSpec, i: int, threads: int | None = None) -> dict[s
     return out
 
 
+class CheckpointWarning(UserWarning):
+    """A chunk file of a checkpoint failed its verification and is computed again."""
+
+
+#: Version of the checkpoint layout (manifest and chunk files).
+CHECKPOINT_FORMAT = 2
+
+
+def _short(value: Any, limit: int = 60) -> str:
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _first_difference(there: Mapping[str, Any], here: Mapping[str, Any]) -> str:
+    """``"field = X there, Y here"`` for the first field in which two specifications differ."""
+    for key in sorted(set(there) | set(here)):
+        a, b = there.get(key, "<missing>"), here.get(key, "<missing>")
+        if a != b:
+            if isinstance(a, Mapping) and isinstance(b, Mapping):
+                inner = _first_difference(a, b)
+                return f"{key}.{inner}"
+            if key == "axes" and isinstance(a, list) and isinstance(b, list):
+                na, nb = [x[0] for x in a], [x[0] for x in b]
+                if na != nb:
+                    return f"params = {_short(na)} there, {_short(nb)} here"
+                for (name, la), (_, lb) in zip(a, b, strict=True):
+                    if la != lb:
+                        return f"params.{name} = {_short(la)} there, {_short(lb)} here"
+            return f"{key} = {_short(a)} there, {_short(b)} here"
+    return "digest differs"
+
+
+def _content_checksum(arrays: Mapping[str, np.ndarray]) -> str:
+    """SHA-256 over the names, dtypes, shapes and bytes of ``arrays`` (sorted by name)."""
+    h = hashlib.sha256()
+    for name in sorted(arrays):
+        a = np.ascontiguousarray(arrays[name])
+        h.update(f"{name}|{a.dtype.str}|{a.shape}|".encode())
+        h.update(a.tobytes())
+    return h.hexdigest()
+
+
 class _Checkpoint:
-    """A folder of finished chunks: ``manifest.json`` and ``chunk_NNNNNN.npz``."""
+    """A folder of finished chunks: ``manifest.json`` and ``chunk_NNNNNN.npz``.
+
+    The manifest records the specification (:meth:`GridSpec.fields`, the package version
+    included) and its digest; every chunk file records the digest, its own index and a
+    SHA-256 of its result arrays. Opening a folder whose manifest (or, without a manifest,
+    whose chunk files) belong to another specification raises ValueError naming the first
+    differing field; :meth:`load` returns None (with a :class:`CheckpointWarning`) for a
+    chunk that fails any check, so that it is computed again.
+    """
+
+    META = ("_digest", "_index", "_sha256", "_spec")
 
     def __init__(self, root: Path, spec: GridSpec) -> None:
         self.root = root
+        self.spec = spec
+        self.fields = spec.fields()
+        self.digest = spec.digest()
+        if root.exists() and not root.is_dir():
+            raise ValueError(f"checkpoint {root}: not a directory")
         root.mkdir(parents=True, exist_ok=True)
         manifest = root / "manifest.json"
-        digest = spec.digest()
         if manifest.exists():
-            saved = json.loads(manifest.read_text())
-            if saved.get("digest") != digest:
-                raise ValueError(
-                    f"checkpoint {root} belongs to a different grid (digest {saved.get('digest', '?')[:12]}, "
-                    f"this grid {digest[:12]}): use another folder or delete it"
-                )
+            self._check_manifest(manifest)
         else:
-            self._atomic_write(manifest, json.dumps({"digest": digest, "size": spec.size,
-                                                     "chunk_size": spec.chunk_size}).encode())  # fmt: skip
+            self._check_orphans()
+            body = {"format": CHECKPOINT_FORMAT, "digest": self.digest, "size": spec.size,
+                    "chunk_size": spec.chunk_size, "n_chunks": spec.n_chunks, "spec": self.fields}  # fmt: skip
+            self._atomic_write(manifest, json.dumps(body, indent=1, sort_keys=True).encode())
+
+    def _refuse(self, why: str) -> ValueError:
+        return ValueError(f"checkpoint {self.root} belongs to another grid: {why}; use another folder or delete it")
+
+    def _check_manifest(self, manifest: Path) -> None:
+        try:
+            saved = json.loads(manifest.read_text(encoding="utf-8"))
+        except (OSError, ValueError) as e:
+            raise ValueError(f"checkpoint {self.root}: manifest.json is unreadable ({e}); delete the folder") from None
+        if not isinstance(saved, dict):
+            raise ValueError(f"checkpoint {self.root}: manifest.json is not a JSON object; delete the folder")
+        there = saved.get("spec")
+        if not isinstance(there, dict):
+            raise self._refuse(f"its manifest has no specification (format {saved.get('format', 1)!r}, "
+                               f"this is format {CHECKPOINT_FORMAT})")  # fmt: skip
+        if there != self.fields:
+            raise self._refuse(_first_difference(there, self.fields))
+        if saved.get("digest") != self.digest:
+            raise self._refuse(f"digest = {_short(saved.get('digest'))} there, {self.digest[:16]}... here")
+
+    def _check_orphans(self) -> None:
+        """No manifest: refuse if a readable chunk file records another specification."""
+        for path in sorted(self.root.glob("chunk_*.npz")):
+            try:
+                with np.load(io.BytesIO(path.read_bytes())) as z:
+                    there = json.loads(str(z["_spec"])) if "_spec" in z.files else None
+            except Exception:  # noqa: BLE001 - BadZipFile, EOFError, OSError, zlib.error: load() recomputes it
+                continue
+            if there is None:
+                raise self._refuse(f"{path.name} records no specification (written by an older bikestab)")
+            if there != self.fields:
+                raise self._refuse(f"{path.name}: {_first_difference(there, self.fields)}")
 
     def path(self, i: int) -> Path:
         return self.root / f"chunk_{i:06d}.npz"
 
-    def done(self, i: int) -> bool:
-        return self.path(i).exists()
+    def load(self, i: int) -> dict[str, np.ndarray] | None:
+        """The verified results of chunk ``i``, or None (not there, or failed a check: warned)."""
+        path = self.path(i)
+        if not path.exists():
+            return None
+        try:  # read here: np.load leaves its file open when the zip is broken
+            with np.load(io.BytesIO(path.read_bytes())) as z:
+                data = {k: z[k] for k in z.files}
+        except Exception as e:  # noqa: BLE001 - any unreadable file is recomputed, never trusted
+            return self._reject(i, f"unreadable ({type(e).__name__}: {_short(str(e), 80)})")
+        why = self._verify(i, data)
+        if why is not None:
+            return self._reject(i, why)
+        return {k: v for k, v in data.items() if k not in self.META}
 
-    def load(self, i: int) -> dict[str, np.ndarray]:
-        with np.load(self.path(i)) as z:
-            return {k: z[k] for k in z.files}
+    def _verify(self, i: int, data: Mapping[str, np.ndarray]) -> str | None:
+        missing = [k for k in self.META if k not in data]
+        if missing:
+            return f"no {', '.join(missing)} recorded"
+        if str(data["_digest"]) != self.digest:
+            return "written for another grid specification (digest differs)"
+        if data["_index"].shape != () or int(data["_index"]) != i:
+            return f"it is chunk {_short(data['_index'].tolist())}, not {i}"
+        content = {k: v for k, v in data.items() if k not in self.META}
+        if str(data["_sha256"]) != _content_checksum(content):
+            return "content checksum mismatch"
+        flat, _ = self.spec.chunk_points(i)
+        point = content.get("point")
+        if point is None or point.shape != flat.shape or not np.array_equal(point, flat):
+            return "its points are not the points of this chunk"
+        if any(v.shape != flat.shape for v in content.values()):
+            return "an array has the wrong length"
+        return None
+
+    def _reject(self, i: int, why: str) -> None:
+        warnings.warn(f"checkpoint {self.root}: {self.path(i).name} {why}; computing it again",
+                      CheckpointWarning, stacklevel=4)  # fmt: skip
+        return None
 
     def save(self, i: int, result: Mapping[str, np.ndarray]) -> None:
-        import io
-
+        content = {k: np.asarray(v) for k, v in result.items()}
+        meta = {"_digest": np.array(self.digest), "_index": np.array(i, dtype=np.int64),
+                "_sha256": np.array(_content_checksum(content)),
+                "_spec": np.array(json.dumps(self.fields, sort_keys=True))}  # fmt: skip
         buf = io.BytesIO()
-        np.savez(buf, **result)
+        np.savez(buf, **content, **meta)
         self._atomic_write(self.path(i), buf.getvalue())
 
     @staticmethod
@@ -285,8 +415,9 @@ def grid(
     results: dict[int, dict[str, np.ndarray]] = {}
     todo = []
     for i in range(spec.n_chunks):
-        if store is not None and store.done(i):
-            results[i] = store.load(i)
+        loaded = store.load(i) if store is not None else None
+        if loaded is not None:
+            results[i] = loaded
         else:
             todo.append(i)
     bar = _progress(spec.n_chunks, progress)
@@ -337,23 +468,52 @@ def grid_from_spec(path: str | Path, checkpoint: str | Path | None = None, threa
     unknown = set(doc) - allowed
     if unknown:
         raise ValueError(f"{p}: unknown key(s) {sorted(unknown)}; allowed: {', '.join(sorted(allowed))}")
+
+    def number(value: Any, key: str, integer: bool = False) -> Any:
+        ok = isinstance(value, int) if integer else isinstance(value, (int, float))
+        if isinstance(value, bool) or not ok:
+            what = "an integer" if integer else "a number"
+            raise invalid(f"{p}: {key}", value, f"must be {what}, got {type(value).__name__} {_short(value)}")
+        return value
+
+    def numbers(value: Any, key: str) -> list[float]:
+        if not isinstance(value, list):
+            got = f"{type(value).__name__} {_short(value)}"
+            raise invalid(f"{p}: {key}", value, f"must be a list of numbers, got {got}")
+        return [float(number(x, f"{key}[{k}]")) for k, x in enumerate(value)]
+
+    table = doc.get("params", {})
+    if not isinstance(table, dict):
+        raise invalid(f"{p}: params", table, f"must be a table of parameter = levels, got "
+                      f"{type(table).__name__} {_short(table)}")  # fmt: skip
     params: dict[str, Any] = {}
-    for name, spec in doc.get("params", {}).items():
+    for name, spec in table.items():
         if isinstance(spec, dict):
             if set(spec) != {"start", "stop", "num"}:
                 raise ValueError(f"{p}: params.{name} needs start, stop and num (or a list of levels)")
-            params[name] = np.linspace(float(spec["start"]), float(spec["stop"]), int(spec["num"]))
+            num = number(spec["num"], f"params.{name}.num", integer=True)
+            if num < 1:
+                raise invalid(f"{p}: params.{name}.num", num, "must be >= 1")
+            start, stop = (float(number(spec[k], f"params.{name}.{k}")) for k in ("start", "stop"))
+            params[name] = np.linspace(start, stop, num)
         else:
-            params[name] = spec
+            params[name] = numbers(spec, f"params.{name}")
     if not params:
         raise ValueError(f"{p}: a [params] table with at least one parameter is required")
+    bike = doc.get("bike", "benchmark")
+    if not isinstance(bike, str):
+        raise invalid(f"{p}: bike", bike, f"must be a string (a bundled name or a file), got {type(bike).__name__}")
+    model = doc.get("model", "whipple")
+    if not isinstance(model, str):
+        raise invalid(f"{p}: model", model, MODEL_KINDS)
+    speeds = numbers(doc.get("speeds", [0.0, 25.0]), "speeds")
     return grid(
-        Vehicle.load(str(doc.get("bike", "benchmark"))),
+        Vehicle.load(bike),
         params,
-        model=check_kind(doc.get("model", "whipple"), f"{p}: model"),
-        speeds=tuple(doc.get("speeds", (0.0, 25.0))),
-        rtol=float(doc.get("rtol", 1e-8)),
-        chunk_size=int(doc.get("chunk_size", 4096)),
+        model=check_kind(model, f"{p}: model"),
+        speeds=tuple(speeds),
+        rtol=float(number(doc.get("rtol", 1e-8), "rtol")),
+        chunk_size=int(number(doc.get("chunk_size", 4096), "chunk_size", integer=True)),
         checkpoint=checkpoint,
         threads=threads,
         as_frame=True,
