@@ -109,7 +109,6 @@ def test_list(capsys):
         (["eig", "benchmark", "--speeds", "0:10:x"], "start:stop:step"),
         (["eig", "benchmark", "--speeds", "5:1:1"], "must be >= start"),
         (["eig", "benchmark", "--speeds", "nan"], "finite"),
-        (["eig", "benchmark", "--jobs", "0"], "threads = 0: must be >= 1"),
         (["eig", str(DATA / "benchmark.yml") + ".missing"], "neither a bundled bicycle"),
     ],
 )
@@ -291,3 +290,164 @@ def test_docs_build_needs_a_checkout(tmp_path, capsys):
     assert main(["docs", "build", "--root", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert f"{tmp_path.resolve()}: not a source checkout of bikestab (needs mkdocs.yml and examples/)" in err
+
+
+# -- every error is one line (issue 15, item 5) ---------------------------------------------
+def one_line_error(argv, capsys) -> str:
+    """Run ``main(argv)``: a non-zero status (returned or argparse's SystemExit) and stderr
+    one line ``bikestab: error: ...`` without a traceback; returns that line. A full device
+    (/dev/full) is found only when written, after the summary lines: there the error is the
+    one last line."""
+    try:
+        code = main(argv)
+    except SystemExit as e:
+        code = e.code
+    captured = capsys.readouterr()
+    assert code not in (0, None), captured
+    err = captured.err
+    assert "Traceback" not in err
+    if "/dev/full" in argv:
+        assert err.count("bikestab: error: ") == 1, err
+        err = err.splitlines(keepends=True)[-1]
+    assert err.startswith("bikestab: error: "), err
+    assert err.endswith("\n") and err.count("\n") == 1, err
+    return err
+
+
+GRID_OK = 'bike = "benchmark"\n[params]\nc = [0.05, 0.06]\n'
+BAD_SPECS = {
+    "params5": "params = 5\n",
+    "levels_str": '[params]\nc = "x"\n',
+    "levels_mixed": "[params]\nc = [0.05, true]\n",
+    "num_float": "[params]\nc = { start = 0.05, stop = 0.06, num = 2.5 }\n",
+    "num_zero": "[params]\nc = { start = 0.05, stop = 0.06, num = 0 }\n",
+    "bike_int": "bike = 5\n[params]\nc = [0.05]\n",
+    "model_list": 'model = ["x"]\n[params]\nc = [0.05]\n',
+    "speeds_str": 'speeds = "fast"\n[params]\nc = [0.05]\n',
+    "rtol_str": 'rtol = "x"\n[params]\nc = [0.05]\n',
+    "chunk_float": "chunk_size = 1.5\n[params]\nc = [0.05]\n",
+    "not_toml": "[params\n",
+}
+EIG = ["eig", "benchmark", "--speeds", "0:2:1"]
+SIM = ["simulate", "benchmark", "--speed", "5", "--t-end", "0.1"]
+GRID = ["study", "grid", "{tmp}/ok.toml"]
+RO = "{ro}"
+#: (argv, text the error line contains); {tmp} is the test's folder, RO a read-only folder in it.
+BAD_CLI = [
+    ([*EIG, "--out", "/nonexistent/x.csv"], "/nonexistent"),
+    ([*EIG, "--out", "{tmp}"], "is a folder"),
+    ([*EIG, "--out", f"{RO}/x.csv"], "not writable"),
+    ([*EIG, "--out", "/dev/full"], "No space left"),
+    ([*EIG, "--plot", "{tmp}"], "is a folder"),
+    ([*EIG, "--plot", "/nonexistent/p.png"], "--plot"),
+    ([*EIG, "--critical", f"{RO}/c.csv"], "--critical"),
+    ([*EIG, "--jobs", "100000000000000000000"], "--jobs"),
+    ([*EIG, "--jobs", "0"], "--jobs"),
+    ([*EIG, "--jobs", "-3"], "--jobs"),
+    ([*EIG, "--jobs", "two"], "--jobs"),
+    ([*EIG, "--c-delta", "x"], "--c-delta"),
+    ([*EIG, "--c-delta", "nan"], "--c-delta: 'nan' is not a finite number"),
+    ([*SIM, "--amplitude", "inf"], "--amplitude"),
+    ([*SIM, "--dt", "1e400"], "--dt"),
+    ([*EIG, "--model", "lagrange"], "invalid choice"),
+    (["eig"], "required"),
+    ([], "required"),
+    (["nosuchcommand"], "invalid choice"),
+    ([*EIG, "--bogus"], "unrecognized"),
+    ([*SIM, "--out", "/nonexistent/x.csv"], "/nonexistent"),
+    ([*SIM, "--out", "{tmp}"], "is a folder"),
+    ([*SIM, "--plot", f"{RO}/p.png"], "not writable"),
+    ([*SIM, "--out", "/dev/full"], "No space left"),
+    (["simulate", "benchmark"], "--speed"),
+    ([*SIM, "--dt", "x"], "--dt"),
+    (["serve", "--port", "70000"], "--port"),
+    (["serve", "--port", "0"], "--port"),
+    (["serve", "--port", "http"], "--port"),
+    (["serve", "--host", "no such host.invalid"], "--host|serve extra"),
+    ([*GRID, "--jobs", "100000000000000000000"], "--jobs"),
+    ([*GRID, "--out", "/nonexistent/g.csv"], "/nonexistent"),
+    ([*GRID, "--out", "{tmp}"], "is a folder"),
+    ([*GRID, "--out", f"{RO}/g.csv"], "not writable"),
+    ([*GRID, "--out", "/dev/full"], "No space left"),
+    ([*GRID, "--checkpoint", "{tmp}/afile"], "not a folder"),
+    ([*GRID, "--checkpoint", f"{RO}/ck"], "not writable"),
+    (["study", "grid", "{tmp}/missing.toml", "--out", "{tmp}/g.csv"], "missing.toml"),
+    *[(["study", "grid", f"{{tmp}}/{n}.toml", "--out", "{tmp}/g.csv"], f"{n}.toml") for n in BAD_SPECS],
+    (["study", "factorial", "--jobs", "5000"], "--jobs"),
+    (["study", "factorial", "--out", "{tmp}/afile"], "not a folder"),
+    (["study", "factorial", "--out", f"{RO}/sub"], "not writable"),
+    (["study", "ebike", "--out", "{tmp}/afile"], "not a folder"),
+    (["study", "ebike", "--out", RO], "not writable"),
+    (["study", "motorcycle", "--out", RO], "not writable"),
+    (["study", "motorcycle", "--vehicle", "nosuchbike", "--out", "{tmp}/m"], "nosuchbike"),
+    (["study", "nosuch"], "invalid choice"),
+    (["docs"], "required"),
+]
+
+
+@pytest.mark.parametrize(("argv", "needle"), BAD_CLI, ids=[" ".join(a) or "<none>" for a, _ in BAD_CLI])
+def test_every_cli_error_is_one_line(argv, needle, tmp_path, capsys):
+    import os
+
+    ro = tmp_path / "readonly"
+    ro.mkdir()
+    (tmp_path / "ok.toml").write_text(GRID_OK)
+    (tmp_path / "afile").write_text("x")
+    for name, text in BAD_SPECS.items():
+        (tmp_path / f"{name}.toml").write_text(text)
+    ro.chmod(0o555)
+    try:
+        # root writes into any folder it owns: /sys refuses new files even to root
+        ro_path = "/sys" if os.geteuid() == 0 else str(ro)
+        err = one_line_error([a.replace("{tmp}", str(tmp_path)).replace("{ro}", ro_path) for a in argv], capsys)
+    finally:
+        ro.chmod(0o755)
+    assert re.search(needle, err), err
+    assert not (tmp_path / "g.csv").exists()
+
+
+def test_serve_on_a_busy_port_is_one_line(capsys):
+    import socket
+
+    pytest.importorskip("uvicorn")
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        s.listen()
+        err = one_line_error(["serve", "--port", str(s.getsockname()[1])], capsys)
+    assert "cannot listen there" in err
+
+
+def test_output_checks_run_before_the_computation(tmp_path, capsys, monkeypatch):
+    """A bad --out fails before any eigenvalue is computed (not after the whole run)."""
+    import bikestab.studies.grid as g
+
+    monkeypatch.setattr(g, "grid", lambda *a, **k: pytest.fail("computed before checking --out"))
+    spec = tmp_path / "ok.toml"
+    spec.write_text(GRID_OK)
+    one_line_error(["study", "grid", str(spec), "--out", str(tmp_path)], capsys)
+
+
+def test_plot_writes_exactly_the_path_given(tmp_path, capsys):
+    target = tmp_path / "plot_without_suffix"
+    assert main(["eig", "benchmark", "--speeds", "0:2:1", "--plot", str(target)]) == 0
+    assert f"wrote {target}\n" in capsys.readouterr().err
+    assert target.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["plot_without_suffix"]
+    pdf = tmp_path / "p.pdf"
+    assert main(["simulate", "benchmark", "--speed", "5", "--t-end", "0.2", "--plot", str(pdf)]) == 0
+    assert pdf.read_bytes()[:5] == b"%PDF-"
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["eig", "benchmark", "--speeds", "0:2:1", "--out", "/nonexistent/x.csv"],
+        ["serve", "--port", "70000"],
+        ["eig", "benchmark", "--jobs", "100000000000000000000"],
+    ],
+)
+def test_cli_errors_are_one_line_in_a_process(argv):
+    proc = subprocess.run([sys.executable, "-m", "bikestab.cli", *argv], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2
+    assert proc.stderr.startswith("bikestab: error: ") and proc.stderr.count("\n") == 1, proc.stderr
+    assert "Traceback" not in proc.stderr and proc.stdout == ""

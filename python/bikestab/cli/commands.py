@@ -15,12 +15,14 @@ the first line on stderr says which tyres, compliance and damper were used. Spee
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+import bikestab.cli.checks as checks
 from bikestab import __version__
 from bikestab.bicycle import bundled_names
 from bikestab.extended import Extended
@@ -55,7 +57,37 @@ def vehicle_from_args(args: argparse.Namespace) -> tuple[Vehicle, str]:
     return veh.with_kind(kind), kind
 
 
+def save_figure(fig: Any, path: str) -> None:
+    """Save ``fig`` to exactly ``path``: in the format its suffix names (``.pdf``, ``.svg``,
+    ...), PNG for any other or no suffix (matplotlib would append ``.png`` to the name).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure (closed by the caller).
+    path : str
+        The file to write.
+
+    Returns
+    -------
+    None
+
+    Examples
+    --------
+    >>> import matplotlib.figure, os, tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     save_figure(matplotlib.figure.Figure(), os.path.join(d, "plot"))
+    ...     os.listdir(d)
+    ['plot']
+    """
+    suffix = Path(path).suffix.lower().lstrip(".")
+    fmt = suffix if suffix in fig.canvas.get_supported_filetypes() else "png"
+    fig.savefig(path, dpi=150, format=fmt)
+
+
 def _cmd_eig(args: argparse.Namespace) -> int:
+    for option in ("out", "plot", "critical"):
+        checks.output_file(getattr(args, option), f"--{option}")
     veh, kind = vehicle_from_args(args)
     bike = veh.bike
     speeds = parse_speeds(args.speeds)
@@ -70,12 +102,12 @@ def _cmd_eig(args: argparse.Namespace) -> int:
     )
     table = eigen_table(speeds, ev)
     if args.out:
-        Path(args.out).write_text(table, encoding="utf-8")
+        checks.write_text(args.out, table)
         print(f"wrote {len(speeds)} speeds x {ev.shape[1]} eigenvalues to {args.out}")
     elif not args.plot:
         sys.stdout.write(table)
     if args.critical:
-        Path(args.critical).write_text(critical_table(crit), encoding="utf-8")
+        checks.write_text(args.critical, critical_table(crit))
         print(f"wrote {len(crit['events'])} critical speeds to {args.critical}", file=sys.stderr)
     if args.plot:
         import matplotlib.pyplot as plt
@@ -88,8 +120,10 @@ def _cmd_eig(args: argparse.Namespace) -> int:
         else:
             front = "rigid" if isinstance(model, Extended) and model.rigid_front else "compliant"
             fig = plot_real_and_frequency(speeds, ev, title=f"{bike.name}: extended model ({front} front)")
-        fig.savefig(args.plot, dpi=150)
-        plt.close(fig)
+        try:
+            save_figure(fig, args.plot)
+        finally:
+            plt.close(fig)
         print(f"wrote {args.plot}", file=sys.stderr)
     return 0
 
@@ -97,6 +131,8 @@ def _cmd_eig(args: argparse.Namespace) -> int:
 def _cmd_simulate(args: argparse.Namespace) -> int:
     from bikestab.sim import Disturbance
 
+    for option in ("out", "plot"):
+        checks.output_file(getattr(args, option), f"--{option}")
     veh, kind = vehicle_from_args(args)
     model = veh.model(kind)
     print(f"{veh.bike.name}: {kind} model; {veh.describe(kind)}", file=sys.stderr)
@@ -114,7 +150,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         file=sys.stderr,
     )
     if args.out:
-        r.frame.to_csv(args.out, float_format="%.17g")
+        checks.write_text(args.out, r.frame.to_csv(float_format="%.17g"))
         print(f"wrote {len(r.frame)} samples to {args.out}", file=sys.stderr)
     elif not args.plot:
         sys.stdout.write(r.frame.to_csv(float_format="%.17g"))
@@ -122,8 +158,10 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         import matplotlib.pyplot as plt
 
         fig = r.plot()
-        fig.savefig(args.plot, dpi=150)
-        plt.close(fig)
+        try:
+            save_figure(fig, args.plot)
+        finally:
+            plt.close(fig)
         print(f"wrote {args.plot}", file=sys.stderr)
     return 0
 
@@ -177,11 +215,17 @@ class HelpFormatter(argparse.RawDescriptionHelpFormatter):
 
 
 class Parser(argparse.ArgumentParser):
-    """An argument parser with :class:`HelpFormatter` (its subcommands' parsers too)."""
+    """An argument parser with :class:`HelpFormatter` (its subcommands' parsers too) whose
+    errors are one line, ``bikestab: error: COMMAND: ...``, and exit status 2."""
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         kwargs.setdefault("formatter_class", HelpFormatter)
         super().__init__(*args, **kwargs)
+
+    def error(self, message: str) -> Any:  # noqa: D102 - argparse's hook
+        command = self.prog.removeprefix("bikestab").strip()
+        where = f"{command}: " if command else ""
+        self.exit(2, f"bikestab: error: {where}{checks.one_line(ValueError(message))} (see {self.prog} --help)\n")
 
 
 def _vehicle_options(p: argparse.ArgumentParser) -> None:
@@ -194,7 +238,7 @@ def _vehicle_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--compliance", default=None, choices=LEVELS,
                    help="twist compliance at this level of the same table (default: the vehicle's own)")  # fmt: skip
     p.add_argument("--rigid-front", action="store_true", help="rigid front frame: the same as --model rigid")
-    p.add_argument("--c-delta", type=float, default=None,
+    p.add_argument("--c-delta", type=checks.finite, default=None,
                    help="steering damper [N m s/rad] (default: the vehicle's own)")  # fmt: skip
 
 
@@ -209,6 +253,7 @@ def _cmd_serve(args: argparse.Namespace) -> int:
         from bikestab.explorer.app import serve
     except ImportError as e:
         raise ValueError(f"the explorer needs the serve extra: pip install 'bikestab[serve]' ({e})") from None
+    checks.listen_address(args.host, args.port)
     serve(host=args.host, port=args.port)
     return 0
 
@@ -260,7 +305,8 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--out", help="CSV file for the eigenvalues (default: the table on stdout)")
     e.add_argument("--plot", help="PNG file for the eigenvalue plot (default: no plot)")
     e.add_argument("--critical", help="CSV file for the critical speeds: mode, speed, crossing (default: none)")
-    e.add_argument("--jobs", type=int, default=None, help="threads (default: all cores)")
+    e.add_argument("--jobs", type=checks.jobs, default=None,
+                   help=f"threads, 1..{checks.MAX_JOBS} (default: all cores)")  # fmt: skip
     e.set_defaults(func=_cmd_eig)
     s = _command(sub, "simulate", "time response to a disturbance, its roll metrics",
                  "Time response of the vehicle's model to a disturbance (a CSV table on stdout\n"
@@ -268,22 +314,22 @@ def build_parser() -> argparse.ArgumentParser:
                  "on stderr.")  # fmt: skip
     s.add_argument("bike", help="bundled name or parameter file")
     _vehicle_options(s)
-    s.add_argument("--speed", type=float, required=True,
+    s.add_argument("--speed", type=checks.finite, required=True,
                    help="forward speed [m/s], required; the start of a ramp with --speed-end")  # fmt: skip
-    s.add_argument("--speed-end", type=float, default=None,
+    s.add_argument("--speed-end", type=checks.finite, default=None,
                    help="ramp linearly to this speed [m/s] at --t-end (default: constant speed)")  # fmt: skip
     s.add_argument("--disturbance", default="steer-impulse", choices=list(DISTURBANCE_NAMES),
                    help="what disturbs the vehicle: steer or roll torque, lateral force at the saddle")  # fmt: skip
     s.add_argument(
         "--amplitude",
-        type=float,
+        type=checks.finite,
         default=None,
         help="disturbance amplitude: impulse N m s, pulse N m, force N (default: the named disturbance's)",
     )
     s.add_argument("--tyres", default="linear", choices=list(TYRE_MODES),
                    help="linear tyres, or Magic-Formula saturation of the extended model's tyres")  # fmt: skip
-    s.add_argument("--t-end", type=float, default=10.0, help="duration [s]")
-    s.add_argument("--dt", type=float, default=0.001, help="output interval [s]")
+    s.add_argument("--t-end", type=checks.finite, default=10.0, help="duration [s]")
+    s.add_argument("--dt", type=checks.finite, default=0.001, help="output interval [s]")
     s.add_argument("--out", help="CSV file of the response (default: the table on stdout)")
     s.add_argument("--plot", help="PNG file of roll, steer, twist and yaw rate (default: no plot)")
     s.set_defaults(func=_cmd_simulate)
@@ -294,7 +340,7 @@ def build_parser() -> argparse.ArgumentParser:
     register_study(sub)
     sv = _command(sub, "serve", "the live design explorer in the browser",
                   "The live design explorer: a local web server (needs the serve extra).")  # fmt: skip
-    sv.add_argument("--port", type=int, default=8050, help="TCP port")
+    sv.add_argument("--port", type=checks.port, default=8050, help="TCP port, 1..65535")
     sv.add_argument("--host", default="127.0.0.1", help="address to listen on")
     sv.set_defaults(func=_cmd_serve)
     dc = _command(sub, "docs", "build the documentation site (in a source checkout)",
@@ -317,13 +363,35 @@ def _command(sub: Any, name: str, summary: str, description: str) -> argparse.Ar
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point; bad input exits with status 2 and a one-line message."""
+    """Entry point: any error is the one line ``bikestab: error: ...`` on stderr and exit
+    status 2 (argparse's own errors too, through :meth:`Parser.error`), never a traceback:
+    bad values (ValueError, TypeError), files that cannot be read or written (OSError),
+    memory exhausted (MemoryError); Ctrl-C exits with status 130, and any other exception
+    (a bug) is one line with status 1 (``BIKESTAB_TRACEBACK=1`` re-raises it)."""
     args = build_parser().parse_args(argv)
     try:
-        return int(args.func(args))
-    except (ValueError, TypeError) as e:
-        print(f"bikestab: error: {e}", file=sys.stderr)
+        code = int(args.func(args))
+        sys.stdout.flush()
+        return code
+    except BrokenPipeError:  # the reader went away (bikestab eig benchmark | head): not an error of ours
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 1
+    except (ValueError, TypeError, OSError) as e:
+        print(f"bikestab: error: {checks.one_line(e)}", file=sys.stderr)
         return 2
+    except MemoryError:
+        print("bikestab: error: out of memory (use a smaller range or grid)", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("bikestab: interrupted", file=sys.stderr)
+        return 130
+    except Exception as e:  # a bug of ours: still one line; BIKESTAB_TRACEBACK=1 shows where
+        if os.environ.get("BIKESTAB_TRACEBACK"):
+            raise
+        print(f"bikestab: error: internal error {type(e).__name__}: {checks.one_line(e)} (please report it; "
+              "BIKESTAB_TRACEBACK=1 shows the traceback)", file=sys.stderr)  # fmt: skip
+        return 1
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -7,6 +7,7 @@ import argparse
 import sys
 from typing import Any
 
+import bikestab.cli.checks as checks
 from bikestab.kinds import TYRE_KINDS
 
 
@@ -14,6 +15,7 @@ def _ebike(args: argparse.Namespace) -> int:
     from bikestab.studies import ebike
     from bikestab.vehicle import Vehicle
 
+    checks.output_dir(args.out, "--out")
     veh = Vehicle.load(args.bike)
     bike = veh.bike
     print(f"{bike.name}: whipple model; {veh.describe('whipple')}", file=sys.stderr)
@@ -27,6 +29,7 @@ def _motorcycle(args: argparse.Namespace) -> int:
     from bikestab.studies import motorcycle
     from bikestab.vehicle import Vehicle
 
+    checks.output_dir(args.out, "--out")
     veh = Vehicle.load(args.vehicle)
     for kind in ("rigid", "extended"):
         print(f"{veh.bike.name}: {kind} model; {veh.describe(kind)}", file=sys.stderr)
@@ -46,6 +49,7 @@ def _factorial(args: argparse.Namespace) -> int:
     from bikestab.studies.doe import FactorialDesign
     from bikestab.vehicle import Vehicle
 
+    checks.output_dir(args.out, "--out")
     bikes = [Vehicle.load(b) for b in args.bikes.split(",")]
     for v in bikes:
         print(f"{v.bike.name}: {args.model} model; {v.describe(args.model)}", file=sys.stderr)
@@ -79,9 +83,11 @@ def _factorial(args: argparse.Namespace) -> int:
 def _grid(args: argparse.Namespace) -> int:
     from bikestab.studies.grid import grid_from_spec
 
+    checks.output_file(args.out, "--out")
+    checks.output_dir(args.checkpoint, "--checkpoint")
     frame = grid_from_spec(args.spec, checkpoint=args.checkpoint, threads=args.jobs)
     print(f"{frame.attrs['model']} model; {frame.attrs['vehicle']}", file=sys.stderr)
-    frame.to_csv(args.out, float_format="%.12g")
+    checks.write_text(args.out, frame.to_csv(float_format="%.12g"))
     print(f"{len(frame)} grid points -> {args.out}")
     return 0
 
@@ -113,7 +119,8 @@ def register(sub: Any) -> None:
     f.add_argument("--speeds", default="0:25", help="speed range start:stop [m/s]")
     f.add_argument("--model", default="extended", choices=TYRE_KINDS, help="model kind (one with tyres)")
     f.add_argument("--out", default="study_factorial", help="output directory")
-    f.add_argument("--jobs", type=int, default=None, help="threads (default: all cores)")
+    f.add_argument("--jobs", type=checks.jobs, default=None,
+                   help=f"threads, 1..{checks.MAX_JOBS} (default: all cores)")  # fmt: skip
     f.set_defaults(func=_factorial)
     g = kinds.add_parser("grid", help="dense parameter grid from a TOML specification",
                          description="Indexes and critical speeds over a dense grid of parameter levels\n"
@@ -121,7 +128,8 @@ def register(sub: Any) -> None:
     g.add_argument("spec", help="grid specification (TOML)")
     g.add_argument("--out", default="grid.csv", help="CSV output (one row per point)")
     g.add_argument("--checkpoint", default=None, help="folder for resumable chunks (default: none, not resumable)")
-    g.add_argument("--jobs", type=int, default=None, help="threads (default: all cores)")
+    g.add_argument("--jobs", type=checks.jobs, default=None,
+                   help=f"threads, 1..{checks.MAX_JOBS} (default: all cores)")  # fmt: skip
     g.set_defaults(func=_grid)
     e = kinds.add_parser("ebike", help="trail, tilt, hub motor, battery position and mass (Whipple)",
                          description="The e-bike design study: trail, head tube tilt, hub motor, battery position\n"
