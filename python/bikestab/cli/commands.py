@@ -135,7 +135,6 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         checks.output_file(getattr(args, option), f"--{option}")
     veh, kind = vehicle_from_args(args)
     model = veh.model(kind)
-    print(f"{veh.bike.name}: {kind} model; {veh.describe(kind)}", file=sys.stderr)
     d = Disturbance.named(args.disturbance)
     if args.amplitude is not None:
         d = Disturbance(**{**d.__dict__, "amplitude": args.amplitude})
@@ -143,6 +142,8 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     if args.speed_end is not None:
         speed = ([0.0, args.t_end], [args.speed, args.speed_end])
     r = model.simulate(args.t_end, args.dt, speed=speed, disturbance=d, tyres=args.tyres)
+    # said after the simulation's own checks, so that a bad value is one line on stderr
+    print(f"{veh.bike.name}: {kind} model; {veh.describe(kind)}", file=sys.stderr)
     m = r.metrics("phi")
     print(
         f"{r.title}: roll frequency {m.frequency:.4f} Hz, exponent {m.exponent:.4f} 1/s, "
@@ -314,22 +315,22 @@ def build_parser() -> argparse.ArgumentParser:
                  "on stderr.")  # fmt: skip
     s.add_argument("bike", help="bundled name or parameter file")
     _vehicle_options(s)
-    s.add_argument("--speed", type=checks.finite, required=True,
+    s.add_argument("--speed", type=float, required=True,
                    help="forward speed [m/s], required; the start of a ramp with --speed-end")  # fmt: skip
-    s.add_argument("--speed-end", type=checks.finite, default=None,
+    s.add_argument("--speed-end", type=float, default=None,
                    help="ramp linearly to this speed [m/s] at --t-end (default: constant speed)")  # fmt: skip
     s.add_argument("--disturbance", default="steer-impulse", choices=list(DISTURBANCE_NAMES),
                    help="what disturbs the vehicle: steer or roll torque, lateral force at the saddle")  # fmt: skip
     s.add_argument(
         "--amplitude",
-        type=checks.finite,
+        type=float,
         default=None,
         help="disturbance amplitude: impulse N m s, pulse N m, force N (default: the named disturbance's)",
     )
     s.add_argument("--tyres", default="linear", choices=list(TYRE_MODES),
                    help="linear tyres, or Magic-Formula saturation of the extended model's tyres")  # fmt: skip
-    s.add_argument("--t-end", type=checks.finite, default=10.0, help="duration [s]")
-    s.add_argument("--dt", type=checks.finite, default=0.001, help="output interval [s]")
+    s.add_argument("--t-end", type=float, default=10.0, help="duration [s]")
+    s.add_argument("--dt", type=float, default=0.001, help="output interval [s]")
     s.add_argument("--out", help="CSV file of the response (default: the table on stdout)")
     s.add_argument("--plot", help="PNG file of roll, steer, twist and yaw rate (default: no plot)")
     s.set_defaults(func=_cmd_simulate)
