@@ -174,3 +174,18 @@ def test_checkpoint_that_is_a_file_is_refused(tmp_path):
     f.write_text("x")
     with pytest.raises(ValueError, match="not a directory"):
         run(f)
+
+
+def test_cli_resume_of_a_copied_chunk_is_one_warning_line(tmp_path, capsys):
+    from bikestab.cli import main
+
+    spec = tmp_path / "g.toml"
+    spec.write_text('bike = "benchmark"\nchunk_size = 3\n[params]\nc = { start = 0.02, stop = 0.12, num = 12 }\n')
+    ck, a, b = tmp_path / "ck", tmp_path / "a.csv", tmp_path / "b.csv"
+    assert main(["study", "grid", str(spec), "--checkpoint", str(ck), "--out", str(a)]) == 0
+    shutil.copyfile(chunk(ck, 2), chunk(ck, 3))
+    capsys.readouterr()
+    assert main(["study", "grid", str(spec), "--checkpoint", str(ck), "--out", str(b)]) == 0
+    warned = [line for line in capsys.readouterr().err.splitlines() if "warning" in line]
+    assert warned == [f"bikestab: warning: checkpoint {ck}: chunk_000003.npz: it is chunk 2, not 3; computing it again"]
+    assert a.read_text() == b.read_text()

@@ -85,7 +85,21 @@ def _grid(args: argparse.Namespace) -> int:
 
     checks.output_file(args.out, "--out")
     checks.output_dir(args.checkpoint, "--checkpoint")
-    frame = grid_from_spec(args.spec, checkpoint=args.checkpoint, threads=args.jobs)
+    import warnings
+
+    from bikestab.studies.grid import CheckpointWarning
+
+    def one_line(message: Any, category: type, *rest: Any, **kw: Any) -> None:
+        if issubclass(category, CheckpointWarning):
+            print(f"bikestab: warning: {message}", file=sys.stderr)
+        else:
+            shown(message, category, *rest, **kw)
+
+    shown = warnings.showwarning
+    with warnings.catch_warnings():
+        warnings.simplefilter("always", CheckpointWarning)  # shown, never an error: the chunk is recomputed
+        warnings.showwarning = one_line  # a recomputed chunk is one line on stderr
+        frame = grid_from_spec(args.spec, checkpoint=args.checkpoint, threads=args.jobs)
     print(f"{frame.attrs['model']} model; {frame.attrs['vehicle']}", file=sys.stderr)
     checks.write_text(args.out, frame.to_csv(float_format="%.12g"))
     print(f"{len(frame)} grid points -> {args.out}")

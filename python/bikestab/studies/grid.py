@@ -253,7 +253,7 @@ class _Checkpoint:
         return None
 
     def _reject(self, i: int, why: str) -> None:
-        warnings.warn(f"checkpoint {self.root}: {self.path(i).name} {why}; computing it again",
+        warnings.warn(f"checkpoint {self.root}: {self.path(i).name}: {why}; computing it again",
                       CheckpointWarning, stacklevel=4)  # fmt: skip
         return None
 
