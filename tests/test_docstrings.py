@@ -25,7 +25,8 @@ import bikestab
 MODULES = (
     "bicycle", "whipple", "tyres", "speeds", "modes", "sim", "disturbance", "extended", "plots", "vehicle", "kinds",
     "tables", "loading", "calspan", "errors",
-    "studies.batch", "studies.doe", "studies.factorial", "studies.grid", "studies.ebike", "studies.motorcycle",
+    "studies.batch", "studies.doe", "studies.factorial", "studies.grid",
+    "studies.checkpoint", "studies.ebike", "studies.motorcycle",
     "studies.figures",
     "explorer.compute",
 )

@@ -22,7 +22,7 @@ from typing import Any
 
 from bikestab._core import InvalidParameterError
 
-__all__ = ["InvalidParameterError", "ParameterFileWarning", "invalid", "not_a_bicycle"]
+__all__ = ["InvalidParameterError", "ParameterFileWarning", "invalid", "not_a_bicycle", "shorten"]
 
 
 class ParameterFileWarning(UserWarning):
@@ -34,6 +34,30 @@ class ParameterFileWarning(UserWarning):
     >>> issubclass(ParameterFileWarning, UserWarning)
     True
     """
+
+
+def shorten(value: Any, limit: int = 60) -> str:
+    """``repr(value)``, cut to ``limit`` characters (ending in ``...``) for a message.
+
+    Parameters
+    ----------
+    value : Any
+        The value to show.
+    limit : int, optional
+        Most characters of the result (default 60).
+
+    Returns
+    -------
+    str
+        The representation, at most ``limit`` characters.
+
+    Examples
+    --------
+    >>> shorten(list(range(100)), 20)
+    '[0, 1, 2, 3, 4, 5...'
+    """
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 def invalid(

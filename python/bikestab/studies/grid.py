@@ -15,8 +15,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
-import tempfile
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -26,13 +24,20 @@ import numpy as np
 import pandas as pd
 
 from bikestab.bicycle import PARAMETER_NAMES, Bicycle
+from bikestab.errors import invalid, shorten
 from bikestab.kinds import MODEL_KINDS, check_kind
 from bikestab.loading import read_toml
+from bikestab.studies.checkpoint import CHECKPOINT_FORMAT, CheckpointWarning, _Checkpoint
 from bikestab.tyres import COMPLIANCE_NAMES, TYRE_NAMES, Compliance, Tyre
 from bikestab.vehicle import Vehicle
 
 #: The model kinds (kept for ``bikestab.studies.grid.MODELS``; defined in :mod:`bikestab.kinds`).
 MODELS = MODEL_KINDS
+#: The checkpoint layout lives in :mod:`bikestab.studies.checkpoint` (re-exported here).
+__all__ = [
+    "CHECKPOINT_FORMAT", "CheckpointWarning", "GridSpec", "evaluate_chunk", "grid", "grid_from_spec", "grid_vehicle",
+    "make_spec",
+]  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -101,8 +106,30 @@ class GridSpec:
         """Number of chunks."""
         return -(-self.size // self.chunk_size)
 
+    def fields(self) -> dict[str, Any]:
+        """Everything the results depend on as plain JSON values, the package version
+        (``bikestab.__version__``) included: what a checkpoint records and compares.
+
+        Returns
+        -------
+        dict
+            The dataclass fields (axes as ``[name, [levels...]]`` lists) plus ``version``.
+
+        Examples
+        --------
+        >>> from bikestab import Bicycle
+        >>> f = make_spec(Bicycle.benchmark(), {"c": [0.06, 0.08]}).fields()
+        >>> f["model"], f["axes"], f["rtol"]
+        ('whipple', [['c', [0.06, 0.08]]], 1e-08)
+        """
+        import bikestab
+
+        d = json.loads(json.dumps({k: getattr(self, k) for k in self.__dataclass_fields__}, default=repr))
+        d["version"] = bikestab.__version__
+        return d
+
     def digest(self) -> str:
-        """SHA-256 of the specification (identifies a checkpoint).
+        """SHA-256 of :meth:`fields` (identifies a checkpoint and every chunk of it).
 
         Returns
         -------
@@ -118,8 +145,7 @@ class GridSpec:
         >>> len(spec.digest()), spec.digest() == same.digest(), spec.digest() == other.digest()
         (64, True, False)
         """
-        text = json.dumps({k: getattr(self, k) for k in self.__dataclass_fields__}, sort_keys=True, default=repr)
-        return hashlib.sha256(text.encode()).hexdigest()
+        return hashlib.sha256(json.dumps(self.fields(), sort_keys=True).encode()).hexdigest()
 
     def chunk_points(self, i: int) -> tuple[np.ndarray, dict[str, np.ndarray]]:
         """Flat point indices of chunk ``i`` and the parameter arrays of its points.
@@ -197,56 +223,6 @@ def evaluate_chunk(spec: GridSpec, i: int, threads: int | None = None) -> dict[s
     out = {k: v for k, v in out.items() if not k.startswith("event_")}  # per point only
     out["point"] = flat
     return out
-
-
-class _Checkpoint:
-    """A folder of finished chunks: ``manifest.json`` and ``chunk_NNNNNN.npz``."""
-
-    def __init__(self, root: Path, spec: GridSpec) -> None:
-        self.root = root
-        root.mkdir(parents=True, exist_ok=True)
-        manifest = root / "manifest.json"
-        digest = spec.digest()
-        if manifest.exists():
-            saved = json.loads(manifest.read_text())
-            if saved.get("digest") != digest:
-                raise ValueError(
-                    f"checkpoint {root} belongs to a different grid (digest {saved.get('digest', '?')[:12]}, "
-                    f"this grid {digest[:12]}): use another folder or delete it"
-                )
-        else:
-            self._atomic_write(manifest, json.dumps({"digest": digest, "size": spec.size,
-                                                     "chunk_size": spec.chunk_size}).encode())  # fmt: skip
-
-    def path(self, i: int) -> Path:
-        return self.root / f"chunk_{i:06d}.npz"
-
-    def done(self, i: int) -> bool:
-        return self.path(i).exists()
-
-    def load(self, i: int) -> dict[str, np.ndarray]:
-        with np.load(self.path(i)) as z:
-            return {k: z[k] for k in z.files}
-
-    def save(self, i: int, result: Mapping[str, np.ndarray]) -> None:
-        import io
-
-        buf = io.BytesIO()
-        np.savez(buf, **result)
-        self._atomic_write(self.path(i), buf.getvalue())
-
-    @staticmethod
-    def _atomic_write(path: Path, data: bytes) -> None:
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name + ".", suffix=".tmp")
-        try:
-            with os.fdopen(fd, "wb") as f:
-                f.write(data)
-                f.flush()
-                os.fsync(f.fileno())
-            os.replace(tmp, path)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
 
 
 def _progress(total: int, enabled: bool | None) -> Any:
@@ -535,8 +511,9 @@ def grid(
     results: dict[int, dict[str, np.ndarray]] = {}
     todo = []
     for i in range(spec.n_chunks):
-        if store is not None and store.done(i):
-            results[i] = store.load(i)
+        loaded = store.load(i) if store is not None else None
+        if loaded is not None:
+            results[i] = loaded
         else:
             todo.append(i)
     bar = _progress(spec.n_chunks, progress)
@@ -619,23 +596,52 @@ def grid_from_spec(path: str | Path, checkpoint: str | Path | None = None, threa
     unknown = set(doc) - allowed
     if unknown:
         raise ValueError(f"{p}: unknown key(s) {sorted(unknown)}; allowed: {', '.join(sorted(allowed))}")
+
+    def number(value: Any, key: str, integer: bool = False) -> Any:
+        ok = isinstance(value, int) if integer else isinstance(value, (int, float))
+        if isinstance(value, bool) or not ok:
+            what = "an integer" if integer else "a number"
+            raise invalid(f"{p}: {key}", value, f"must be {what}, got {type(value).__name__} {shorten(value)}")
+        return value
+
+    def numbers(value: Any, key: str) -> list[float]:
+        if not isinstance(value, list):
+            got = f"{type(value).__name__} {shorten(value)}"
+            raise invalid(f"{p}: {key}", value, f"must be a list of numbers, got {got}")
+        return [float(number(x, f"{key}[{k}]")) for k, x in enumerate(value)]
+
+    table = doc.get("params", {})
+    if not isinstance(table, dict):
+        raise invalid(f"{p}: params", table, f"must be a table of parameter = levels, got "
+                      f"{type(table).__name__} {shorten(table)}")  # fmt: skip
     params: dict[str, Any] = {}
-    for name, spec in doc.get("params", {}).items():
+    for name, spec in table.items():
         if isinstance(spec, dict):
             if set(spec) != {"start", "stop", "num"}:
                 raise ValueError(f"{p}: params.{name} needs start, stop and num (or a list of levels)")
-            params[name] = np.linspace(float(spec["start"]), float(spec["stop"]), int(spec["num"]))
+            num = number(spec["num"], f"params.{name}.num", integer=True)
+            if num < 1:
+                raise invalid(f"{p}: params.{name}.num", num, "must be >= 1")
+            start, stop = (float(number(spec[k], f"params.{name}.{k}")) for k in ("start", "stop"))
+            params[name] = np.linspace(start, stop, num)
         else:
-            params[name] = spec
+            params[name] = numbers(spec, f"params.{name}")
     if not params:
         raise ValueError(f"{p}: a [params] table with at least one parameter is required")
+    bike = doc.get("bike", "benchmark")
+    if not isinstance(bike, str):
+        raise invalid(f"{p}: bike", bike, f"must be a string (a bundled name or a file), got {type(bike).__name__}")
+    model = doc.get("model", "whipple")
+    if not isinstance(model, str):
+        raise invalid(f"{p}: model", model, MODEL_KINDS)
+    speeds = numbers(doc.get("speeds", [0.0, 25.0]), "speeds")
     return grid(
-        Vehicle.load(str(doc.get("bike", "benchmark"))),
+        Vehicle.load(bike),
         params,
-        model=check_kind(doc.get("model", "whipple"), f"{p}: model"),
-        speeds=tuple(doc.get("speeds", (0.0, 25.0))),
-        rtol=float(doc.get("rtol", 1e-8)),
-        chunk_size=int(doc.get("chunk_size", 4096)),
+        model=check_kind(model, f"{p}: model"),
+        speeds=tuple(speeds),
+        rtol=float(number(doc.get("rtol", 1e-8), "rtol")),
+        chunk_size=int(number(doc.get("chunk_size", 4096), "chunk_size", integer=True)),
         checkpoint=checkpoint,
         threads=threads,
         as_frame=True,
