@@ -3,6 +3,8 @@ strings as enums, the study columns and the structured InvalidParameterError."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -12,9 +14,11 @@ from bikestab.errors import InvalidParameterError, invalid
 from bikestab.studies import evaluate_points, parameter_arrays
 from bikestab.studies.factorial import INDEX_FIELDS
 
-#: Meijaard et al. (2007), Table 2: the benchmark's weave speed [m/s] (to the 1e-7 that the
-#: bundled parameter file's rounding of the benchmark allows).
-WEAVE_SPEED = 4.292382346757889
+from refdata import read_toml
+
+#: The benchmark's weave speed [m/s] from the 40-digit recomputation of Meijaard et al. (2007)
+#: (tests/reference/benchmark_matrices.toml).
+WEAVE_SPEED = read_toml(Path(__file__).resolve().parent / "reference" / "benchmark_matrices.toml")["weave_speed"]
 
 
 def _sets(n: int = 3, compliance: bool = True) -> dict[str, np.ndarray | None]:
@@ -116,7 +120,7 @@ def test_study_table_weave_speed_matches_the_exact_quartic() -> None:
     exact = evaluate_points("whipple", bikes, None, None, None, None, 0.0, 10.0)
     assert set(_core.STUDY_COLUMNS) <= set(full)
     np.testing.assert_allclose(full["weave_speed"], exact["weave_speed"], rtol=1e-8)
-    assert full["weave_speed"][0] == pytest.approx(WEAVE_SPEED, rel=1e-7)
+    assert abs(full["weave_speed"][0] - WEAVE_SPEED) < 1e-10  # DESIGN.md: critical speeds to 1e-10 m/s
     assert np.isnan(full["wobble_area"]).all() and np.isnan(full["wobble_unstable"]).all()
 
 
