@@ -59,12 +59,13 @@ def vehicle_from_args(args: argparse.Namespace) -> tuple[Vehicle, str]:
 
 def save_figure(fig: Any, path: str) -> None:
     """Save ``fig`` to exactly ``path``: in the format its suffix names (``.pdf``, ``.svg``,
-    ...), PNG for any other or no suffix (matplotlib would append ``.png`` to the name).
+    ...), PNG for any other or no suffix (matplotlib would append ``.png`` to the name);
+    then close it and say so on stderr.
 
     Parameters
     ----------
     fig : matplotlib.figure.Figure
-        The figure (closed by the caller).
+        The figure (closed here, also when saving fails).
     path : str
         The file to write.
 
@@ -80,9 +81,15 @@ def save_figure(fig: Any, path: str) -> None:
     ...     os.listdir(d)
     ['plot']
     """
-    suffix = Path(path).suffix.lower().lstrip(".")
-    fmt = suffix if suffix in fig.canvas.get_supported_filetypes() else "png"
-    fig.savefig(path, dpi=150, format=fmt)
+    import matplotlib.pyplot as plt
+
+    try:
+        suffix = Path(path).suffix.lower().lstrip(".")
+        fmt = suffix if suffix in fig.canvas.get_supported_filetypes() else "png"
+        fig.savefig(path, dpi=150, format=fmt)
+    finally:
+        plt.close(fig)
+    print(f"wrote {path}", file=sys.stderr)
 
 
 def _cmd_eig(args: argparse.Namespace) -> int:
@@ -110,8 +117,6 @@ def _cmd_eig(args: argparse.Namespace) -> int:
         checks.write_text(args.critical, critical_table(crit))
         print(f"wrote {len(crit['events'])} critical speeds to {args.critical}", file=sys.stderr)
     if args.plot:
-        import matplotlib.pyplot as plt
-
         from bikestab.plots import plot_eigenvalues, plot_real_and_frequency
 
         if kind == "whipple":
@@ -120,11 +125,7 @@ def _cmd_eig(args: argparse.Namespace) -> int:
         else:
             front = "rigid" if isinstance(model, Extended) and model.rigid_front else "compliant"
             fig = plot_real_and_frequency(speeds, ev, title=f"{bike.name}: extended model ({front} front)")
-        try:
-            save_figure(fig, args.plot)
-        finally:
-            plt.close(fig)
-        print(f"wrote {args.plot}", file=sys.stderr)
+        save_figure(fig, args.plot)
     return 0
 
 
@@ -156,14 +157,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     elif not args.plot:
         sys.stdout.write(r.frame.to_csv(float_format="%.17g"))
     if args.plot:
-        import matplotlib.pyplot as plt
-
-        fig = r.plot()
-        try:
-            save_figure(fig, args.plot)
-        finally:
-            plt.close(fig)
-        print(f"wrote {args.plot}", file=sys.stderr)
+        save_figure(r.plot(), args.plot)
     return 0
 
 
