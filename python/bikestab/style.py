@@ -29,6 +29,11 @@ class ModeStyle:
     dash : str
         The same line style in plotly's names (``"solid"``, ``"dash"``, ``"dashdot"``,
         ``"dot"``).
+
+    Examples
+    --------
+    >>> ModeStyle("#0072B2", "-", "solid").dash
+    'solid'
     """
 
     colour: str
