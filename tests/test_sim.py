@@ -3,6 +3,8 @@ eigenvalues (numpy/LAPACK) of the dominant mode, the linear model at tiny amplit
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -91,11 +93,67 @@ def test_metrics_equal_the_dominant_eigenvalue(pista: bs.Bicycle) -> None:
 
 
 def test_non_oscillating_gives_nan_and_exponent() -> None:
-    # Whipple benchmark at 5 m/s: the steer impulse's roll ends in the capsize decay.
+    # Whipple benchmark at 5 m/s: the steer impulse excites the weave (-0.775 +- 4.465i) and
+    # the capsize (-0.3229); asked for the capsize, the metrics are its pure decay.
     r = bs.Whipple(bs.Bicycle.benchmark()).simulate(20.0, 0.01, speed=5.0)
-    got = r.metrics()
+    got = r.metrics(mode="capsize")
     assert np.isnan(got.t_half) and np.isnan(got.frequency) and got.peaks == 0
-    assert got.exponent == pytest.approx(-0.3228664, rel=0.05)
+    assert got.mode == "capsize"
+    assert got.exponent == pytest.approx(-0.3228664, rel=1e-4)
+    # the dominant mode of the roll is the visible weave, not the offset it swings about
+    dom = r.metrics()
+    assert dom.mode == "weave" and dom.frequency == pytest.approx(4.464868 / (2 * np.pi), rel=1e-4)
+    # a pure capsize initial state does not oscillate at all
+    w = bs.Whipple(bs.Bicycle.benchmark())
+    lam, vec = np.linalg.eig(w.state_matrix(5.0))
+    k = int(np.argmin(np.abs(lam - (-0.3228664))))
+    got = w.simulate(20.0, 0.01, speed=5.0, disturbance="none", x0=0.01 * vec[:, k].real).metrics()
+    assert got.mode == "capsize" and np.isnan(got.frequency) and got.peaks == 0
+    assert got.exponent == pytest.approx(lam[k].real, rel=1e-6)
+
+
+@pytest.mark.parametrize("state", ["phi", "delta"])
+@pytest.mark.parametrize("mode", [None, "weave", "wobble"])
+def test_metrics_of_each_mode_equal_the_eigenvalues(state: str, mode: str | None) -> None:
+    # The case: benchmark, extended model, 13 m/s, steer impulse. The roll swings
+    # about a decaying offset (no zero crossings: the old metrics said "nan Hz (0 peaks)");
+    # each mode taken out of the signal must give that mode's eigenvalue of the same model
+    # at that speed: frequency to 1e-4 relative, decay rate to 1e-3 relative.
+    model = bs.Vehicle.load("benchmark").model("extended")
+    r = model.simulate(10.0, 0.001, speed=13.0, disturbance="steer-impulse")
+    sweep = model.sweep(np.linspace(0.0, 13.0, 131))
+    modes = {n: ev[-1] for n, ev in sweep.modes.items()}
+    got = r.metrics(state, mode=mode)
+    want = modes[mode or "weave"]  # the weave dominates roll and steer here
+    assert got.mode == (mode or "weave")
+    assert got.peaks >= 10
+    assert got.frequency == pytest.approx(want.imag / (2 * np.pi), rel=1e-4)
+    assert got.exponent == pytest.approx(want.real, rel=1e-3)
+    assert got.t_half == pytest.approx(np.log(2) / -want.real, rel=1e-3)
+    assert abs(got.eigenvalue - want) < 1e-6 * abs(want)
+
+
+def test_metrics_band_and_bad_mode() -> None:
+    model = bs.Vehicle.load("benchmark").model("extended")
+    r = model.simulate(4.0, 0.001, speed=13.0, disturbance="steer-impulse")
+    assert r.metrics("delta", band=(5.0, 12.0)).mode == "wobble"
+    with pytest.raises(bs.InvalidParameterError, match="wobbel"):
+        r.metrics("delta", mode="wobbel")
+    with pytest.raises(ValueError, match="band 20-30 Hz"):
+        r.metrics("delta", band=(20.0, 30.0))
+    ramp = model.simulate(2.0, 0.001, speed=([0.0, 2.0], [12.0, 14.0]))
+    assert ramp.metrics("delta").mode == ""
+    with pytest.raises(ValueError, match="constant-speed"):
+        ramp.metrics("delta", mode="wobble")
+
+
+def test_titles_name_the_model_kind() -> None:
+    bike = bs.Bicycle.benchmark()
+    assert "no tyres" in bs.Whipple(bike).simulate(1.0, 0.01, speed=5.0).title
+    assert "tyres" not in bs.Whipple(bike).simulate(1.0, 0.01, speed=5.0).title.split("no tyres")[1]
+    assert "extended model (twist-compliant front), linear tyres" in bs.Extended(bike).simulate(
+        1.0, 0.01, speed=5.0).title  # fmt: skip
+    assert "rigid model" in bs.Extended(bike, rigid_front=True).simulate(1.0, 0.01, speed=5.0).title
 
 
 @pytest.mark.parametrize("rigid", [True, False])
@@ -142,7 +200,7 @@ def test_results_identical_across_thread_counts(pista: bs.Bicycle) -> None:
     one = response_metrics(models, 4.0, 0.001, speed=13.0, threads=1)
     two = response_metrics(models, 4.0, 0.001, speed=13.0, threads=2)
     pd.testing.assert_frame_equal(one, two, check_exact=True)
-    single = models[3].simulate(4.0, 0.001, speed=13.0).metrics()
+    single = models[3].simulate(4.0, 0.001, speed=13.0).metrics(raw=True)
     assert one.loc[3, "exponent"] == single.exponent
 
 
@@ -196,6 +254,17 @@ def test_cli_simulate(tmp_path, capsys) -> None:  # noqa: ANN001
     frame = pd.read_csv(out, index_col="t")
     assert len(frame) == 5001 and "Fy_f" in frame.columns
     assert png.stat().st_size > 10_000
-    assert "roll frequency 0.94" in capsys.readouterr().err
+    assert "phi: weave mode (dominant), frequency 0.94" in capsys.readouterr().err
     assert main(["simulate", "pista_rider", "--speed=nan"]) == 2
     assert "speed = NaN" in capsys.readouterr().err
+
+
+def test_readme_snippet_comments_are_what_metrics_returns() -> None:
+    readme = (Path(__file__).parents[1] / "README.md").read_text()
+    assert "# steer angle's dominant mode, named: weave, 1.99 Hz, T_1/2 0.31 s" in readme
+    assert "# the wobble in it: 8.60 Hz, T_1/2 0.139 s" in readme
+    resp = bs.Extended(bs.Bicycle.named("benchmark")).simulate(10.0, 0.001, speed=13.0, disturbance="steer-impulse")
+    m = resp.metrics("delta")
+    assert (m.mode, f"{m.frequency:.2f}", f"{m.t_half:.2f}") == ("weave", "1.99", "0.31")
+    w = resp.metrics("delta", mode="wobble")
+    assert (w.mode, f"{w.frequency:.2f}", f"{w.t_half:.3f}") == ("wobble", "8.60", "0.139")

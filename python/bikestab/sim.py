@@ -44,6 +44,7 @@ import pandas as pd
 from bikestab import _core
 from bikestab.disturbance import DISTURBANCE_NAMES, Disturbance
 from bikestab.disturbance import LBF_100 as LBF_100
+from bikestab.errors import invalid
 from bikestab.loading import is_real
 from bikestab.loading import real_number as _real
 
@@ -128,14 +129,18 @@ class Metrics:
         the disturbance ends).
     peaks : int
         Number of peaks fitted.
+    mode : str
+        The mode measured (``""``: the raw signal, see :meth:`Response.metrics`).
+    eigenvalue : complex
+        The mode's eigenvalue fitted from the response [1/s] (NaN for the raw signal).
 
     Examples
     --------
     >>> from bikestab import Bicycle, Extended
     >>> model = Extended(Bicycle.named("pista_rider"), rigid_front=True)
     >>> m = model.simulate(10.0, 0.001, speed=13.0).metrics()
-    >>> round(m.t_half, 3), round(m.damping_ratio, 3), m.peaks
-    (0.318, 0.344, 17)
+    >>> m.mode, round(m.t_half, 3), round(m.damping_ratio, 3), m.peaks
+    ('weave', 0.318, 0.344, 18)
     """
 
     t_half: float
@@ -146,6 +151,11 @@ class Metrics:
     initial_amplitude: float
     initial_time: float
     peaks: int
+    #: The mode measured: its name in the model's sweep (``"weave"``, ``"wobble"``, ...),
+    #: ``""`` when the raw signal was measured (a speed profile, or no model known).
+    mode: str = ""
+    #: The fitted eigenvalue of that mode [1/s] (NaN when the raw signal was measured).
+    eigenvalue: complex = complex("nan")
 
     @classmethod
     def _from_row(cls, row: Sequence[float]) -> Metrics:
@@ -163,7 +173,7 @@ class Metrics:
 
         Examples
         --------
-        >>> Metrics(0.3, float("nan"), -2.0, 1.0, 0.3, 0.01, 1.4, 12).to_dict()["peaks"]
+        >>> Metrics(0.3, float("nan"), -2.0, 1.0, 0.3, 0.01, 1.4, 12, "weave").to_dict()["peaks"]
         12
         """
         return asdict(self)
@@ -233,6 +243,9 @@ class Response:
         Integrator statistics: ``steps``, ``rejected``, ``exact`` (matrix exponential used).
     title : str, optional
         Title of the figures.
+    model : Whipple or Extended or None, optional
+        The model simulated: it names the modes of :meth:`metrics` (None: the raw
+        signal is measured).
 
     Examples
     --------
@@ -252,8 +265,11 @@ class Response:
         tyres: str,
         info: Mapping[str, Any],
         title: str = "",
+        model: Any = None,
     ) -> None:
         self.frame = frame
+        self._model = model
+        self._modes: list[tuple[str, complex]] | None = None
         self.state_names = state_names
         self.disturbance = disturbance
         self.tyres = tyres
@@ -266,23 +282,48 @@ class Response:
             f"{self.disturbance.kind} {self.disturbance.input}, tyres={self.tyres})"
         )
 
-    def metrics(self, state: str = "phi") -> Metrics:
-        """Envelope metrics of one state after the disturbance ends.
+    def metrics(
+        self, state: str = "phi", mode: str | None = None, band: tuple[float, float] | None = None, raw: bool = False
+    ) -> Metrics:
+        """Envelope metrics of one mode in one state after the disturbance ends.
+
+        At a constant speed the free response is split into its modes, fitted from the
+        samples (:mod:`bikestab.free_modes`: the poles equal the model's eigenvalues to
+        about 1e-10 for linear tyres); the mode asked for, or the dominant one, is taken
+        out of the signal (every other mode removed) and its half-cycle peaks give
+        ``T_1/2`` or ``T_2``, the exponent and the frequency (DESIGN.md "Time domain"), so
+        a roll that swings about a slowly decaying offset is measured too. The dominant
+        mode is the oscillatory one of largest RMS in ``state`` unless it carries less
+        than :data:`bikestab.free_modes.OSCILLATION_SHARE` of the largest mode's RMS
+        (then that mode: a real one gives NaN times and frequency and its exponent).
+        A record too short for three peaks of an oscillatory mode gives the fitted
+        eigenvalue's figures with ``peaks`` 0. On a speed profile the raw signal is
+        measured (``mode`` ``""``).
 
         Parameters
         ----------
         state : str, optional
             A column of :attr:`frame` (default ``"phi"``, the roll angle).
+        mode : str or None, optional
+            A mode name of the model's sweep at this speed (``"weave"``, ``"wobble"``,
+            ``"capsize"``, ``"castering"``, ``"tyre_2"``, ...); None: the dominant one.
+        band : (float, float) or None, optional
+            Only modes oscillating in this band [Hz] (ends included); the largest of them.
+        raw : bool, optional
+            Measure the raw signal, all modes together (what :func:`response_metrics`
+            computes in the core); default False.
 
         Returns
         -------
         Metrics
-            ``t_half`` [s], ``exponent`` [1/s], ``frequency`` [Hz], damping ratio, ...
+            ``t_half`` [s], ``exponent`` [1/s], ``frequency`` [Hz], damping ratio, ...,
+            the ``mode`` measured and its fitted ``eigenvalue`` [1/s].
 
         Raises
         ------
         ValueError
-            On an unknown column.
+            On an unknown column, a mode not in the response, an empty band, or ``mode``
+            or ``band`` with a speed profile.
 
         Examples
         --------
@@ -292,14 +333,52 @@ class Response:
         >>> from bikestab import Bicycle, Extended
         >>> model = Extended(Bicycle.named("pista_rider"), rigid_front=True)
         >>> m = model.simulate(10.0, 0.001, speed=13.0).metrics("phi")
-        >>> round(m.exponent, 3), round(m.frequency, 3)
-        (-2.182, 0.948)
+        >>> m.mode, round(m.exponent, 3), round(m.frequency, 3)
+        ('weave', -2.182, 0.948)
+        >>> m = model.simulate(10.0, 0.001, speed=13.0).metrics("delta", band=(5.0, 12.0))
+        >>> m.mode, round(m.frequency, 3), round(m.eigenvalue.real, 3), round(m.eigenvalue.imag, 3)
+        ('wobble', 9.74, -24.896, 61.197)
         """
+        from bikestab.free_modes import fit_modes, mode_signal, name_poles, select_pole
+
         if state not in self.frame.columns:
             raise ValueError(f"state {state!r}: allowed {', '.join(self.frame.columns)}")
         t = np.ascontiguousarray(self.frame.index.to_numpy(dtype=float))
-        y = np.ascontiguousarray(self.frame[state].to_numpy(dtype=float))
-        return Metrics._from_row(_core.sim_envelope_metrics(t, y, float(self.disturbance.end)))
+        t_free = float(self.disturbance.end)
+        speed = self.frame["speed"].to_numpy(dtype=float)
+        constant = float(np.ptp(speed)) == 0.0 and state in self.state_names
+        if raw or not constant or self._model is None:
+            if mode is not None or band is not None:
+                raise ValueError("mode and band need a constant-speed response of a model's state")
+            y = np.ascontiguousarray(self.frame[state].to_numpy(dtype=float))
+            return Metrics._from_row(_core.sim_envelope_metrics(t, y, t_free))
+        fit = fit_modes(t, self.frame[list(self.state_names)].to_numpy(dtype=float), t_free)
+        if fit.poles.size == 0:  # the response stays zero
+            y = np.ascontiguousarray(self.frame[state].to_numpy(dtype=float))
+            return Metrics._from_row(_core.sim_envelope_metrics(t, y, t_free))
+        names = name_poles(fit, self._labelled(float(speed[0])))
+        if mode is not None and mode not in {n for n, _ in self._labelled(float(speed[0]))}:
+            known = sorted({n for n, _ in self._labelled(float(speed[0]))})
+            raise invalid("mode", mode, tuple(known), f"mode = {mode!r}: the model's modes are {', '.join(known)}")
+        j = select_pole(fit, self.state_names.index(state), names, mode, band)
+        y = np.ascontiguousarray(mode_signal(fit, j, self.state_names.index(state)))
+        row = _core.sim_envelope_metrics(np.ascontiguousarray(fit.times), y, float(fit.times[0]))
+        m = Metrics._from_row(row).to_dict()
+        pole = complex(fit.poles[j])
+        if m["peaks"] == 0 and pole.imag > 0:  # too short a record for three peaks: the fitted pole
+            ln2, w = np.log(2.0), abs(pole)
+            m |= {"exponent": pole.real, "frequency": pole.imag / (2 * np.pi), "damping_ratio": -pole.real / w,
+                  "t_half": ln2 / -pole.real if pole.real < 0 else np.nan,
+                  "t_double": ln2 / pole.real if pole.real > 0 else np.nan}  # fmt: skip
+        return Metrics(**{**m, "mode": names[j], "eigenvalue": pole})
+
+    def _labelled(self, speed: float) -> list[tuple[str, complex]]:
+        """The model's named eigenvalues at ``speed`` (computed once)."""
+        if self._modes is None:
+            from bikestab.free_modes import labelled_eigenvalues
+
+            self._modes = labelled_eigenvalues(self._model, speed)
+        return self._modes
 
     def spectrogram(self, state: str = "delta", window_s: float = 2.0, overlap: float = 0.9) -> Spectrogram:
         """Spectrogram of one state with ``scipy.signal.spectrogram``.
@@ -576,10 +655,40 @@ def simulate(
     frame["input"] = out["input"]
     frame["speed"] = out["speed"]
     info = {k: out[k] for k in ("steps", "rejected", "exact")}
-    kind = type(model).__name__
-    front = "" if kind == "Whipple" else (" rigid front" if model.rigid_front else " compliant front")
-    title = f"{model.bike.name}: {kind}{front}, {tyres} tyres, {d.kind} {d.input}"
-    return Response(frame, tuple(model.state_names), d, tyres, info, title)
+    return Response(frame, tuple(model.state_names), d, tyres, info, describe_model(model, tyres, d), model)
+
+
+def describe_model(model: Any, tyres: str, disturbance: Disturbance) -> str:
+    """The title of a response: bicycle, model kind (the names of :mod:`bikestab.kinds`),
+    tyres and disturbance.
+
+    Parameters
+    ----------
+    model : Whipple or Extended
+        The model.
+    tyres : {"linear", "saturating"}
+        The tyre law (the Whipple model has none: its wheels roll without slip).
+    disturbance : Disturbance
+        What disturbed it.
+
+    Returns
+    -------
+    str
+        E.g. ``"benchmark: extended model (twist-compliant front), linear tyres, impulse Tdelta"``.
+
+    Examples
+    --------
+    >>> from bikestab import Bicycle, Whipple
+    >>> describe_model(Whipple(Bicycle.benchmark()), "linear", Disturbance.named("steer-impulse"))
+    'benchmark: whipple model (no tyres: the wheels roll without slip), impulse Tdelta'
+    """
+    if not hasattr(model, "front_tyre"):
+        kind = "whipple model (no tyres: the wheels roll without slip)"
+    elif model.rigid_front:
+        kind = f"rigid model (extended, rigid front), {tyres} tyres"
+    else:
+        kind = f"extended model (twist-compliant front), {tyres} tyres"
+    return f"{model.bike.name}: {kind}, {disturbance.kind} {disturbance.input}"
 
 
 def response_metrics(
@@ -598,8 +707,9 @@ def response_metrics(
 ) -> pd.DataFrame:
     """Envelope metrics of one state for many Extended models, computed in parallel in Rust.
 
-    Each model is simulated as :func:`simulate` does and its response reduced to
-    :class:`Metrics`; the results are identical for any ``threads``.
+    Each model is simulated as :func:`simulate` does and its raw signal reduced to
+    :class:`Metrics` (all modes together: ``Response.metrics(state, raw=True)``); the
+    results are identical for any ``threads``.
 
     Parameters
     ----------
