@@ -155,7 +155,7 @@ def test_extended_model_cli_writes_all_modes(tmp_path):
 
 
 def test_vehicle_options_are_overrides(tmp_path, capsys):
-    """--model rigid is --rigid-front; --tyre/--compliance/--c-delta replace the vehicle's own
+    """--model rigid is --rigid-front; --tyres/--compliance/--c-delta replace the vehicle's own
     parts (left out: its own), and stderr names what was used."""
     from bikestab import Compliance, Tyre, Vehicle
 
@@ -167,12 +167,12 @@ def test_vehicle_options_are_overrides(tmp_path, capsys):
     np.testing.assert_array_equal(read_eigenvalue_csv(a)[1], eg.model("rigid").eigenvalues([10.0, 20.0, 30.0]))
     assert "electra_glide: rigid model; tyres: from electra_glide; compliance: none (rigid front)" in \
         capsys.readouterr().err  # fmt: skip
-    assert main(["eig", "electra_glide", "--model", "extended", "--tyre", "low", "--compliance", "high",
+    assert main(["eig", "electra_glide", "--model", "extended", "--tyres", "low", "--compliance", "high",
                  "--c-delta", "1.5", "--speeds", "10:30:10", "--out", str(c)]) == 0  # fmt: skip
     want = eg.with_tyre(Tyre.level("low")).with_compliance(Compliance.level("high")).with_c_delta(1.5)
     np.testing.assert_array_equal(read_eigenvalue_csv(c)[1], want.model("extended").eigenvalues([10.0, 20.0, 30.0]))
     err = capsys.readouterr().err
-    assert "tyres: Doria & Roa 2017 low (--tyre); compliance: Doria & Roa 2017 high (--compliance); " \
+    assert "tyres: Doria & Roa 2017 low (--tyres); compliance: Doria & Roa 2017 high (--compliance); " \
         "c_delta: 1.5 N m s/rad (--c-delta)" in err  # fmt: skip
     assert main(["eig", "benchmark", "--model", "whipple", "--rigid-front"]) == 2
     assert "--rigid-front: the Whipple model has no front frame" in capsys.readouterr().err
@@ -452,3 +452,70 @@ def test_cli_errors_are_one_line_in_a_process(argv):
     assert proc.returncode == 2
     assert proc.stderr.startswith("bikestab: error: ") and proc.stderr.count("\n") == 1, proc.stderr
     assert "Traceback" not in proc.stderr and proc.stdout == ""
+
+
+# -- one vocabulary (issue 18, item 5) -------------------------------------------------------
+
+
+def test_tyres_is_the_one_spelling_and_tyre_a_warned_alias(tmp_path, capsys):
+    new, old = tmp_path / "new.csv", tmp_path / "old.csv"
+    eig = ["eig", "benchmark", "--model", "extended", "--speeds", "1:3:1", "--out"]
+    assert main([*eig, str(new), "--tyres", "high"]) == 0
+    assert "warning" not in capsys.readouterr().err
+    assert main([*eig, str(old), "--tyre", "high"]) == 0
+    err = capsys.readouterr().err
+    assert new.read_text() == old.read_text()
+    warned = [ln for ln in err.splitlines() if "warning" in ln]
+    assert warned == ["bikestab: warning: --tyre is deprecated: use --tyres"]
+    # a level and a force law in one option (simulate); a law is rejected where there is no time domain
+    assert main(["simulate", "benchmark", "--model", "extended", "--tyres", "low,saturating", "--speed", "5",
+                 "--t-end", "0.2"]) == 0  # fmt: skip
+    assert "saturating tyres" in capsys.readouterr().err
+    assert main(["eig", "benchmark", "--tyres", "saturating"]) == 2
+    assert "time domain only" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as e:
+        main(["eig", "benchmark", "--tyres", "soft"])
+    assert e.value.code == 2 and "--tyres = 'soft': expected a level" in capsys.readouterr().err
+
+
+def test_model_names_are_the_same_for_every_command():
+    from bikestab.kinds import MODEL_KINDS
+
+    p = build_parser()
+    for argv in (["eig", "benchmark"], ["simulate", "benchmark", "--speed", "5"], ["study", "factorial"]):
+        sub = p._subparsers._group_actions[0].choices[argv[0]]
+        if argv[0] == "study":
+            sub = sub._subparsers._group_actions[0].choices["factorial"]
+        (model,) = [a for a in sub._actions if "--model" in a.option_strings]
+        assert tuple(model.choices) == MODEL_KINDS, argv
+
+
+def test_a_step_is_honoured_or_rejected(tmp_path, capsys):
+    out = tmp_path / "e.csv"
+    assert main(["eig", "benchmark", "--speeds", "0:1:0.25", "--out", str(out)]) == 0
+    assert read_eigenvalue_csv(out)[0].tolist() == [0.0, 0.25, 0.5, 0.75, 1.0]
+    capsys.readouterr()
+    assert main(["study", "factorial", "--speeds", "0:25:0.1", "--out", str(tmp_path / "f")]) == 2
+    err = capsys.readouterr().err
+    assert "--speeds = '0:25:0.1'" in err and "give start:stop" in err
+    assert not (tmp_path / "f" / "runs.csv").exists()
+
+
+def test_simulate_prints_no_table_unless_out_dash(capsys):
+    assert main(["simulate", "benchmark", "--speed", "5", "--t-end", "0.1"]) == 0
+    assert capsys.readouterr().out == ""
+    assert main(["simulate", "benchmark", "--speed", "5", "--t-end", "0.1", "--out", "-"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[0].startswith("t,phi,delta") and len(out) == 102
+
+
+def test_simulate_reports_the_issue_case_truthfully(capsys):
+    assert main(["simulate", "benchmark", "--model", "extended", "--speed", "13", "--disturbance", "steer-impulse",
+                 "--t-end", "6"]) == 0  # fmt: skip
+    err = capsys.readouterr().err
+    assert "extended model (twist-compliant front), linear tyres" in err and "Whipple" not in err
+    line = next(ln for ln in err.splitlines() if "phi: weave mode (dominant)" in ln)
+    assert "frequency 1.9873 Hz" in line and "T_1/2 0.3093 s" in line and "nan Hz" not in line
+    assert main(["simulate", "benchmark", "--model", "extended", "--speed", "13", "--state", "delta",
+                 "--mode", "wobble", "--t-end", "3"]) == 0  # fmt: skip
+    assert "delta: wobble mode (asked for), frequency 8.602" in capsys.readouterr().err

@@ -1,12 +1,13 @@
 """Command line: ``bikestab eig BIKE [--speeds 0:10:0.01] [--out eig.csv] [--plot eig.png]``.
 
 ``bikestab simulate BIKE --model extended --speed 13 --disturbance steer-impulse
-[--tyres saturating] [--plot out.png] [--out out.csv]``: a time response, its roll
-metrics on stderr.
+[--tyres saturating] [--state phi] [--mode weave] [--plot out.png] [--out out.csv]``: a
+time response, the metrics of one mode of one state on stderr (the CSV on stdout only
+with ``--out -``).
 
 ``BIKE`` is a bundled name (``bikestab list``) or a parameter file (.toml, .yml,
 BicycleParameters ``*Benchmark.txt``), loaded by :meth:`bikestab.Vehicle.load`; the
-model is built by :meth:`bikestab.Vehicle.model`. ``--model``, ``--tyre``, ``--compliance``,
+model is built by :meth:`bikestab.Vehicle.model`. ``--model``, ``--tyres``, ``--compliance``,
 ``--rigid-front`` (= ``--model rigid``) and ``--c-delta`` override the vehicle's own parts;
 the first line on stderr says which tyres, compliance and damper were used. Speed ranges
 ``start:stop:step`` include stop.
@@ -25,15 +26,15 @@ import numpy as np
 import bikestab.cli.checks as checks
 from bikestab import __version__
 from bikestab.bicycle import bundled_names
+from bikestab.cli.vocabulary import LEVELS, tyre_options
 from bikestab.extended import Extended
 from bikestab.kinds import MODEL_KINDS, check_kind
-from bikestab.sim import DISTURBANCE_NAMES, TYRE_MODES
+from bikestab.sim import DISTURBANCE_NAMES
 from bikestab.speeds import parse_speeds
 from bikestab.tables import critical_speeds, critical_table, eigen_table
 from bikestab.vehicle import Vehicle
 
-#: Tyre and compliance levels of the Doria & Roa (2017) table the options accept.
-LEVELS = ("nominal", "low", "high")
+__all__ = ["LEVELS", "build_parser", "main", "save_figure", "vehicle_from_args"]
 
 
 def vehicle_from_args(args: argparse.Namespace) -> tuple[Vehicle, str]:
@@ -47,8 +48,12 @@ def vehicle_from_args(args: argparse.Namespace) -> tuple[Vehicle, str]:
         if kind == "whipple" and args.model is not None:
             raise ValueError("--rigid-front: the Whipple model has no front frame compliance; use --model rigid")
         kind = "rigid"
-    if args.tyre is not None:
-        veh = veh.with_tyre(Tyre.level(args.tyre), source=f"Doria & Roa 2017 {args.tyre} (--tyre)")
+    level, law = getattr(args, "tyres", None) or (None, None)
+    if law is not None and getattr(args, "command", None) != "simulate":
+        raise ValueError(f"--tyres {law}: a tyre force law acts in the time domain only (bikestab simulate); "
+                         "eigenvalues are those of the linear tyres")  # fmt: skip
+    if level is not None:
+        veh = veh.with_tyre(Tyre.level(level), source=f"Doria & Roa 2017 {level} (--tyres)")
     if args.compliance is not None:
         veh = veh.with_compliance(Compliance.level(args.compliance),
                                   source=f"Doria & Roa 2017 {args.compliance} (--compliance)")  # fmt: skip
@@ -142,23 +147,40 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     speed: object = args.speed
     if args.speed_end is not None:
         speed = ([0.0, args.t_end], [args.speed, args.speed_end])
-    r = model.simulate(args.t_end, args.dt, speed=speed, disturbance=d, tyres=args.tyres)
+    tyres = (args.tyres or (None, None))[1] or "linear"
+    if args.state not in model.state_names:
+        raise ValueError(f"--state {args.state!r}: the {kind} model's states are {', '.join(model.state_names)}")
+    r = model.simulate(args.t_end, args.dt, speed=speed, disturbance=d, tyres=tyres)
     # said after the simulation's own checks, so that a bad value is one line on stderr
     print(f"{veh.bike.name}: {kind} model; {veh.describe(kind)}", file=sys.stderr)
-    m = r.metrics("phi")
+    m = r.metrics(args.state, mode=args.mode)
+    which = "" if not m.mode else f"{m.mode} mode ({'asked for' if args.mode else 'dominant'}), "
     print(
-        f"{r.title}: roll frequency {m.frequency:.4f} Hz, exponent {m.exponent:.4f} 1/s, "
-        f"T_1/2 {m.t_half:.4f} s, T_2 {m.t_double:.4f} s ({m.peaks} peaks)",
+        f"{r.title}: {args.state}: {which}frequency {m.frequency:.4f} Hz, exponent {m.exponent:.4f} 1/s, "
+        f"T_1/2 {m.t_half:.4f} s, T_2 {m.t_double:.4f} s, damping ratio {m.damping_ratio:.4f} ({m.peaks} peaks)",
         file=sys.stderr,
     )
-    if args.out:
+    if m.mode:
+        modes = ", ".join(f"{n} {e.real:.3f}{e.imag:+.3f}i 1/s" for n, e in _oscillatory(r, float(args.speed)))
+        print(f"{veh.bike.name}: oscillatory modes of the linear model at {args.speed:g} m/s: {modes} "
+              "(--mode NAME measures another)", file=sys.stderr)  # fmt: skip
+    if args.out == "-":
+        sys.stdout.write(r.frame.to_csv(float_format="%.17g"))
+    elif args.out:
         checks.write_text(args.out, r.frame.to_csv(float_format="%.17g"))
         print(f"wrote {len(r.frame)} samples to {args.out}", file=sys.stderr)
-    elif not args.plot:
-        sys.stdout.write(r.frame.to_csv(float_format="%.17g"))
     if args.plot:
         save_figure(r.plot(), args.plot)
     return 0
+
+
+def _oscillatory(r: Any, speed: float) -> list[tuple[str, complex]]:
+    """The ``+Im`` eigenvalue of each oscillatory mode of the response's model, by name."""
+    seen: dict[str, complex] = {}
+    for name, e in r._labelled(speed):
+        if e.imag > 0 and name not in seen:
+            seen[name] = e
+    return sorted(seen.items(), key=lambda kv: kv[1].imag)
 
 
 class HelpFormatter(argparse.RawDescriptionHelpFormatter):
@@ -223,13 +245,13 @@ class Parser(argparse.ArgumentParser):
         self.exit(2, f"bikestab: error: {where}{checks.one_line(ValueError(message))} (see {self.prog} --help)\n")
 
 
-def _vehicle_options(p: argparse.ArgumentParser) -> None:
-    """``--model``, ``--tyre``, ``--compliance``, ``--rigid-front``, ``--c-delta``: overrides
-    of the vehicle's own parts (left out: the vehicle's own)."""
+def _vehicle_options(p: argparse.ArgumentParser, laws: bool = False) -> None:
+    """``--model``, ``--tyres``, ``--compliance``, ``--rigid-front``, ``--c-delta``: overrides
+    of the vehicle's own parts (left out: the vehicle's own); ``laws``: ``--tyres`` takes a
+    force law too (``simulate``)."""
     p.add_argument("--model", default=None, choices=MODEL_KINDS,
                    help="model kind (default: the vehicle's own, whipple for the bundled ones)")  # fmt: skip
-    p.add_argument("--tyre", default=None, choices=LEVELS,
-                   help="both tyres at this Doria & Roa (2017) level (default: the vehicle's own)")  # fmt: skip
+    tyre_options(p, laws)
     p.add_argument("--compliance", default=None, choices=LEVELS,
                    help="twist compliance at this level of the same table (default: the vehicle's own)")  # fmt: skip
     p.add_argument("--rigid-front", action="store_true", help="rigid front frame: the same as --model rigid")
@@ -265,7 +287,7 @@ Exact and fast linear stability analysis of bicycles and motorcycles.
 
 BIKE is a bundled vehicle (see bikestab list) or a vehicle or parameter file (.toml,
 .yml, or a BicycleParameters *Benchmark.txt). The vehicle's own tyres, compliance and
-steering damper are used unless --model, --tyre, --compliance, --rigid-front or
+steering damper are used unless --model, --tyres, --compliance, --rigid-front or
 --c-delta override them; the first line on stderr says which were used. Speed ranges
 are start:stop:step in m/s, stop included."""
 
@@ -304,11 +326,11 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"threads, 1..{checks.MAX_JOBS} (default: all cores)")  # fmt: skip
     e.set_defaults(func=_cmd_eig)
     s = _command(sub, "simulate", "time response to a disturbance, its roll metrics",
-                 "Time response of the vehicle's model to a disturbance (a CSV table on stdout\n"
-                 "or in --out, optionally a plot); the roll frequency, exponent, T_1/2 and T_2\n"
-                 "on stderr.")  # fmt: skip
+                 "Time response of the vehicle's model to a disturbance (a CSV table in --out,\n"
+                 "on stdout with --out -; optionally a plot); on stderr the frequency, exponent,\n"
+                 "T_1/2 and T_2 of one mode of one state: the dominant mode (named), or --mode.")  # fmt: skip
     s.add_argument("bike", help="bundled name or parameter file")
-    _vehicle_options(s)
+    _vehicle_options(s, laws=True)
     s.add_argument("--speed", type=float, required=True,
                    help="forward speed [m/s], required; the start of a ramp with --speed-end")  # fmt: skip
     s.add_argument("--speed-end", type=float, default=None,
@@ -321,11 +343,12 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="disturbance amplitude: impulse N m s, pulse N m, force N (default: the named disturbance's)",
     )
-    s.add_argument("--tyres", default="linear", choices=list(TYRE_MODES),
-                   help="linear tyres, or Magic-Formula saturation of the extended model's tyres")  # fmt: skip
     s.add_argument("--t-end", type=float, default=10.0, help="duration [s]")
     s.add_argument("--dt", type=float, default=0.001, help="output interval [s]")
-    s.add_argument("--out", help="CSV file of the response (default: the table on stdout)")
+    s.add_argument("--state", default="phi", help="the state whose metrics are reported (phi roll, delta steer, ...)")
+    s.add_argument("--mode", default=None,
+                   help="the mode measured: weave, wobble, capsize, ... (default: the dominant, named)")  # fmt: skip
+    s.add_argument("--out", help="CSV file of the response, - for stdout (default: none)")
     s.add_argument("--plot", help="PNG file of roll, steer, twist and yaw rate (default: no plot)")
     s.set_defaults(func=_cmd_simulate)
     ls = _command(sub, "list", "the bundled vehicles, one name a line", "The names of the bundled vehicles.")

@@ -8,7 +8,8 @@ import sys
 from typing import Any
 
 import bikestab.cli.checks as checks
-from bikestab.kinds import TYRE_KINDS
+from bikestab.cli.vocabulary import speed_range
+from bikestab.kinds import MODEL_KINDS, check_kind
 
 
 def _ebike(args: argparse.Namespace) -> int:
@@ -44,23 +45,21 @@ def _factorial(args: argparse.Namespace) -> int:
     from importlib import resources
     from pathlib import Path
 
-    from bikestab.speeds import parse_speeds
     from bikestab.studies import factorial
     from bikestab.studies.doe import FactorialDesign
     from bikestab.vehicle import Vehicle
 
     checks.output_dir(args.out, "--out")
+    check_kind(args.model, "--model", factorial.FACTORIAL_KINDS)
+    v_min, v_max = speed_range(args.speeds)
     bikes = [Vehicle.load(b) for b in args.bikes.split(",")]
     for v in bikes:
         print(f"{v.bike.name}: {args.model} model; {v.describe(args.model)}", file=sys.stderr)
     factors = args.factors or str(resources.files("bikestab") / "data" / "factors" / "doria2017.toml")
     design = FactorialDesign.from_file(factors)
-    speeds = parse_speeds(args.speeds)
-    if speeds.size < 2:
-        raise ValueError(f"--speeds {args.speeds!r}: need a range start:stop")
     out = Path(args.out)
     t0 = time.perf_counter()
-    study = factorial.run_factorial(bikes, design, (float(speeds.min()), float(speeds.max())),
+    study = factorial.run_factorial(bikes, design, (v_min, v_max),
                                     model=args.model, threads=args.jobs)  # fmt: skip
     t1 = time.perf_counter()
     written = factorial.write_outputs(study, out)
@@ -130,8 +129,10 @@ def register(sub: Any) -> None:
                          "curves and report.md.")  # fmt: skip
     f.add_argument("--bikes", default="benchmark,pista_rider", help="comma-separated bundled names or files")
     f.add_argument("--factors", default=None, help="factor file (default: the bundled Doria & Roa 2017 table)")
-    f.add_argument("--speeds", default="0:25", help="speed range start:stop [m/s]")
-    f.add_argument("--model", default="extended", choices=TYRE_KINDS, help="model kind (one with tyres)")
+    f.add_argument("--speeds", default="0:25",
+                   help="speed range start:stop [m/s] of the indexes (integrated adaptively: no step)")  # fmt: skip
+    f.add_argument("--model", default="extended", choices=MODEL_KINDS,
+                   help="model kind; the tyre and compliance factors need extended or rigid")  # fmt: skip
     f.add_argument("--out", default="study_factorial", help="output directory")
     f.add_argument("--jobs", type=checks.jobs, default=None,
                    help=f"threads, 1..{checks.MAX_JOBS} (default: all cores)")  # fmt: skip

@@ -1,0 +1,162 @@
+"""The options every ``bikestab`` command spells the same way: ``--tyres`` (a Doria & Roa
+level and, for ``simulate``, the force law), its deprecated alias ``--tyre``, and speed
+ranges that are only a range (``start:stop``: a step is rejected, never ignored).
+
+>>> parse_tyres("low,saturating")
+('low', 'saturating')
+>>> parse_tyres("linear")
+(None, 'linear')
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+from bikestab.errors import invalid
+
+#: Tyre and compliance levels of the Doria & Roa (2017) table the options accept.
+LEVELS = ("nominal", "low", "high")
+#: Tyre force laws (``simulate`` only; eigenvalues are of the linear model).
+LAWS = ("linear", "saturating")
+
+
+def parse_tyres(text: str) -> tuple[str | None, str | None]:
+    """The value of ``--tyres``: a level, a force law, or both, comma-separated.
+
+    Parameters
+    ----------
+    text : str
+        E.g. ``"low"``, ``"saturating"``, ``"high,saturating"``.
+
+    Returns
+    -------
+    (str or None, str or None)
+        The level (one of :data:`LEVELS`) and the law (one of :data:`LAWS`), None where
+        not given.
+
+    Raises
+    ------
+    InvalidParameterError
+        On another word, or two levels or two laws.
+
+    Examples
+    --------
+    >>> parse_tyres("high")
+    ('high', None)
+    >>> parse_tyres("soft")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    bikestab.InvalidParameterError: --tyres = 'soft': expected a level (nominal, low, high), a law ...
+    """
+    level = law = None
+    allowed = (*LEVELS, *LAWS)
+    for word in (w.strip() for w in str(text).split(",")):
+        if word in LEVELS and level is None:
+            level = word
+        elif word in LAWS and law is None:
+            law = word
+        else:
+            raise invalid("--tyres", text, allowed,
+                          f"--tyres = {text!r}: expected a level ({', '.join(LEVELS)}), a law "
+                          f"({', '.join(LAWS)}) or LEVEL,LAW")  # fmt: skip
+    return level, law
+
+
+class DeprecatedAlias(argparse.Action):
+    """An old spelling of an option: stores into the new option's ``dest`` and says so in
+    one line on stderr (``bikestab: warning: --tyre is deprecated: use --tyres``)."""
+
+    def __init__(self, option_strings: list[str], dest: str, new: str = "", **kwargs: Any) -> None:
+        self.new = new
+        super().__init__(option_strings, dest, **kwargs)
+
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace, values: Any,
+                 option_string: str | None = None) -> None:  # fmt: skip
+        print(f"bikestab: warning: {option_string} is deprecated: use {self.new}", file=sys.stderr)
+        setattr(namespace, self.dest, values)  # argparse has applied ``type`` already
+
+
+def _tyres_argument(text: str) -> tuple[str | None, str | None]:
+    try:
+        return parse_tyres(text)
+    except ValueError as e:  # argparse shows an ArgumentTypeError's own message
+        raise argparse.ArgumentTypeError(str(e)) from None
+
+
+def tyre_options(p: argparse.ArgumentParser, laws: bool) -> None:
+    """Add ``--tyres`` (and the deprecated ``--tyre LEVEL``) to ``p``.
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        The command's parser.
+    laws : bool
+        Whether the command takes a force law too (``simulate``).
+
+    Returns
+    -------
+    None
+
+    Examples
+    --------
+    >>> p = argparse.ArgumentParser()
+    >>> tyre_options(p, laws=False)
+    >>> p.parse_args(["--tyres", "low"]).tyres
+    ('low', None)
+    """
+    what = "LEVEL[,LAW]" if laws else "LEVEL"
+    law = f"; LAW: {' or '.join(LAWS)} (Magic-Formula saturation of the extended model's tyres)" if laws else ""
+    p.add_argument("--tyres", type=_tyres_argument, default=None, metavar=what,
+                   help=f"LEVEL: both tyres at this Doria & Roa (2017) level, {', '.join(LEVELS)}{law} "
+                   "(default: the vehicle's own tyres, linear)")  # fmt: skip
+    p.add_argument("--tyre", dest="tyres", action=DeprecatedAlias, new="--tyres", type=_tyres_argument, metavar="LEVEL",
+                   help="deprecated spelling of --tyres (default: none)")  # fmt: skip
+
+
+def speed_range(text: str, option: str = "--speeds") -> tuple[float, float]:
+    """A speed range ``start:stop`` [m/s] for a command whose indexes integrate over it
+    (no grid): a step is rejected, not ignored.
+
+    Parameters
+    ----------
+    text : str
+        ``"start:stop"``.
+    option : str, default "--speeds"
+        The option, for the message.
+
+    Returns
+    -------
+    (float, float)
+        ``(start, stop)``, ``start < stop``.
+
+    Raises
+    ------
+    InvalidParameterError
+        On a step, a single number or a range that is empty or not finite.
+
+    Examples
+    --------
+    >>> speed_range("0:25")
+    (0.0, 25.0)
+    >>> speed_range("0:25:0.1")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    bikestab.InvalidParameterError: --speeds = '0:25:0.1': the indexes integrate adaptively ... give start:stop
+    """
+    import math
+
+    parts = str(text).split(":")
+    if len(parts) == 3:
+        raise invalid(option, text, ("start:stop",),
+                      f"{option} = {text!r}: the indexes integrate adaptively over the range, so a step "
+                      "has no meaning here; give start:stop")  # fmt: skip
+    try:
+        lo, hi = (float(x) for x in parts) if len(parts) == 2 else (math.nan, math.nan)
+    except ValueError:
+        lo = hi = math.nan
+    if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+        raise invalid(option, text, ("start:stop",),
+                      f"{option} = {text!r}: expected a range start:stop in m/s with start < stop")  # fmt: skip
+    return lo, hi
