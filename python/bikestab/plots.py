@@ -26,8 +26,9 @@ def plot_eigenvalues(
     """Real and imaginary parts of the eigenvalues against speed.
 
     In the style of Meijaard et al. (2007), doi:10.1098/rspa.2007.1857, Figure 3: real
-    parts as solid dots, |imaginary| parts as thin points; vertical lines at the speeds in
-    ``marks`` (e.g. weave and capsize).
+    parts as solid dots, |imaginary| parts as thin grey points; vertical lines at the speeds
+    in ``marks`` (e.g. weave and capsize, in the mode's colour of :mod:`bikestab.style`);
+    the legend outside the data.
 
     Parameters
     ----------
@@ -59,9 +60,11 @@ def plot_eigenvalues(
     ['weave 4.292 m/s', 'capsize 6.024 m/s']
     >>> plt.close(fig)
     """
+    from bikestab.style import MODE_STYLES, mode_style
+
     plt = _pyplot()
     if ax is None:
-        fig, ax = plt.subplots(figsize=(7, 4.5))
+        fig, ax = plt.subplots(figsize=(8.5, 4.5))
     else:
         fig = ax.figure
     ev = np.asarray(eigenvalues)
@@ -69,11 +72,12 @@ def plot_eigenvalues(
     ax.plot(v.ravel(), ev.real.ravel(), ".", ms=2.0, color="k", label="real part")
     im = np.abs(ev.imag)
     sel = im > 0
-    ax.plot(v[sel], im[sel], ".", ms=1.0, color="tab:blue", label="|imaginary part|")
+    ax.plot(v[sel], im[sel], ".", ms=1.0, color="0.55", label="|imaginary part|")
     ax.axhline(0.0, color="0.5", lw=0.8)
-    for i, (label, speed) in enumerate((marks or {}).items()):
+    for label, speed in (marks or {}).items():
         if np.isfinite(speed):
-            ax.axvline(speed, ls="--", lw=1.0, color=f"C{i + 1}", label=f"{label} {speed:.3f} m/s")
+            colour = mode_style(label).colour if label in MODE_STYLES else "0.3"
+            ax.axvline(speed, ls="--", lw=1.0, color=colour, label=f"{label} {speed:.3f} m/s", gid=f"mode:{label}")
     lo = max(-20.0, float(np.nanmin(ev.real)) - 1.0)
     hi = min(20.0, float(np.nanmax(np.concatenate([ev.real.ravel(), im.ravel()]))) + 1.0)
     ax.set_ylim(lo, hi)
@@ -82,7 +86,7 @@ def plot_eigenvalues(
     ax.set_ylabel("eigenvalue [1/s]")
     if title:
         ax.set_title(title)
-    ax.legend(loc="lower left", fontsize=8)
+    _outside_legend(fig, ax, markerscale=4)
     fig.tight_layout()
     return fig
 
@@ -134,7 +138,7 @@ def plot_real_and_frequency(
     ax1.set_ylim(*real_limits)
     ax1.set_ylabel("real part [1/s]")
     osc = ev.imag > 1e-9
-    ax2.plot(v[osc], ev.imag[osc] / (2 * np.pi), ".", ms=1.5, color="tab:blue")
+    ax2.plot(v[osc], ev.imag[osc] / (2 * np.pi), ".", ms=1.5, color="0.3")
     ax2.set_ylim(0.0, min(30.0, float(np.nanmax(ev.imag[osc] / (2 * np.pi), initial=1.0)) * 1.05))
     ax2.set_ylabel("frequency [Hz]")
     ax2.set_xlabel("speed v [m/s]")
@@ -145,15 +149,26 @@ def plot_real_and_frequency(
     return fig
 
 
-_MODE_COLOURS = {"weave": "tab:blue", "capsize": "tab:red", "wobble": "tab:green", "castering": "tab:purple"}
+def _outside_legend(fig: Any, ax: Any, handles: list[Any] | None = None, **kw: Any) -> Any:
+    """A legend to the right of ``ax``, outside its data area (the figure keeps room for it)."""
+    if handles is None:
+        handles, labels = ax.get_legend_handles_labels()
+    else:
+        labels = [h.get_label() for h in handles]
+    return ax.legend(handles, labels, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0,
+                     fontsize=8, frameon=False, **kw)  # fmt: skip
 
 
 def plot_sweep(sweep: Any, indexes: Any, title: str = "") -> Any:
     """Two panels over speed: the modes' real parts with their areas, and frequencies.
 
-    (1) The real part ``g(v) = max Re lambda`` of every mode, with the stability area
-    ``max(0, -g)`` of weave, capsize and wobble shaded and the self-stable intervals
-    marked; (2) the frequencies ``|Im lambda| / (2 pi)`` [Hz] of the oscillatory modes.
+    (1) The real part ``g(v) = max Re lambda`` of every mode in its colour and line style
+    (:func:`bikestab.style.mode_style`), the stability area ``max(0, -g)`` of weave,
+    capsize and wobble shaded in the mode's colour, and the self-stable intervals as a
+    band along the top of the panel with their ends as dotted lines (so that the shaded
+    areas stay readable); (2) the frequencies ``|Im lambda| / (2 pi)`` [Hz] of the
+    oscillatory modes. One legend, outside the data, names the curves of both panels; the
+    areas are given in 1/s x m/s. Each line's ``gid`` is ``"mode:NAME"``.
 
     Parameters
     ----------
@@ -175,52 +190,62 @@ def plot_sweep(sweep: Any, indexes: Any, title: str = "") -> Any:
     >>> from bikestab import Bicycle, Whipple
     >>> model = Whipple(Bicycle.benchmark())
     >>> fig = plot_sweep(model.sweep(np.linspace(0.0, 10.0, 41)), model.indexes(0.0, 10.0))
-    >>> [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
-    ['weave', 'weave area 12.15', 'capsize', 'capsize area 12.16', 'castering', 'self-stable']
+    >>> [t.get_text() for t in fig.axes[0].get_legend().get_texts()]  # doctest: +NORMALIZE_WHITESPACE
+    ['weave', 'weave area 12.15 (1/s x m/s)', 'capsize', 'capsize area 12.16 (1/s x m/s)', 'castering',
+     'self-stable 4.29-6.02 m/s']
     >>> plt.close(fig)
     """
+    from matplotlib.patches import Patch
+
+    from bikestab.style import SELF_STABLE, mode_style
+
     plt = _pyplot()
-    fig, (ax, axf) = plt.subplots(2, 1, figsize=(7, 7), sharex=True)
+    fig, (ax, axf) = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
     v = np.asarray(sweep.speeds)
     order = np.argsort(v)
     v = v[order]
     real = sweep.real_parts()
-    for i, (name, g) in enumerate(real.items()):
+    handles = []
+    for name, g in real.items():
         g = g[order]
-        colour = _MODE_COLOURS.get(sweep.mode_labels[name], f"C{i + 4}")
-        ax.plot(v, g, lw=1.4, color=colour, label=name)
+        st = mode_style(name)
+        (line,) = ax.plot(v, g, lw=1.5, color=st.colour, ls=st.linestyle, label=name, gid=f"mode:{name}")
+        handles.append(line)
         if sweep.mode_labels[name] in ("weave", "capsize", "wobble") and name == sweep.mode_labels[name]:
             area = getattr(indexes, f"{name}_area", None)
-            ax.fill_between(
-                v,
-                g,
-                0.0,
-                where=g < 0,
-                color=colour,
-                alpha=0.18,
-                lw=0,
-                label=f"{name} area {area:.4g}" if area is not None else None,
-            )
-    for k, (a, b) in enumerate(indexes.self_stable_intervals):
-        ax.axvspan(a, b, color="0.85", zorder=0, label="self-stable" if k == 0 else None)
+            ax.fill_between(v, g, 0.0, where=g < 0, color=st.colour, alpha=0.15, lw=0)
+            if area is not None:
+                handles.append(Patch(color=st.colour, alpha=0.3, lw=0, label=f"{name} area {area:.4g} (1/s x m/s)"))
+    intervals = list(indexes.self_stable_intervals)
+    for a, b in intervals:
+        ax.axvspan(a, b, ymin=0.94, ymax=1.0, color=SELF_STABLE, lw=0, zorder=3)
+        ax.text(0.5 * (a + b), 0.97, "self-stable", transform=ax.get_xaxis_transform(), ha="center", va="center",
+                fontsize=7, color="white", zorder=4, clip_on=True)  # fmt: skip
+        for x in (a, b):
+            for axis in (ax, axf):
+                axis.axvline(x, color=SELF_STABLE, lw=0.9, ls=":", zorder=1)
+    if intervals:
+        text = ", ".join(f"{a:.3g}-{b:.3g}" for a, b in intervals)
+        handles.append(Patch(color=SELF_STABLE, lw=0, label=f"self-stable {text} m/s"))
     ax.axhline(0.0, color="0.4", lw=0.8)
     allg = np.concatenate([g for g in real.values()])
     lo = max(-15.0, float(np.nanmin(allg)) - 0.5)
     hi = min(15.0, float(np.nanmax(allg)) + 0.5)
-    ax.set_ylim(lo, hi)
+    ax.set_ylim(lo, hi + 0.08 * (hi - lo))  # room for the self-stable band above the curves
     ax.set_ylabel("real part [1/s]")
-    ax.legend(loc="lower left", fontsize=8)
+    _outside_legend(fig, ax, handles)
     if title:
         ax.set_title(title)
-    for i, (name, f) in enumerate(sweep.frequencies.items()):
+    for name, f in sweep.frequencies.items():
         f = f[order]
         if np.any(f > 0):
-            colour = _MODE_COLOURS.get(sweep.mode_labels[name], f"C{i + 4}")
-            axf.plot(v, np.where(f > 0, f, np.nan), lw=1.4, color=colour, label=name)
+            st = mode_style(name)
+            axf.plot(v, np.where(f > 0, f, np.nan), lw=1.5, color=st.colour, ls=st.linestyle, label=name,
+                     gid=f"mode:{name}")  # fmt: skip
     axf.set_xlabel("speed v [m/s]")
     axf.set_ylabel("frequency [Hz]")
     axf.set_xlim(float(v[0]), float(v[-1]))
-    axf.legend(loc="upper left", fontsize=8)
+    axf.text(1.02, 1.0, "curves as in the\nlegend above", transform=axf.transAxes, fontsize=8, va="top")
     fig.tight_layout()
     return fig
 

@@ -370,3 +370,80 @@ def analyse(design: FactorialDesign, responses: pd.DataFrame | Mapping[str, Sequ
         columns=y.columns,
     )
     return FactorialAnalysis(eff, sums, anova, corr)
+
+
+@dataclass(frozen=True)
+class Lenth:
+    """Lenth's (1989) significance screen of the effects of an unreplicated 2^k design.
+
+    Attributes
+    ----------
+    pse : float
+        Pseudo standard error [response unit]: ``1.5 median(|c_j| : |c_j| < 2.5 s0)``,
+        ``s0 = 1.5 median |c_j|``.
+    me : float
+        Margin of error ``t_{0.975, d} PSE`` [response unit], ``d = m / 3``.
+    sme : float
+        Simultaneous margin of error ``t_{gamma, d} PSE``, ``gamma = (1 + 0.95^(1/m)) / 2``.
+    dof : float
+        The degrees of freedom ``d = m / 3`` of the t quantiles.
+    m : int
+        Number of effects.
+
+    Examples
+    --------
+    >>> Lenth(2.625, 6.748, 13.70, 5.0, 15).me
+    6.748
+    """
+
+    pse: float
+    me: float
+    sme: float
+    dof: float
+    m: int
+
+
+def lenth(effects: Sequence[float] | np.ndarray, alpha: float = 0.05) -> Lenth:
+    """Lenth's pseudo standard error and margins of error of a set of effects.
+
+    Lenth, R. V. (1989), "Quick and easy analysis of unreplicated factorials",
+    Technometrics 31(4):469-473, doi:10.1080/00401706.1989.10488595: an effect whose
+    magnitude exceeds ME is active at level ``alpha`` individually, one above SME with
+    the ``m`` effects considered simultaneously. The t quantiles are scipy's.
+
+    Parameters
+    ----------
+    effects : sequence of float
+        The ``m = 2^k - 1`` effects (contrasts) [response unit]; NaNs are dropped.
+    alpha : float, default 0.05
+        Level of the margins.
+
+    Returns
+    -------
+    Lenth
+        PSE, ME, SME [response unit], ``d`` and ``m``; NaN margins for fewer than 2 effects.
+
+    Examples
+    --------
+    The 2^4 filtration-rate experiment of Montgomery, *Design and Analysis of
+    Experiments*, Example 6.2 (PSE 2.625, ME 6.75, SME 13.70):
+
+    >>> e = [21.625, 3.125, 0.125, 9.875, -18.125, 2.375, 1.875, 14.625, 16.625, -0.375,
+    ...      4.125, -1.125, -1.625, -2.625, 1.375]
+    >>> r = lenth(e)
+    >>> round(r.pse, 4), round(r.me, 2), round(r.sme, 2)
+    (2.625, 6.75, 13.7)
+    """
+    from scipy.stats import t as student
+
+    c = np.abs(np.asarray(effects, dtype=float))
+    c = c[np.isfinite(c)]
+    m = int(c.size)
+    if m < 2:
+        return Lenth(math.nan, math.nan, math.nan, math.nan, m)
+    s0 = 1.5 * float(np.median(c))
+    trimmed = c[c < 2.5 * s0]
+    pse = 1.5 * float(np.median(trimmed)) if trimmed.size else 0.0
+    d = m / 3.0
+    gamma = 0.5 * (1.0 + (1.0 - alpha) ** (1.0 / m))
+    return Lenth(pse, float(student.ppf(1.0 - alpha / 2.0, d)) * pse, float(student.ppf(gamma, d)) * pse, d, m)

@@ -1,0 +1,235 @@
+"""Figures of the factorial study (matplotlib, imported lazily): the one-factor-at-a-time
+curves against each factor's physical level, the half-normal plot of the effects with
+Lenth's margins, and the correlation bars. Colours of the indexes come from
+:mod:`bikestab.style` (an index of a mode in the mode's colour, the self-stability
+indexes in :data:`bikestab.style.SELF_STABLE`); legends sit outside the data."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from bikestab.plots import _pyplot
+from bikestab.quantities import unit
+from bikestab.studies.doe import FactorialDesign, Lenth
+from bikestab.style import SELF_STABLE, mode_style
+
+__all__ = ["INDEX_STYLES", "plot_correlations", "plot_half_normal", "plot_ofat"]
+
+#: Index -> (colour, line style, axis): areas on the left axis [1/s x m/s], speeds on the right [m/s].
+INDEX_STYLES: dict[str, tuple[str, str, str]] = {
+    "weave_area": (mode_style("weave").colour, "-", "area"),
+    "capsize_area": (mode_style("capsize").colour, "-", "area"),
+    "wobble_area": (mode_style("wobble").colour, "-", "area"),
+    "self_stability_area": (SELF_STABLE, "-", "area"),
+    "weave_speed": (mode_style("weave").colour, "--", "speed"),
+    "self_stability_range": (SELF_STABLE, "--", "speed"),
+}
+
+
+def plot_ofat(ofat: pd.DataFrame, design: FactorialDesign, title: str = "") -> Any:
+    """Main-effects grid of the one-factor-at-a-time curves: one row per index, one column
+    per factor, the others at their nominal levels.
+
+    Each panel shows an index against the factor's physical level (its unit on the bottom
+    axis, the coded level -1 low / +1 high on the top axis of the first row), the nominal
+    level dotted; a row shares its y axis, in the index's unit, so that the factors'
+    influence on an index compares at a glance. The rows are labelled directly (no legend);
+    each line's ``gid`` is ``"index:NAME"`` and its colour that of :data:`INDEX_STYLES`.
+
+    Parameters
+    ----------
+    ofat : pandas.DataFrame
+        One bicycle's rows of ``FactorialStudy.ofat`` (columns ``factor``, ``value`` and
+        the indexes of :data:`INDEX_STYLES`; others are ignored).
+    design : FactorialDesign
+        The design (levels, nominal values and order of the factors).
+    title : str, default ""
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        ``n_indexes x k`` panels.
+
+    Examples
+    --------
+    >>> d = FactorialDesign.from_mapping({"C_alpha": {"low": 10.0, "high": 14.0, "nominal": 12.0}})
+    >>> of = pd.DataFrame({"factor": "C_alpha", "value": [10.0, 12.0, 14.0], "weave_area": [1.0, 2.0, 3.0],
+    ...                    "weave_speed": [5.0, 5.5, 6.0]})
+    >>> fig = plot_ofat(of, d)
+    >>> ax = fig.axes[0]
+    >>> ax.get_ylabel(), fig.axes[1].get_xlabel()
+    ('weave_area\\n[1/s x m/s]', 'C_alpha [1/rad]')
+    >>> import matplotlib.pyplot as plt; plt.close(fig)
+    """
+    plt = _pyplot()
+    indexes = [i for i in INDEX_STYLES if i in ofat.columns]
+    k = design.k
+    fig, axes = plt.subplots(len(indexes), k, figsize=(1.9 * k + 1.4, 1.55 * len(indexes) + 1.4), sharex="col",
+                             sharey="row", squeeze=False)  # fmt: skip
+    # fixed margins: a constrained layout of n_indexes x k panels takes seconds to solve
+    fig.subplots_adjust(left=0.07, right=0.99, bottom=0.07, top=0.87, wspace=0.16, hspace=0.18)
+    for c, f in enumerate(design.factors):
+        d = ofat[ofat["factor"] == f.name].sort_values("value")
+        x = d["value"].to_numpy(dtype=float)
+        nominal = design.nominal()[f.name]
+        for r, index in enumerate(indexes):
+            ax = axes[r, c]
+            colour, ls, _ = INDEX_STYLES[index]
+            ax.plot(x, d[index].to_numpy(dtype=float), color=colour, ls=ls, lw=1.5, gid=f"index:{index}")
+            ax.axvline(nominal, color="0.6", lw=0.7, ls=":")
+            ax.grid(alpha=0.25)
+            ax.tick_params(labelsize=7)
+            if c == 0:
+                ax.set_ylabel(f"{index}\n[{unit(index)}]", fontsize=8)
+        bottom = axes[-1, c]
+        bottom.set_xlim(f.low, f.high)
+        bottom.set_xticks([f.low, nominal, f.high])
+        labels = bottom.set_xticklabels([f"{v:.4g}" for v in (f.low, nominal, f.high)], fontsize=7)
+        labels[0].set_horizontalalignment("left")  # the end labels stay inside their panel
+        labels[-1].set_horizontalalignment("right")
+        bottom.set_xlabel(f"{f.name} [{unit(f.name)}]", fontsize=8)
+        mid, half = 0.5 * (f.low + f.high), 0.5 * (f.high - f.low)
+        top = axes[0, c].secondary_xaxis("top", functions=(lambda p, m=mid, h=half: (p - m) / h,
+                                                           lambda q, m=mid, h=half: m + h * q))  # fmt: skip
+        top.set_xticks([-1.0, 0.0, 1.0])
+        top.tick_params(labelsize=7)
+        top.set_xlabel(f"{f.name} coded", fontsize=7)
+    if title:
+        fig.suptitle(f"{title}\n(dotted: nominal level; each row shares its axis)", fontsize=10)
+    return fig
+
+
+def plot_half_normal(
+    effects: pd.Series, lenth: Lenth, title: str = "", label_top: int = 5, ax: Any = None,
+    main_terms: set[str] | None = None, unit: str = "response unit",
+) -> Any:  # fmt: skip
+    """Half-normal plot of the effects of an unreplicated 2^k design (Daniel 1959).
+
+    The absolute effects sorted, ``|e|_(i)`` for ``i = 1..m``, against the half-normal
+    quantiles ``Phi^-1(0.5 + 0.5 (i - 0.5) / m)``; inactive effects fall on a line through
+    the origin of slope about Lenth's PSE (drawn); Lenth's margin of error ME and
+    simultaneous margin SME are horizontal lines at those effect sizes (Lenth 1989,
+    doi:10.1080/00401706.1989.10488595). The ``label_top`` largest effects beyond ME are
+    named.
+
+    Parameters
+    ----------
+    effects : pandas.Series
+        Effect of every term (index: term names) [the response's unit].
+    lenth : Lenth
+        :func:`bikestab.studies.doe.lenth` of the same effects.
+    title : str, default ""
+        Axes title.
+    label_top : int, default 5
+        How many of the largest significant effects to label (a label that would overlap
+        the previous one is left out).
+    ax : matplotlib.axes.Axes or None, default None
+        Axes to draw into (None: a new figure with the legend outside).
+    main_terms : set of str or None, default None
+        Terms drawn as filled points (the main effects); the others hollow.
+    unit : str, default "response unit"
+        The effects' unit, for the y label.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        ``|effect|`` [response unit] against the half-normal quantile [-]; the points are
+        the axes' first line (``gid`` ``"effects"``).
+
+    Examples
+    --------
+    >>> from bikestab.studies.doe import lenth
+    >>> e = pd.Series([10.0, 0.5, -0.3, 0.2, -0.1, 0.4, 0.05], index=list("ABCDEFG"))
+    >>> fig = plot_half_normal(e, lenth(e.to_numpy()))
+    >>> line = fig.axes[0].lines[0]
+    >>> [round(float(v), 3) for v in line.get_xdata()[:2]], float(line.get_ydata()[-1])
+    ([0.09, 0.272], 10.0)
+    >>> import matplotlib.pyplot as plt; plt.close(fig)
+    """
+    from scipy.stats import norm
+
+    plt = _pyplot()
+    a = effects.abs().sort_values()
+    m = len(a)
+    q = norm.ppf(0.5 + 0.5 * (np.arange(1, m + 1) - 0.5) / m)
+    own = ax is None
+    if own:
+        fig, ax = plt.subplots(figsize=(7.5, 4.5), layout="constrained")
+    else:
+        fig = ax.figure
+    ax.plot(q, a.to_numpy(), "o", ms=3.5, color="0.2", mfc="none", label="|effect| of a term", gid="effects")
+    if main_terms:
+        sel = np.array([t in main_terms for t in a.index])
+        ax.plot(q[sel], a.to_numpy()[sel], "o", ms=3.5, color="0.2", label="main effect")
+    ax.plot([0, q[-1]], [0, lenth.pse * q[-1]], color="0.5", lw=0.9, label=f"PSE x quantile (PSE {lenth.pse:.3g})")
+    ax.axhline(lenth.me, color="#D55E00", lw=1.0, ls="--", label=f"ME {lenth.me:.3g} (95 %)")
+    ax.axhline(lenth.sme, color="#D55E00", lw=1.0, ls=":", label=f"SME {lenth.sme:.3g} (95 % simultaneous)")
+    big = [t for t in a.index[::-1] if a[t] > lenth.me][:label_top]
+    last = np.inf
+    for t in big:
+        i = list(a.index).index(t)
+        if last - a[t] < 0.05 * a.iloc[-1]:
+            continue
+        ax.annotate(t, (q[i], a[t]), xytext=(-4, 0), textcoords="offset points", ha="right", va="center", fontsize=7)
+        last = a[t]
+    ax.set_xlabel("half-normal quantile [-]")
+    ax.set_ylabel(f"|effect| [{unit}]")
+    ax.set_xlim(0.0, q[-1] * 1.05)
+    ax.set_ylim(0.0, None)
+    if own:
+        ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, frameon=False)
+    else:  # a panel of a grid: the margins named in the panel's corner, clear of the points
+        ax.text(0.02, 0.97, f"PSE {lenth.pse:.3g}\nME {lenth.me:.3g}\nSME {lenth.sme:.3g}", transform=ax.transAxes,
+                va="top", fontsize=7, color="#D55E00")  # fmt: skip
+    if title:
+        ax.set_title(title, fontsize=9)
+    return fig
+
+
+def plot_correlations(corr: pd.DataFrame, indexes: list[str], title: str = "") -> Any:
+    """Pearson r of each factor with each index: one horizontal bar chart per index.
+
+    Parameters
+    ----------
+    corr : pandas.DataFrame
+        Factor x index correlations [-] (``FactorialAnalysis.correlations``).
+    indexes : list of str
+        The indexes to show (one panel each, 3 per row).
+    title : str, default ""
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The panels, r in [-1, 1] on x.
+
+    Examples
+    --------
+    >>> c = pd.DataFrame({"weave_area": [0.5, -0.2]}, index=["C_alpha", "k_beta"])
+    >>> fig = plot_correlations(c, ["weave_area"])
+    >>> fig.axes[0].get_xlabel()
+    'Pearson r [-]'
+    >>> import matplotlib.pyplot as plt; plt.close(fig)
+    """
+    plt = _pyplot()
+    cols = min(3, len(indexes))
+    rows = int(np.ceil(len(indexes) / cols))
+    fig, axes = plt.subplots(rows, cols, figsize=(4 * cols, 3.1 * rows + 0.6), sharey=True, squeeze=False,
+                             layout="constrained")  # fmt: skip
+    for ax, index in zip(axes.ravel(), indexes, strict=False):
+        r = corr[index].fillna(0.0)
+        colour = INDEX_STYLES.get(index, ("0.3",))[0]
+        ax.barh(r.index, r.to_numpy(), color=colour, alpha=0.85)
+        ax.axvline(0.0, color="0.4", lw=0.8)
+        ax.set_xlim(-1, 1)
+        ax.set_xlabel("Pearson r [-]")
+        ax.set_title(f"{index} [{unit(index)}]", fontsize=9)
+    for ax in axes.ravel()[len(indexes):]:
+        ax.set_visible(False)
+    if title:
+        fig.suptitle(title)
+    return fig

@@ -1,0 +1,169 @@
+"""Figures speak one visual language (issue 18): every mode's line has the colour and line
+style of the one table in :mod:`bikestab.style`, legends sit outside the axes' data area,
+every axis has a unit, the one-factor panels have the factor's physical level on x; and
+the half-normal plot's points are the sorted |effects| against the half-normal quantiles."""
+
+from __future__ import annotations
+
+from statistics import NormalDist
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+import pytest  # noqa: E402
+from matplotlib.colors import to_hex  # noqa: E402
+
+import bikestab as bs  # noqa: E402
+from bikestab.plots import plot_eigenvalues, plot_sweep  # noqa: E402
+from bikestab.studies.doe import FactorialDesign, lenth  # noqa: E402
+from bikestab.studies.factorial_plots import INDEX_STYLES, plot_half_normal, plot_ofat  # noqa: E402
+from bikestab.style import MODE_STYLES, SELF_STABLE, mode_style  # noqa: E402
+
+
+def _mode_lines(fig):
+    for ax in fig.axes:
+        for line in ax.get_lines():
+            gid = line.get_gid() or ""
+            if gid.startswith("mode:"):
+                yield gid[5:], line
+
+
+def _assert_legends_outside(fig):
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    legends = [ax.get_legend() for ax in fig.axes if ax.get_legend() is not None] + list(fig.legends)
+    assert legends, "no legend"
+    for leg in legends:
+        box = leg.get_window_extent(renderer)
+        for ax in fig.axes:
+            if not ax.get_visible():
+                continue
+            assert not box.overlaps(ax.get_window_extent(renderer)), (leg, ax)
+
+
+@pytest.fixture(scope="module")
+def nominal_figure():
+    model = bs.Vehicle.load("benchmark").model("extended")
+    sweep = model.sweep(np.linspace(0.0, 25.0, 126))
+    fig = plot_sweep(sweep, sweep.indexes(0.0, 25.0), title="benchmark")
+    yield fig, sweep
+    plt.close(fig)
+
+
+def test_every_mode_line_has_the_style_tables_colour_and_line_style(nominal_figure):
+    fig, sweep = nominal_figure
+    seen = set()
+    for name, line in _mode_lines(fig):
+        st = mode_style(name)
+        assert to_hex(line.get_color()) == st.colour.lower(), name
+        assert line.get_linestyle() == st.linestyle, name
+        seen.add(name)
+    assert seen == set(sweep.mode_labels)  # every tracked mode is drawn, and only through the table
+    # the issue's clash: weave and tyre_3 were one blue
+    assert mode_style("weave").colour != mode_style("tyre_3").colour
+    # the colours of the figure are the table's and nothing else (plus black/grey axes lines)
+    table = {s.colour.lower() for s in MODE_STYLES.values()}
+    assert {to_hex(ln.get_color()) for _, ln in _mode_lines(fig)} <= table
+
+
+def test_nominal_figure_legend_outside_units_and_self_stable_band(nominal_figure):
+    fig, sweep = nominal_figure
+    _assert_legends_outside(fig)
+    ax, axf = fig.axes[:2]
+    assert ax.get_ylabel() == "real part [1/s]" and axf.get_ylabel() == "frequency [Hz]"
+    assert axf.get_xlabel() == "speed v [m/s]"
+    texts = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert any(t.startswith("weave area") and t.endswith("(1/s x m/s)") for t in texts)
+    assert any(t.startswith("self-stable") and t.endswith("m/s") for t in texts)
+    # the self-stable band is a strip at the top of the panel in SELF_STABLE, not a wash over the areas
+    bands = [p for p in ax.patches if to_hex(p.get_facecolor()) == SELF_STABLE.lower()]
+    assert bands and all(p.get_bbox().y0 >= 0.93 for p in bands)
+
+
+def test_eigenvalue_plot_marks_in_mode_colours_and_legend_outside():
+    w = bs.Whipple(bs.Bicycle.benchmark())
+    v = np.linspace(0.0, 10.0, 101)
+    cs = w.critical_speeds()
+    fig = plot_eigenvalues(v, w.eigenvalues(v), {"weave": cs.weave_speed, "capsize": cs.capsize_speed})
+    try:
+        marks = dict(_mode_lines(fig))
+        assert to_hex(marks["weave"].get_color()) == MODE_STYLES["weave"].colour.lower()
+        assert to_hex(marks["capsize"].get_color()) == MODE_STYLES["capsize"].colour.lower()
+        _assert_legends_outside(fig)
+    finally:
+        plt.close(fig)
+
+
+def test_ofat_panels_have_physical_levels_units_and_index_colours():
+    d = FactorialDesign.from_mapping({"C_alpha": {"low": 10.0, "high": 14.0, "nominal": 12.0},
+                                      "k_beta": {"low": 2100.0, "high": 3500.0, "nominal": 2800.0}})  # fmt: skip
+    x = {"C_alpha": [10.0, 12.0, 14.0], "k_beta": [2100.0, 2800.0, 3500.0]}
+    of = pd.concat([pd.DataFrame({"factor": f, "value": x[f], **{i: [1.0, 2.0, 3.0] for i in INDEX_STYLES}})
+                    for f in x])  # fmt: skip
+    fig = plot_ofat(of, d, title="t")
+    try:
+        grid = [ax for ax in fig.axes if ax.get_gid() is None and ax.get_lines()]
+        assert len(grid) == len(INDEX_STYLES) * 2
+        bottom = grid[-2:]
+        assert [ax.get_xlabel() for ax in bottom] == ["C_alpha [1/rad]", "k_beta [N m/rad]"]
+        assert [tuple(ax.get_xlim()) for ax in bottom] == [(10.0, 14.0), (2100.0, 3500.0)]
+        assert grid[0].get_ylabel() == "weave_area\n[1/s x m/s]"
+        # the coded level is a secondary axis on top: -1 at low, +1 at high
+        tops = [c for ax in grid[:2] for c in ax.child_axes]
+        assert len(tops) == 2 and all(t.get_xlabel().endswith("coded") for t in tops)
+        for ax in grid:
+            (line,) = [ln for ln in ax.get_lines() if (ln.get_gid() or "").startswith("index:")]
+            colour, ls, _ = INDEX_STYLES[line.get_gid()[6:]]
+            assert to_hex(line.get_color()) == to_hex(colour) and line.get_linestyle() == ls
+        assert INDEX_STYLES["weave_area"][0] == MODE_STYLES["weave"].colour
+        assert INDEX_STYLES["self_stability_area"][0] == SELF_STABLE
+    finally:
+        plt.close(fig)
+
+
+MONTGOMERY_6_2 = {  # Montgomery, Design and Analysis of Experiments, Example 6.2 (filtration rate)
+    "A": 21.625, "B": 3.125, "AB": 0.125, "C": 9.875, "AC": -18.125, "BC": 2.375, "ABC": 1.875, "D": 14.625,
+    "AD": 16.625, "BD": -0.375, "ABD": 4.125, "CD": -1.125, "ACD": -1.625, "BCD": -2.625, "ABCD": 1.375,
+}  # fmt: skip
+
+
+def test_lenth_against_the_hand_computed_example():
+    # By hand: sorted |c| median (8th of 15) = 2.625, s0 = 3.9375, 2.5 s0 = 9.84375; the ten
+    # effects below it have median (1.625 + 1.875) / 2 = 1.75, PSE = 2.625; d = 5,
+    # t(0.975, 5) = 2.570582, gamma = (1 + 0.95^(1/15)) / 2 = 0.9982905, t(gamma, 5) = 5.2186.
+    r = lenth(list(MONTGOMERY_6_2.values()))
+    assert r.pse == 2.625 and r.dof == 5.0 and r.m == 15
+    assert r.me == pytest.approx(2.570582 * 2.625, rel=1e-6)
+    assert r.sme == pytest.approx(5.2186 * 2.625, rel=2e-4)
+    # Montgomery's reading: A, C, D, AC, AD are active (above ME); B and the rest are not
+    e = pd.Series(MONTGOMERY_6_2)
+    assert set(e.index[e.abs() > r.me]) == {"A", "C", "D", "AC", "AD"}
+    assert set(e.index[e.abs() > r.sme]) == {"A", "D", "AC", "AD"}
+
+
+def test_lenth_effects_come_from_the_montgomery_data():
+    # the effects above are those of the published responses (Yates order (1), a, b, ab, ...)
+    y = [45, 71, 48, 65, 68, 60, 80, 65, 43, 100, 45, 104, 75, 86, 70, 96]
+    d = FactorialDesign.from_mapping({n: {"low": 0.0, "high": 1.0} for n in ("c", "k_beta", "h_beta", "c_beta")})
+    from bikestab.studies.doe import analyse
+
+    got = analyse(d, {"y": y}).effects["y"].to_numpy()
+    np.testing.assert_allclose(got, list(MONTGOMERY_6_2.values()), rtol=0, atol=1e-12)
+
+
+def test_half_normal_points_are_sorted_effects_against_half_normal_quantiles():
+    e = pd.Series(MONTGOMERY_6_2)
+    fig = plot_half_normal(e, lenth(e.to_numpy()))
+    try:
+        line = [ln for ln in fig.axes[0].get_lines() if ln.get_gid() == "effects"][0]
+        m = len(e)
+        want_x = [NormalDist().inv_cdf(0.5 + 0.5 * (i - 0.5) / m) for i in range(1, m + 1)]
+        np.testing.assert_allclose(line.get_xdata(), want_x, rtol=1e-12)
+        np.testing.assert_array_equal(line.get_ydata(), np.sort(np.abs(e.to_numpy())))
+        assert line.get_ydata()[-1] == 21.625 and want_x[0] == pytest.approx(0.041789, abs=1e-6)
+        _assert_legends_outside(fig)
+    finally:
+        plt.close(fig)
