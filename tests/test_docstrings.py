@@ -24,10 +24,10 @@ import bikestab
 #: Library modules whose public names must all be documented (besides ``bikestab.__all__``).
 MODULES = (
     "bicycle", "whipple", "tyres", "speeds", "modes", "sim", "disturbance", "extended", "plots", "vehicle", "kinds",
-    "tables", "loading", "calspan", "errors", "style", "free_modes",
+    "tables", "loading", "calspan", "errors", "style", "free_modes", "quantities",
     "studies.batch", "studies.doe", "studies.factorial", "studies.grid",
     "studies.checkpoint", "studies.ebike", "studies.motorcycle",
-    "studies.figures",
+    "studies.figures", "studies.factorial_plots", "studies.factorial_report",
     "explorer.compute",
 )
 

@@ -128,5 +128,5 @@ def test_cli_writes_the_output_directory(tmp_path, capsys) -> None:
     captured = capsys.readouterr()
     assert "benchmark: extended model; tyres: nominal (Doria & Roa 2017)" in captured.err
     line = captured.out
-    for part in ("1 x 8 runs: compute", "indexes", "one-factor curves", "writing", "figures", "10 files"):
+    for part in ("1 x 8 runs: compute", "indexes", "one-factor curves", "writing", "figures", "16 files"):
         assert part in line, (part, line)

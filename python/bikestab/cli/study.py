@@ -62,14 +62,15 @@ def _factorial(args: argparse.Namespace) -> int:
     study = factorial.run_factorial(bikes, design, (v_min, v_max),
                                     model=args.model, threads=args.jobs)  # fmt: skip
     t1 = time.perf_counter()
-    written = factorial.write_outputs(study, out)
+    source = f"the factor file {args.factors}" if args.factors else None
+    written = factorial.write_outputs(study, out, factor_source=source)
     t2 = time.perf_counter()
     written += factorial.write_figures(study, out, bikes, args.model)
     t3 = time.perf_counter()
     command = f"bikestab study factorial --bikes {args.bikes} --speeds {args.speeds} --model {args.model}"
     if args.factors:
         command += f" --factors {args.factors}"
-    written.append(factorial.write_report(study, out, study.meta["seconds_runs"], command))
+    written.append(factorial.write_report(study, out, study.meta["seconds_runs"], command, factor_source=source))
     t4 = time.perf_counter()
     m = study.meta
     print(f"{len(bikes)} x {len(design.runs())} runs: compute {t1 - t0:.2f} s (indexes {m['seconds_runs']:.2f} s, "

@@ -14,6 +14,7 @@ import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -68,6 +69,10 @@ class FactorialStudy:
         Bicycle name -> :meth:`Vehicle.describe` of the base vehicle (its parts not varied).
     model : {"extended", "rigid"}
         Model kind evaluated.
+    baselines : dict of str to dict
+        Bicycle name -> ``{"Whipple (no tyres)": ..., "MODEL model, factors nominal": ...}``,
+        each ``weave_speed``, ``capsize_speed`` [m/s] (NaN: none in the range),
+        ``self_stable`` (intervals [m/s]) and the areas [1/s x m/s] (None: no such mode).
 
     Examples
     --------
@@ -93,6 +98,9 @@ class FactorialStudy:
     #: Bicycle name -> :meth:`Vehicle.describe` of the base vehicle (its parts not varied).
     vehicles: dict[str, str] = field(default_factory=dict)
     model: str = "extended"
+    #: Bicycle name -> model label -> critical speeds [m/s], self-stable intervals and areas
+    #: [1/s x m/s] of the Whipple model and of the study's model at the factors' nominal levels.
+    baselines: dict[str, dict[str, dict[str, Any]]] = field(default_factory=dict)
 
 
 def _parameter_arrays(bike: Bicycle | Vehicle, values: pd.DataFrame, model: str) -> dict[str, np.ndarray | None]:
@@ -171,6 +179,7 @@ def run_factorial(
     v_min, v_max = float(min(speeds)), float(max(speeds))
     runs = design.runs()
     rows, events, analyses, curves = [], [], {}, []
+    baselines: dict[str, dict[str, dict[str, Any]]] = {}
     seconds = {"seconds_runs": 0.0, "seconds_ofat": 0.0, "seconds_analysis": 0.0}
     for veh in vehicles:
         bike = veh.bike
@@ -196,6 +205,10 @@ def run_factorial(
         analyses[bike.name] = analyse(design, table[list(INDEX_FIELDS)].astype(float))
         t2 = time.perf_counter()
         curves.append(_ofat(veh, design, model, v_min, v_max, rtol, ofat_levels, threads))
+        baselines[bike.name] = {
+            "Whipple (no tyres)": _baseline(veh.model("whipple"), v_min, v_max, rtol),
+            f"{model} model, factors nominal": _baseline(_nominal_model(veh, design, model), v_min, v_max, rtol),
+        }
         t3 = time.perf_counter()
         seconds["seconds_runs"] += t1 - t0
         seconds["seconds_analysis"] += t2 - t1
@@ -211,7 +224,32 @@ def run_factorial(
         meta=seconds,
         vehicles={v.bike.name: v.describe(model) for v in vehicles},
         model=model,
+        baselines=baselines,
     )
+
+
+def _nominal_model(veh: Vehicle, design: FactorialDesign, model: str) -> Any:
+    """The vehicle's ``model`` with every tyre, compliance and damper factor at its nominal level."""
+    arrays = _parameter_arrays(veh, pd.DataFrame([design.nominal()]), model)
+    front, rear = (Tyre.from_dict(dict(zip(TYRE_NAMES, arrays[k][0], strict=True))) for k in ("front", "rear"))
+    nominal_veh = veh.with_tyre(front, rear, source="the factors' nominal levels")
+    if arrays["compliance"] is not None:
+        comp = Compliance.from_dict(dict(zip(COMPLIANCE_NAMES, arrays["compliance"][0], strict=True)))
+        nominal_veh = nominal_veh.with_compliance(comp, source="the factors' nominal levels")
+    return nominal_veh.with_c_delta(float(arrays["c_delta"][0])).model(model)
+
+
+def _baseline(m: Any, v_min: float, v_max: float, rtol: float) -> dict[str, Any]:
+    """Critical speeds [m/s], self-stable intervals and areas of one model."""
+    ix = m.indexes(v_min, v_max, rtol)
+    first = {(mode, cross): speed for mode, speed, cross, _ in reversed(ix.critical)}
+    return {
+        "weave_speed": first.get(("weave", "stabilises"), float("nan")),
+        "capsize_speed": first.get(("capsize", "destabilises"), float("nan")),
+        "self_stable": list(ix.self_stable_intervals),
+        "weave_area": ix.weave_area, "capsize_area": ix.capsize_area, "wobble_area": ix.wobble_area,
+        "self_stability_area": ix.self_stability_area,
+    }  # fmt: skip
 
 
 def _ofat(
@@ -244,8 +282,8 @@ def _ofat(
     return frame
 
 
-def write_outputs(study: FactorialStudy, out: Path) -> list[Path]:
-    """Write the CSV tables of a study (runs, critical_speeds, effects, anova, correlations, ofat).
+def write_outputs(study: FactorialStudy, out: Path, factor_source: str | None = None) -> list[Path]:
+    """Write the CSV tables of a study and their codebook.
 
     Parameters
     ----------
@@ -253,13 +291,21 @@ def write_outputs(study: FactorialStudy, out: Path) -> list[Path]:
         The result of :func:`run_factorial`.
     out : pathlib.Path
         Output directory, created if missing; files are overwritten.
+    factor_source : str or None, default None
+        Where the factor levels come from, for ``factors.csv`` (None: Doria & Roa 2017,
+        Table 4, the bundled levels).
 
     Returns
     -------
     list of pathlib.Path
-        The files written: ``runs.csv`` and ``critical_speeds.csv`` (the frames of
-        :class:`FactorialStudy`), ``effects.csv``, ``anova.csv``, ``correlations.csv`` (the
-        analyses, a ``bike`` column first) and ``ofat.csv``; floats with 12 significant digits.
+        The files written: ``runs.csv`` (its ``error`` column only if a run failed) and
+        ``critical_speeds.csv`` (the frames of :class:`FactorialStudy`), ``effects.csv``,
+        ``anova.csv`` (continuous indexes only: no share for the 0/1 ``wobble_unstable``),
+        ``correlations.csv`` (the analyses, a ``bike`` column first), ``ofat.csv``,
+        ``factors.csv`` (levels, units, source), ``screen.csv`` (Lenth's PSE, ME and SME of
+        each index), ``wobble_unstable.csv`` (proportions at each factor's levels),
+        ``baseline.csv`` (Whipple and nominal) and ``codebook.csv`` (unit and meaning of
+        every column); floats with 12 significant digits.
 
     Examples
     --------
@@ -270,10 +316,13 @@ def write_outputs(study: FactorialStudy, out: Path) -> list[Path]:
     >>> design = FactorialDesign.from_mapping({"C_alpha": {"low": 10.0, "high": 14.0},
     ...                                        "k_beta": {"low": 2100.0, "high": 3500.0}})
     >>> study = run_factorial([Bicycle.benchmark()], design, speeds=(0.5, 10.0), ofat_levels=3)
-    >>> with tempfile.TemporaryDirectory() as tmp:
+    >>> with tempfile.TemporaryDirectory() as tmp:  # doctest: +NORMALIZE_WHITESPACE
     ...     print([p.name for p in write_outputs(study, Path(tmp))])
-    ['runs.csv', 'critical_speeds.csv', 'effects.csv', 'anova.csv', 'correlations.csv', 'ofat.csv']
+    ['runs.csv', 'critical_speeds.csv', 'effects.csv', 'anova.csv', 'correlations.csv', 'ofat.csv', 'factors.csv',
+     'screen.csv', 'wobble_unstable.csv', 'baseline.csv', 'codebook.csv']
     """
+    from bikestab.studies import factorial_report as fr
+
     out.mkdir(parents=True, exist_ok=True)
     written = []
 
@@ -282,17 +331,35 @@ def write_outputs(study: FactorialStudy, out: Path) -> list[Path]:
         frame.to_csv(path, index=index, float_format="%.12g")
         written.append(path)
 
-    save(study.runs, "runs.csv")
+    runs = study.runs
+    if "error" in runs and not runs["error"].fillna("").astype(str).str.len().any():
+        runs = runs.drop(columns="error")
+    save(runs, "runs.csv")
     save(study.critical_speeds, "critical_speeds.csv")
-    effects, anova, corr = [], [], []
+    effects, anova, corr, screens, props, base = [], [], [], [], [], []
+    continuous = [i for i in INDEX_FIELDS if i not in fr.BINARY]
     for bike, a in study.analyses.items():
         effects.append(a.effects.reset_index().assign(bike=bike))
-        anova.append(a.anova.reset_index().assign(bike=bike))
+        anova.append(a.anova[["df", *continuous]].reset_index().assign(bike=bike))
         corr.append(a.correlations.reset_index().assign(bike=bike))
+        screens.append(fr.screen(a, continuous).assign(bike=bike))
+        props.append(fr.proportions(study.runs[study.runs["bike"] == bike], study.design).assign(bike=bike))
+        for label, b in study.baselines.get(bike, {}).items():
+            first = b["self_stable"][0] if b["self_stable"] else (np.nan, np.nan)
+            base.append({"bike": bike, "model": label, "weave_speed": b["weave_speed"],
+                         "capsize_speed": b["capsize_speed"], "self_stable_from": first[0], "self_stable_to": first[1],
+                         **{k: b[k] for k in ("weave_area", "capsize_area", "wobble_area", "self_stability_area")}})
     save(_bike_first(pd.concat(effects)), "effects.csv")
     save(_bike_first(pd.concat(anova)), "anova.csv")
     save(_bike_first(pd.concat(corr)), "correlations.csv")
     save(study.ofat, "ofat.csv")
+    save(fr.factor_table(study.design, factor_source or fr.DORIA_SOURCE), "factors.csv")
+    save(_bike_first(pd.concat(screens)), "screen.csv")
+    save(_bike_first(pd.concat(props)), "wobble_unstable.csv")
+    save(pd.DataFrame(base, columns=["bike", "model", "weave_speed", "capsize_speed", "self_stable_from",
+                                     "self_stable_to", "weave_area", "capsize_area", "wobble_area",
+                                     "self_stability_area"]), "baseline.csv")  # fmt: skip
+    save(fr.codebook(study.design.names), "codebook.csv")
     return written
 
 
@@ -301,22 +368,19 @@ def _bike_first(frame: pd.DataFrame) -> pd.DataFrame:
     return frame[cols]
 
 
-def _top_effects(a: FactorialAnalysis, index: str, k: int = 3, main: bool = True) -> list[tuple[str, float]]:
-    e = a.effects
-    sel = e[e["order"] == 1] if main else e[e["order"] >= 2]
-    col = sel[index].dropna()
-    order = col.abs().sort_values(ascending=False).index[:k]
-    return [(str(t), float(col[t])) for t in order]
-
-
 def write_figures(study: FactorialStudy, out: Path, bikes: Sequence[Bicycle | Vehicle], model: str) -> list[Path]:
-    """Figures of a study: per bicycle the correlation bar charts, the nominal real-part curves
-    and the one-factor-at-a-time curves.
+    """Figures of a study: per bicycle the correlation bar charts, the nominal real-part curves,
+    the one-factor-at-a-time curves and a half-normal plot of the effects of each index.
 
     The correlation chart has one panel per index (Pearson r of each factor, [-1, 1]); the
     nominal figure is the real parts of the eigenvalues [1/s] against speed [m/s] at the
-    factors' nominal levels with the stability areas shaded; the one-factor figure plots each
-    index against the coded factor level (-1 low, +1 high). Needs matplotlib.
+    factors' nominal levels with the stability areas shaded per mode
+    (:func:`bikestab.plots.plot_sweep`); the one-factor figure has one panel per factor, the
+    indexes against its physical level (coded level on the top axis;
+    :func:`bikestab.studies.factorial_plots.plot_ofat`); the half-normal plots show the
+    effects with Lenth's margins (:func:`bikestab.studies.factorial_plots.plot_half_normal`;
+    not for the 0/1 ``wobble_unstable``). Colours come from :mod:`bikestab.style`. Needs
+    matplotlib and scipy.
 
     Parameters
     ----------
@@ -332,7 +396,8 @@ def write_figures(study: FactorialStudy, out: Path, bikes: Sequence[Bicycle | Ve
     Returns
     -------
     list of pathlib.Path
-        ``correlations_NAME.png``, ``nominal_NAME.png`` and ``ofat_NAME.png`` per bicycle.
+        ``correlations_NAME.png``, ``nominal_NAME.png``, ``ofat_NAME.png`` and
+        ``halfnormal_NAME.png`` per bicycle.
 
     Examples
     --------
@@ -347,71 +412,65 @@ def write_figures(study: FactorialStudy, out: Path, bikes: Sequence[Bicycle | Ve
     >>> study = run_factorial([Bicycle.benchmark()], design, speeds=(0.5, 10.0), ofat_levels=3)
     >>> with tempfile.TemporaryDirectory() as tmp:  # doctest: +SKIP
     ...     print([p.name for p in write_figures(study, Path(tmp), [Bicycle.benchmark()], "extended")])
-    ['correlations_benchmark.png', 'nominal_benchmark.png', 'ofat_benchmark.png']
+    ['correlations_benchmark.png', 'nominal_benchmark.png', 'ofat_benchmark.png', 'halfnormal_benchmark.png']
     """
     from bikestab.plots import _pyplot
+    from bikestab.quantities import unit
+    from bikestab.studies.doe import lenth
+    from bikestab.studies.factorial_plots import plot_correlations, plot_half_normal, plot_ofat
 
     plt = _pyplot()
     out.mkdir(parents=True, exist_ok=True)
     written = []
     indexes = [i for i in INDEX_FIELDS if i != "wobble_unstable"]
+
+    def save(fig: object, name: str) -> None:
+        path = out / name
+        fig.savefig(path, dpi=120)  # type: ignore[attr-defined]
+        plt.close(fig)
+        written.append(path)
+
     for veh in (Vehicle.load(b) for b in bikes):
         bike = veh.bike
-        corr = study.analyses[bike.name].correlations
-        fig, axes = plt.subplots(2, 3, figsize=(12, 6.5), sharey=True)
-        for ax, index in zip(axes.ravel(), indexes, strict=True):
-            r = corr[index].fillna(0.0)
-            ax.barh(r.index, r.to_numpy(), color=np.where(r.to_numpy() >= 0, "tab:blue", "tab:red"))
-            ax.axvline(0.0, color="0.4", lw=0.8)
-            ax.set_xlim(-1, 1)
-            ax.set_title(index, fontsize=9)
-        fig.suptitle(
-            f"{bike.name}: Pearson correlation of each factor with each index ({len(study.design.runs())} runs)"
-        )
-        fig.tight_layout()
-        path = out / f"correlations_{bike.name}.png"
-        fig.savefig(path, dpi=120)
-        plt.close(fig)
-        written.append(path)
+        a = study.analyses[bike.name]
+        n_runs = len(study.design.runs())
+        save(plot_correlations(a.correlations, indexes,
+                               title=f"{bike.name}: Pearson r of each factor with each index ({n_runs} runs)"),
+             f"correlations_{bike.name}.png")  # fmt: skip
 
-        nominal = pd.DataFrame([study.design.nominal()])
-        arrays = _parameter_arrays(veh, nominal, model)
-        front, rear = (Tyre.from_dict(dict(zip(TYRE_NAMES, arrays[k][0], strict=True))) for k in ("front", "rear"))
-        nominal_veh = veh.with_tyre(front, rear, source="the factors' nominal levels")
-        if arrays["compliance"] is not None:
-            comp = Compliance.from_dict(dict(zip(COMPLIANCE_NAMES, arrays["compliance"][0], strict=True)))
-            nominal_veh = nominal_veh.with_compliance(comp, source="the factors' nominal levels")
-        m = nominal_veh.with_c_delta(float(arrays["c_delta"][0])).model(model)
+        m = _nominal_model(veh, study.design, model)
         sweep = m.sweep(np.linspace(study.v_min, study.v_max, 251))
-        fig = sweep.plot(sweep.indexes(study.v_min, study.v_max),
-                         title=f"{bike.name}: extended model, nominal tyre and compliance")  # fmt: skip
-        path = out / f"nominal_{bike.name}.png"
-        fig.savefig(path, dpi=120)
-        plt.close(fig)
-        written.append(path)
+        save(sweep.plot(sweep.indexes(study.v_min, study.v_max),
+                        title=f"{bike.name}: {model} model, the factors at their nominal levels"),
+             f"nominal_{bike.name}.png")  # fmt: skip
 
         of = study.ofat[study.ofat["bike"] == bike.name]
-        fig, axes = plt.subplots(2, 3, figsize=(12, 6.5), sharex=True)
+        save(plot_ofat(of, study.design, title=f"{bike.name}: one factor at a time, the others nominal"),
+             f"ofat_{bike.name}.png")  # fmt: skip
+
+        fig, axes = plt.subplots(2, 3, figsize=(14, 7.5), layout="constrained")
+        main = set(a.effects.index[a.effects["order"] == 1])
         for ax, index in zip(axes.ravel(), indexes, strict=True):
-            for j, f in enumerate(study.design.factors):
-                rows = of[of["factor"] == f.name]
-                coded = 2 * (rows["value"] - f.low) / (f.high - f.low) - 1
-                ax.plot(coded, rows[index], color=f"C{j}", lw=1.2, label=f.name)
-            ax.set_title(index, fontsize=9)
-            ax.set_xlabel("factor level (coded: low -1, high +1)", fontsize=8)
-        axes.ravel()[0].legend(fontsize=7, ncol=2)
-        fig.suptitle(f"{bike.name}: one factor at a time, the others nominal")
-        fig.tight_layout()
-        path = out / f"ofat_{bike.name}.png"
-        fig.savefig(path, dpi=120)
-        plt.close(fig)
-        written.append(path)
+            e = a.effects[index].dropna()
+            plot_half_normal(e, lenth(e.to_numpy()), title=index, ax=ax, main_terms=main, unit=unit(index))
+        fig.suptitle(f"{bike.name}: half-normal plots of the {len(a.effects)} effects of each index with Lenth's "
+                     "margins (filled: main effects)")  # fmt: skip
+        save(fig, f"halfnormal_{bike.name}.png")
     return written
 
 
-def write_report(study: FactorialStudy, out: Path, seconds: float, command: str) -> Path:
-    """Write ``report.md``: per bicycle the most influential factors per index with signs,
-    the ANOVA shares, the largest interactions and how many runs have an unstable wobble.
+def write_report(study: FactorialStudy, out: Path, seconds: float, command: str,
+                 factor_source: str | None = None) -> Path:  # fmt: skip
+    """Write ``report.md``: units, the factor table, per bicycle its baselines, the effects
+    screened by Lenth's method, the wobble's instability as proportions, a "what next"
+    paragraph drawn from the results, and the codebook of the CSV files.
+
+    Effects of an unreplicated 2^k design have no error estimate of their own; Lenth's
+    pseudo standard error (PSE) of the effects, with its margin of error ME (individual,
+    95 %) and simultaneous margin SME, screens them (Lenth 1989, Technometrics 31:469-473).
+    The study is a deterministic computer experiment: the PSE measures the bulk of small
+    (mostly high-order) effects, not noise, so "above SME" reads "distinguishable from that
+    bulk". The 0/1 ``wobble_unstable`` gets proportions, no ANOVA share and no screen.
 
     Parameters
     ----------
@@ -424,6 +483,8 @@ def write_report(study: FactorialStudy, out: Path, seconds: float, command: str)
         ``study.meta['seconds_runs']``; the one-factor curves are quoted from ``meta``).
     command : str
         The command line quoted at the top of the report.
+    factor_source : str or None, default None
+        Where the factor levels come from (None: Doria & Roa 2017, Table 4).
 
     Returns
     -------
@@ -444,9 +505,14 @@ def write_report(study: FactorialStudy, out: Path, seconds: float, command: str)
     >>> print(text.splitlines()[0])
     # Factorial study of tyre and compliance properties
     >>> [line for line in text.splitlines() if line.startswith("- runs with")]
-    ['- runs with an unstable wobble somewhere in the range: 0 of 4']
+    ['- runs with an unstable wobble somewhere in the range: 0 of 4 (proportion 0.000)']
     """
+    from bikestab.quantities import AREA_UNIT, INDEX_MEANINGS, MODE_MEANINGS, unit
+    from bikestab.studies import factorial_report as fr
+
     n_runs = len(study.design.runs())
+    continuous = [i for i in INDEX_FIELDS if i not in fr.BINARY]
+    source = factor_source or fr.DORIA_SOURCE
     lines = [
         "# Factorial study of tyre and compliance properties",
         "",
@@ -461,35 +527,80 @@ def write_report(study: FactorialStudy, out: Path, seconds: float, command: str)
             else "."
         ),
         "",
-        "Effects are mean at the high level minus mean at the low level (physical units of each "
-        "index); shares are of the total sum of squares of the saturated model.",
+        f"**Units.** Areas (`weave_area`, `capsize_area`, `wobble_area`, `self_stability_area`) are a real "
+        f"part [1/s] integrated over speed [m/s]: {AREA_UNIT}. Speeds (`weave_speed`, `self_stability_range`) "
+        "are in m/s; `wobble_unstable` is 0/1. An effect has the unit of its index: mean at the high level "
+        "minus mean at the low level. Every CSV column is in `codebook.csv` (and the codebook below).",
+        "",
+        "## Factors",
+        "",
+        f"Levels from {source}; low is coded -1, high +1.",
+        "",
+        "| factor | meaning | unit | low | nominal | high |",
+        "| --- | --- | --- | --- | --- | --- |",
+    ]
+    for _, r in fr.factor_table(study.design, source).iterrows():
+        lines.append(f"| {r['factor']} | {r['meaning']} | {r['unit']} | {r['low']:g} | {r['nominal']:g} | "
+                     f"{r['high']:g} |")  # fmt: skip
+    lines += [
+        "",
+        "**Which effects matter.** The 2^k design is unreplicated, so its effects are screened by Lenth's "
+        "pseudo standard error PSE (1.5 x the median of the absolute effects below 2.5 s0, s0 = 1.5 x their "
+        "median; Lenth 1989, Technometrics 31:469-473) with the margin of error ME = t(0.975, m/3) PSE and the "
+        "simultaneous margin SME = t((1 + 0.95^(1/m))/2, m/3) PSE over the m effects. These runs are a "
+        "deterministic computer experiment: the PSE is the size of the bulk of small, mostly high-order "
+        "effects (not noise), and an effect above SME stands out of that bulk. `screen.csv` has the numbers, "
+        "`halfnormal_*.png` the half-normal plots.",
         "",
     ]
+    screens: dict[str, pd.DataFrame] = {}
     for bike, a in study.analyses.items():
         runs = study.runs[study.runs["bike"] == bike]
-        unstable = int(np.nansum(runs["wobble_unstable"]))
-        lines += [
-            f"## {bike}",
-            "",
-            f"- runs with an unstable wobble somewhere in the range: {unstable} of {n_runs}",
-        ]
+        sc = fr.screen(a, continuous)
+        screens[bike] = sc
+        props = fr.proportions(runs, study.design)
+        unstable = int(props.iloc[0]["yes_low"])
+        lines += [f"## {bike}", ""]
         if bike in study.vehicles:
             lines.append(f"- base vehicle (parts the factors do not vary): {study.vehicles[bike]}")
+        lines += fr.baseline_lines(study.baselines.get(bike, {}))
         ws = runs["weave_speed"]
         lines.append(
-            f"- weave speed: {np.nanmin(ws):.3f} to {np.nanmax(ws):.3f} m/s "
+            f"- weave speed over the runs: {np.nanmin(ws):.3f} to {np.nanmax(ws):.3f} m/s "
             f"({int(ws.isna().sum())} runs without a stabilising weave)"
         )
-        lines += ["", "| index | mean | main-effect share | largest main effects (signed) | largest interactions |",
-                  "| --- | --- | --- | --- | --- |"]  # fmt: skip
-        for index in INDEX_FIELDS:
+        lines.append(f"- runs with an unstable wobble somewhere in the range: {unstable} of {n_runs} "
+                     f"(proportion {unstable / n_runs:.3f})")  # fmt: skip
+        lines += ["", "| index [unit] | mean | main-effect share | PSE / SME | main effects above SME (signed) | "
+                  "interactions above SME |", "| --- | --- | --- | --- | --- | --- |"]  # fmt: skip
+        for _, row in sc.iterrows():
+            index = row["index"]
             share = a.anova.loc["main share", index]
-            tops = ", ".join(f"{t} {v:+.3g}" for t, v in _top_effects(a, index))
-            inter = ", ".join(f"{t} {v:+.3g}" for t, v in _top_effects(a, index, 2, main=False))
-            mean = float(np.nanmean(runs[index]))
-            lines.append(f"| {index} | {mean:.4g} | {share:.1%} | {tops} | {inter} |")
-        lines += ["", f"![correlations](correlations_{bike}.png)", "", f"![nominal](nominal_{bike}.png)", "",
-                  f"![one factor at a time](ofat_{bike}.png)", ""]  # fmt: skip
+            mains = a.effects[a.effects["order"] == 1]
+            top = [(t, v) for t, v in fr.significant(a, index, row["sme"], k=9) if t in mains.index][:4]
+            inter = [(t, v) for t, v in fr.significant(a, index, row["sme"], k=50) if t not in mains.index][:2]
+            lines.append(
+                f"| {index} [{unit(index)}] | {float(np.nanmean(runs[index])):.4g} | {share:.1%} | "
+                f"{row['pse']:.2g} / {row['sme']:.2g} | {', '.join(f'{t} {v:+.3g}' for t, v in top) or 'none'} | "
+                f"{', '.join(f'{t} {v:+.3g}' for t, v in inter) or 'none'} |"
+            )
+        if unstable:
+            lines += ["", "Wobble unstable (a 0/1 response, as proportions of the runs at each level):", "",
+                      "| factor | unstable at low | unstable at high |", "| --- | --- | --- |"]  # fmt: skip
+            for _, r in props.iloc[1:].iterrows():
+                low = f"{int(r['yes_low'])}/{int(r['runs_low'])} ({r['proportion_low']:.1%})"
+                high = f"{int(r['yes_high'])}/{int(r['runs_high'])} ({r['proportion_high']:.1%})"
+                lines.append(f"| {r['factor']} | {low} | {high} |")
+        lines += ["", f"![nominal](nominal_{bike}.png)", "", f"![one factor at a time](ofat_{bike}.png)", "",
+                  f"![half-normal plots](halfnormal_{bike}.png)", "", f"![correlations](correlations_{bike}.png)",
+                  ""]  # fmt: skip
+    lines += ["## What next", "", *fr.what_next(study, screens), ""]
+    lines += ["## Codebook", "", "Index definitions (`g_m(v)`: the largest real part of mode m at speed v):", ""]
+    lines += [f"- `{i}` [{unit(i)}]: {m}" for i, m in INDEX_MEANINGS.items()]
+    lines += ["", "Mode labels (`mode` in `critical_speeds.csv`, curve names in the figures; `_2`, `_3` number "
+              "curves of one label):", ""]  # fmt: skip
+    lines += [f"- `{m}`: {t}" for m, t in MODE_MEANINGS.items()]
+    lines += ["", "Every column of every CSV file, with its unit: `codebook.csv`.", ""]
     path = out / "report.md"
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return path

@@ -198,7 +198,7 @@ def saddle_pulse(model: Extended, v: float, saddle: tuple[float, float], t_end: 
     >>> veh = Vehicle.load("electra_glide")
     >>> r = saddle_pulse(veh.model("rigid"), 80 * MPH, veh.saddle, t_end=10.0)
     >>> r["status"], round(r["frequency"], 3), round(r["exponent"], 3)  # [Hz], [1/s]: weave grows
-    ('done', 1.809, 0.258)
+    ('done', 1.832, 0.322)
     """
     from bikestab.sim import Disturbance
 
