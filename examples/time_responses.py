@@ -37,10 +37,10 @@ def main() -> None:
     OUT.mkdir(parents=True, exist_ok=True)
     bike = bs.Bicycle.named("pista_rider")
     print(
-        "| front | tyres | state | frequency [Hz] | exponent [1/s] | T_1/2 [s] | T_2 [s] | peaks "
+        "| front | tyres | state | mode | frequency [Hz] | exponent [1/s] | T_1/2 [s] | T_2 [s] | peaks "
         "| max roll [deg] | max steer [deg] |"
     )
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     eig_lines = []
     for rigid in (True, False):
         model = bs.Extended(bike, rigid_front=rigid)
@@ -61,7 +61,8 @@ def main() -> None:
             for state in ("phi",) if rigid else ("phi", "delta"):
                 m = r.metrics(state)
                 print(
-                    f"| {front} | {tyres} | {state} | {fmt(m.frequency)} | {fmt(m.exponent)} | "
+                    f"| {front} | {tyres} | {state} | {m.mode or 'raw signal'} | {fmt(m.frequency)} | "
+                    f"{fmt(m.exponent)} | "
                     f"{fmt(m.t_half)} | {fmt(m.t_double)} | {m.peaks} | "
                     f"{np.degrees(f.phi.abs().max()):.2f} | {np.degrees(f.delta.abs().max()):.2f} |"
                 )

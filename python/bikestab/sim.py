@@ -297,8 +297,9 @@ class Response:
         than :data:`bikestab.free_modes.OSCILLATION_SHARE` of the largest mode's RMS
         (then that mode: a real one gives NaN times and frequency and its exponent).
         A record too short for three peaks of an oscillatory mode gives the fitted
-        eigenvalue's figures with ``peaks`` 0. On a speed profile the raw signal is
-        measured (``mode`` ``""``).
+        eigenvalue's figures with ``peaks`` 0. A speed profile or saturating tyres make
+        the response nonlinear or time-varying, without modes of its own: then the raw
+        signal is measured (``mode`` ``""``).
 
         Parameters
         ----------
@@ -323,7 +324,7 @@ class Response:
         ------
         ValueError
             On an unknown column, a mode not in the response, an empty band, or ``mode``
-            or ``band`` with a speed profile.
+            or ``band`` with a speed profile or saturating tyres.
 
         Examples
         --------
@@ -346,10 +347,10 @@ class Response:
         t = np.ascontiguousarray(self.frame.index.to_numpy(dtype=float))
         t_free = float(self.disturbance.end)
         speed = self.frame["speed"].to_numpy(dtype=float)
-        constant = float(np.ptp(speed)) == 0.0 and state in self.state_names
-        if raw or not constant or self._model is None:
+        linear = float(np.ptp(speed)) == 0.0 and state in self.state_names and self.tyres == "linear"
+        if raw or not linear or self._model is None:
             if mode is not None or band is not None:
-                raise ValueError("mode and band need a constant-speed response of a model's state")
+                raise ValueError("mode and band need a linear-tyre, constant-speed response of a model's state")
             y = np.ascontiguousarray(self.frame[state].to_numpy(dtype=float))
             return Metrics._from_row(_core.sim_envelope_metrics(t, y, t_free))
         fit = fit_modes(t, self.frame[list(self.state_names)].to_numpy(dtype=float), t_free)

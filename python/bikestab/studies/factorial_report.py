@@ -201,8 +201,9 @@ def baseline_lines(baseline: dict[str, Any]) -> list[str]:
         stable = ", ".join(f"{a:.3f}-{c:.3f}" for a, c in b["self_stable"]) or "none"
         areas = ", ".join(f"{k} {b[k]:.4g}" for k in ("weave_area", "capsize_area", "wobble_area",
                                                       "self_stability_area") if b.get(k) is not None)  # fmt: skip
-        out.append(f"- {label}: weave speed {b['weave_speed']:.3f} m/s, capsize speed {b['capsize_speed']:.3f} m/s, "
-                   f"self-stable {stable} m/s; areas [{AREA_UNIT}]: {areas}")  # fmt: skip
+        speeds = ", ".join(f"{name} speed {b[key]:.3f} m/s" if np.isfinite(b[key]) else f"no {name} speed in the range"
+                           for name, key in (("weave", "weave_speed"), ("capsize", "capsize_speed")))  # fmt: skip
+        out.append(f"- {label}: {speeds}, self-stable {stable} m/s; areas [{AREA_UNIT}]: {areas}")
     return out
 
 
@@ -254,11 +255,12 @@ def what_next(study: FactorialStudy, screens: dict[str, pd.DataFrame]) -> list[s
         n_yes, n = int(p.iloc[0]["yes_low"]), int(p.iloc[0]["runs_low"])
         if n_yes:
             diff = (p.iloc[1:]["proportion_high"] - p.iloc[1:]["proportion_low"]).to_numpy()
-            order = np.argsort(-np.abs(diff))[:2]
+            big = np.abs(diff)
+            order = [i for i in np.argsort(-big, kind="stable") if big[i] >= 0.8 * big.max()][:5]
             drivers = [f"{p.iloc[1 + i]['factor']} {'high' if diff[i] > 0 else 'low'} "
                        f"({p.iloc[1 + i]['proportion_low']:.0%} unstable at low, "
                        f"{p.iloc[1 + i]['proportion_high']:.0%} at high)" for i in order]  # fmt: skip
-            text += (f"The wobble becomes unstable in {n_yes} of {n} runs, mostly with {' and '.join(drivers)}: "
+            text += (f"The wobble becomes unstable in {n_yes} of {n} runs, mostly with {'; '.join(drivers)}: "
                      "check those corners with a finer grid (`bikestab study grid`) or a steering damper "
                      "(`c_delta`). ")  # fmt: skip
         else:
