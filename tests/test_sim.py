@@ -254,7 +254,7 @@ def test_cli_simulate(tmp_path, capsys) -> None:  # noqa: ANN001
     frame = pd.read_csv(out, index_col="t")
     assert len(frame) == 5001 and "Fy_f" in frame.columns
     assert png.stat().st_size > 10_000
-    assert "phi: weave mode (dominant), frequency 0.94" in capsys.readouterr().err
+    assert "phi: frequency 0.94" in capsys.readouterr().err  # saturating: the raw signal
     assert main(["simulate", "pista_rider", "--speed=nan"]) == 2
     assert "speed = NaN" in capsys.readouterr().err
 
