@@ -167,3 +167,25 @@ def test_half_normal_points_are_sorted_effects_against_half_normal_quantiles():
         _assert_legends_outside(fig)
     finally:
         plt.close(fig)
+
+
+def test_study_figures_draw_modes_from_the_table_with_legends_outside():
+    from bikestab import Vehicle
+    from bikestab.studies import ebike
+    from bikestab.studies.figures import plot_motorcycle, plot_stable_bands
+    from bikestab.studies.motorcycle import MPH, mode_table
+
+    b = bs.Bicycle.benchmark()
+    tables = {"trail": ebike.trail_sweep(b, [0.06, 0.08]), "tilt": ebike.tilt_sweep(b, [15.0, 18.0]),
+              "hub_motor": ebike.hub_motor_sweep(b, [0.0, 4.0]), "battery": ebike.battery_sweep(b, [5.0])}  # fmt: skip
+    veh = Vehicle.load("electra_glide")
+    df = mode_table(veh.model("rigid"), np.linspace(20.0, 45.0, 6), "rigid front")
+    for fig in (plot_stable_bands(tables, title="benchmark"), plot_motorcycle(df, {"80 mph": 80 * MPH})):
+        try:
+            lines = list(_mode_lines(fig))
+            assert {n for n, _ in lines} >= {"weave"}
+            for name, line in lines:
+                assert to_hex(line.get_color()) == MODE_STYLES[name].colour.lower(), name
+            _assert_legends_outside(fig)
+        finally:
+            plt.close(fig)

@@ -5,8 +5,9 @@ sampled every ``dt`` it obeys ``x_{k+1} = Phi x_k`` with ``Phi = exp(A dt)``. Fi
 ``Phi`` to the sampled states by least squares and taking its eigenvalues ``mu_j`` gives
 the poles ``lambda_j = ln(mu_j) / dt`` and, with the first sample, each mode's share of
 each state: dynamic mode decomposition (Schmid 2010, doi:10.1017/S0022112010001217;
-Tu et al. 2014, doi:10.3934/jcd.2014.1.391), here on the states scaled to unit RMS and a
-rank truncated at ``1e-10`` of the largest singular value. A mode's contribution to one
+Tu et al. 2014, doi:10.3934/jcd.2014.1.391), here on the states scaled to unit RMS, each
+snapshot pair scaled to unit norm (so a growing or decaying response weighs all its
+samples alike) and a rank truncated at ``1e-10`` of the largest singular value. A mode's contribution to one
 state can then be taken out of the signal (:func:`mode_signal`), so that its peaks, and
 only its peaks, are measured: a roll angle that swings about a slowly decaying offset
 has no zero crossings, but its weave component does.
@@ -178,7 +179,15 @@ def fit_modes(t: np.ndarray, x: np.ndarray, t_free: float, rank_tol: float = 1e-
     xs = x / scale
     m = len(t) - delays + 1
     z = np.concatenate([xs[d : d + m].T for d in range(delays)], axis=0)
-    z0, z1 = z[:, :-1], z[:, 1:]
+    # each snapshot pair scaled by the same factor: x_{k+1} = Phi x_k still holds, and a
+    # growing (or decaying) response weighs its early (late) samples as much as the rest
+    norms = np.linalg.norm(z[:, :-1], axis=0)
+    keep = norms > 0.0
+    w = np.where(keep, 1.0 / np.where(keep, norms, 1.0), 0.0)
+    z0, z1 = z[:, :-1][:, keep] * w[keep], z[:, 1:][:, keep] * w[keep]
+    if z0.shape[1] == 0:
+        empty = np.zeros(0, dtype=complex)
+        return ModeFit(t, empty, np.zeros((0, n), dtype=complex), x.copy(), dt)
     u, s, vh = np.linalg.svd(z0, full_matrices=False)
     if s.size == 0 or s[0] == 0.0:
         empty = np.zeros(0, dtype=complex)
@@ -210,9 +219,11 @@ def mode_signal(fit: ModeFit, j: int, state: int) -> np.ndarray:
 
     Returns
     -------
-    ndarray of float, shape (n_samples,)
+    ndarray of float, shape (n_kept,)
         ``fit.component(j, state) + fit.residual[:, state]`` [state unit]: the signal with
-        every other mode taken out.
+        every other mode taken out, for the samples ``fit.times[:n_kept]`` while a decaying
+        mode's envelope stays above 100 times the largest residual of that state (later
+        samples would measure rounding, not the mode).
 
     Examples
     --------
@@ -224,7 +235,14 @@ def mode_signal(fit: ModeFit, j: int, state: int) -> np.ndarray:
     >>> bool(np.allclose(mode_signal(fit, j, 0), np.exp(-t) * np.cos(8.0 * t), atol=1e-8))
     True
     """
-    return fit.component(j, state) + fit.residual[:, state]
+    y = fit.component(j, state) + fit.residual[:, state]
+    floor = 100.0 * float(np.max(np.abs(fit.residual[:, state])))
+    k = np.arange(len(y))
+    envelope = (2.0 if fit.poles[j].imag != 0.0 else 1.0) * abs(fit.amplitudes[j, state]) * np.exp(
+        fit.poles[j].real * fit.dt * k)  # fmt: skip
+    below = np.nonzero(envelope < floor)[0]
+    end = int(below[0]) if below.size and fit.poles[j].real < 0 else len(y)
+    return y[: max(end, 3)]
 
 
 #: An oscillatory mode is the dominant one when its RMS in the state is at least this

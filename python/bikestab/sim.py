@@ -140,7 +140,7 @@ class Metrics:
     >>> model = Extended(Bicycle.named("pista_rider"), rigid_front=True)
     >>> m = model.simulate(10.0, 0.001, speed=13.0).metrics()
     >>> m.mode, round(m.t_half, 3), round(m.damping_ratio, 3), m.peaks
-    ('weave', 0.318, 0.344, 18)
+    ('weave', 0.318, 0.344, 13)
     """
 
     t_half: float
@@ -363,7 +363,7 @@ class Response:
             raise invalid("mode", mode, tuple(known), f"mode = {mode!r}: the model's modes are {', '.join(known)}")
         j = select_pole(fit, self.state_names.index(state), names, mode, band)
         y = np.ascontiguousarray(mode_signal(fit, j, self.state_names.index(state)))
-        row = _core.sim_envelope_metrics(np.ascontiguousarray(fit.times), y, float(fit.times[0]))
+        row = _core.sim_envelope_metrics(np.ascontiguousarray(fit.times[: len(y)]), y, float(fit.times[0]))
         m = Metrics._from_row(row).to_dict()
         pole = complex(fit.poles[j])
         if m["peaks"] == 0 and pole.imag > 0:  # too short a record for three peaks: the fitted pole

@@ -8,21 +8,33 @@ import numpy as np
 import pandas as pd
 
 from bikestab.plots import _pyplot
+from bikestab.style import SELF_STABLE, mode_style
+
+#: Line styles that tell the variants of one panel apart (the colours are the modes').
+_VARIANT_STYLES = ("-", "--", ":", "-.")
 
 
-def _band(ax: Any, x: np.ndarray, df: pd.DataFrame, label: str, color: str) -> None:
+def _band(ax: Any, x: np.ndarray, df: pd.DataFrame, label: str, k: int = 0) -> None:
+    """The self-stable band (light, :data:`SELF_STABLE`) between the weave speed (weave
+    colour) and the capsize speed (capsize colour), variant ``k`` in its line style."""
     lo, hi = df.self_stable_from.to_numpy(), df.self_stable_to.to_numpy()
-    ax.fill_between(x, lo, hi, where=np.isfinite(lo), alpha=0.3, color=color, label=f"{label} self-stable")
-    ax.plot(x, df.weave_speed, "-", color=color, lw=1.2)
-    ax.plot(x, df.capsize_speed, "--", color=color, lw=1.2)
+    ls = _VARIANT_STYLES[k % len(_VARIANT_STYLES)]
+    ax.fill_between(x, lo, hi, where=np.isfinite(lo), alpha=0.18 if k == 0 else 0.10, color=SELF_STABLE, lw=0)
+    ax.plot(x, df.weave_speed, ls, color=mode_style("weave").colour, lw=1.4, gid="mode:weave",
+            label=f"{label + ': ' if label else ''}weave speed")  # fmt: skip
+    ax.plot(x, df.capsize_speed, ls, color=mode_style("capsize").colour, lw=1.4, gid="mode:capsize",
+            label=f"{label + ': ' if label else ''}capsize speed")  # fmt: skip
 
 
 def plot_stable_bands(tables: dict[str, pd.DataFrame], title: str = "", v_max: float = 12.0) -> Any:
     """Four panels of the self-stable speed band of the e-bike study.
 
     Against trail, steer-axis tilt, hub-motor mass (front and rear) and battery mass per
-    mount: the band between weave and capsize speed shaded (solid line weave speed, dashed
-    capsize speed; Whipple model, Meijaard et al. 2007, doi:10.1098/rspa.2007.1857).
+    mount: the self-stable band between the weave speed (in the weave's colour of
+    :mod:`bikestab.style`) and the capsize speed (the capsize's colour) shaded in
+    :data:`bikestab.style.SELF_STABLE`; variants of one panel (front/rear hub, mounts)
+    differ by line style; legends outside the data (Whipple model, Meijaard et al. 2007,
+    doi:10.1098/rspa.2007.1857).
 
     Parameters
     ----------
@@ -54,22 +66,22 @@ def plot_stable_bands(tables: dict[str, pd.DataFrame], title: str = "", v_max: f
     >>> import matplotlib.pyplot as plt; plt.close(fig)
     """
     plt = _pyplot()
-    fig, axes = plt.subplots(2, 2, figsize=(10, 7.5))
+    fig, axes = plt.subplots(2, 2, figsize=(12, 9))
     t = tables["trail"]
-    _band(axes[0, 0], t.c.to_numpy() * 100, t, "", "C0")
+    _band(axes[0, 0], t.c.to_numpy() * 100, t, "")
     axes[0, 0].set_xlabel("trail c [cm]")
     t = tables["tilt"]
-    _band(axes[0, 1], t.lam_deg.to_numpy(), t, "", "C0")
+    _band(axes[0, 1], t.lam_deg.to_numpy(), t, "")
     axes[0, 1].set_xlabel("steer-axis tilt [deg]")
     h = tables["hub_motor"]
     for i, w in enumerate(("front", "rear")):
         d = h[h.wheel == w]
-        _band(axes[1, 0], d.m.to_numpy(), d, f"{w} hub", f"C{i}")
+        _band(axes[1, 0], d.m.to_numpy(), d, f"{w} hub", i)
     axes[1, 0].set_xlabel("hub-motor mass [kg]")
     b = tables["battery"]
     for i, k in enumerate(b["mount"].unique()):
         d = b[b["mount"] == k]
-        _band(axes[1, 1], d.m.to_numpy(), d, k.replace("_", " "), f"C{i}")
+        _band(axes[1, 1], d.m.to_numpy(), d, k.replace("_", " "), i)
     axes[1, 1].set_xlabel("battery mass [kg]")
     for ax in axes.ravel():
         ax.set_ylabel("speed [m/s]")
@@ -77,10 +89,11 @@ def plot_stable_bands(tables: dict[str, pd.DataFrame], title: str = "", v_max: f
         ax.grid(alpha=0.3)
     for ax in axes[1]:  # small effects: zoom on the band
         ax.set_ylim(3.5, 7.5)
-    axes[1, 0].legend(fontsize=7, loc="upper left")
-    axes[1, 1].legend(fontsize=7, loc="upper left")
+    axes[0, 1].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), frameon=False)
+    for ax in axes[1]:  # below the panel: the right one would cover its neighbour
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2, frameon=False)
     if title:
-        fig.suptitle(title + "\n(shaded: self-stable; solid: weave speed; dashed: capsize speed)", fontsize=10)
+        fig.suptitle(title + "\n(shaded: self-stable speeds, between the weave and the capsize speed)", fontsize=10)
     fig.tight_layout()
     return fig
 
@@ -155,7 +168,7 @@ def plot_battery_map(
     ax.set_xlabel("battery centre x [m]")
     ax.set_ylabel("battery centre height -z [m]")
     ax.set_title(f"{bike.name} + {m:g} kg battery: self-stable range (Whipple)")
-    ax.legend(fontsize=7, loc="upper right")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.25, 1.0), frameon=False)
     fig.tight_layout()
     return fig
 
@@ -169,8 +182,9 @@ def plot_motorcycle(
     ----------
     df : pandas.DataFrame
         The long table of :func:`bikestab.studies.motorcycle.mode_table` (columns
-        ``variant``, ``v`` [m/s], ``mode``, ``freq_hz`` [Hz], ``real`` [1/s]); weave solid,
-        wobble dashed.
+        ``variant``, ``v`` [m/s], ``mode``, ``freq_hz`` [Hz], ``real`` [1/s]); weave and
+        wobble in their colours of :mod:`bikestab.style`, one line style per variant,
+        the legend outside the data.
     marks : dict of str to float
         Label -> speed [m/s] of the dotted vertical marks.
     data : pandas.DataFrame or None, default None
@@ -197,13 +211,14 @@ def plot_motorcycle(
     >>> import matplotlib.pyplot as plt; plt.close(fig)
     """
     plt = _pyplot()
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7.5, 7), sharex=True)
-    styles = {"weave": "-", "wobble": "--"}
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(9.5, 7), sharex=True)
     for i, (variant, d) in enumerate(df.groupby("variant", sort=False)):
-        for mode, ls in styles.items():
+        ls = _VARIANT_STYLES[i % len(_VARIANT_STYLES)]
+        for mode in ("weave", "wobble"):
             e = d[d["mode"] == mode]
-            a1.plot(e.v, e.freq_hz, ls, color=f"C{i}", label=f"{mode}, {variant}")
-            a2.plot(e.v, e.real, ls, color=f"C{i}")
+            colour = mode_style(mode).colour
+            a1.plot(e.v, e.freq_hz, ls, color=colour, label=f"{mode}, {variant}", gid=f"mode:{mode}")
+            a2.plot(e.v, e.real, ls, color=colour, gid=f"mode:{mode}")
     if data is not None:
         a1.plot(data.v, data.freq_hz, "kx", ms=8, label="Calspan data")
         a2.plot(data.v, data.real, "kx", ms=8)
@@ -218,7 +233,7 @@ def plot_motorcycle(
     a1.set_ylim(0, None)
     a2.set_ylabel("real part [1/s]")
     a2.set_xlabel("speed v [m/s]")
-    a1.legend(fontsize=7)
+    a1.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), frameon=False)
     if title:
         a1.set_title(title)
     fig.tight_layout()

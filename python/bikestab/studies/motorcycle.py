@@ -172,8 +172,9 @@ def saddle_pulse(model: Extended, v: float, saddle: tuple[float, float], t_end: 
     """Response to one cycle of a 2 Hz, 100 lbf lateral force at the saddle at speed ``v``.
 
     Constant speed, linear tyres, exact path (``model.simulate`` with
-    :meth:`Disturbance.saddle_sine`, output every 0.005 s); the roll metrics of DESIGN.md
-    "Time domain" from :meth:`Response.metrics`.
+    :meth:`Disturbance.saddle_sine`, output every 0.005 s); the metrics of DESIGN.md "Time
+    domain" of the weave in the roll angle, from :meth:`Response.metrics` (``mode="weave"``:
+    at high speed an unstable capsize can outgrow it).
 
     Parameters
     ----------
@@ -206,7 +207,7 @@ def saddle_pulse(model: Extended, v: float, saddle: tuple[float, float], t_end: 
         t_end, 0.005, speed=float(v),
         disturbance=Disturbance.saddle_sine(SADDLE_FORCE_N, SADDLE_FORCE_HZ, point=saddle),
     )  # fmt: skip
-    m = res.metrics("phi")
+    m = res.metrics("phi", mode="weave")  # the weave in the roll (a growing capsize may dominate it)
     return {"status": "done", "t_half": m.t_half, "t_double": m.t_double, "exponent": m.exponent,
             "frequency": m.frequency, "peaks": m.peaks}  # fmt: skip
 
