@@ -205,8 +205,9 @@ def fit_modes(t: np.ndarray, x: np.ndarray, t_free: float, rank_tol: float = 1e-
     return ModeFit(t, poles, amplitudes, x - recon, dt)
 
 
-def mode_signal(fit: ModeFit, j: int, state: int) -> np.ndarray:
-    """One mode's part of one state: its component plus what no mode explains.
+def mode_signal(fit: ModeFit, j: int, state: int) -> tuple[np.ndarray, np.ndarray]:
+    """One mode's part of one state: its component plus what no mode explains, where the
+    mode stands out of that residual.
 
     Parameters
     ----------
@@ -219,11 +220,14 @@ def mode_signal(fit: ModeFit, j: int, state: int) -> np.ndarray:
 
     Returns
     -------
-    ndarray of float, shape (n_kept,)
-        ``fit.component(j, state) + fit.residual[:, state]`` [state unit]: the signal with
-        every other mode taken out, for the samples ``fit.times[:n_kept]`` while a decaying
-        mode's envelope stays above 100 times the largest residual of that state (later
-        samples would measure rounding, not the mode).
+    times : ndarray of float, shape (n_kept,)
+        The samples kept [s]: the longest stretch where the mode's envelope is at least
+        100 times the residual of that state within a period around each sample (the
+        residual is rounding relative to the whole signal: a decaying mode sinks into it,
+        and so does a mode that another one outgrows); empty if there is none.
+    signal : ndarray of float, shape (n_kept,)
+        ``fit.component(j, state) + fit.residual[:, state]`` there [state unit]: the signal
+        with every other mode taken out.
 
     Examples
     --------
@@ -232,17 +236,28 @@ def mode_signal(fit: ModeFit, j: int, state: int) -> np.ndarray:
     >>> y = np.exp(-0.2 * t) + np.exp(-t) * np.cos(8.0 * t)
     >>> fit = fit_modes(t, y[:, None], 0.0, delays=4)
     >>> j = int(np.argmax(fit.poles.imag))
-    >>> bool(np.allclose(mode_signal(fit, j, 0), np.exp(-t) * np.cos(8.0 * t), atol=1e-8))
+    >>> tt, yy = mode_signal(fit, j, 0)
+    >>> bool(np.allclose(yy, np.exp(-tt) * np.cos(8.0 * tt), atol=1e-8))
     True
     """
+    pole = fit.poles[j]
     y = fit.component(j, state) + fit.residual[:, state]
-    floor = 100.0 * float(np.max(np.abs(fit.residual[:, state])))
+    # the residual is rounding relative to the whole signal at each time: compare the mode
+    # with its largest value within one period (at least 9 samples) around each sample
+    half = max(4, int(np.pi / max(abs(pole.imag), 1e-12) / fit.dt) if pole.imag else 4)
+    half = min(half, (len(y) - 1) // 2)
+    padded = np.pad(np.abs(fit.residual[:, state]), half, mode="edge")
+    local = np.lib.stride_tricks.sliding_window_view(padded, 2 * half + 1).max(axis=1)
     k = np.arange(len(y))
-    envelope = (2.0 if fit.poles[j].imag != 0.0 else 1.0) * abs(fit.amplitudes[j, state]) * np.exp(
-        fit.poles[j].real * fit.dt * k)  # fmt: skip
-    below = np.nonzero(envelope < floor)[0]
-    end = int(below[0]) if below.size and fit.poles[j].real < 0 else len(y)
-    return y[: max(end, 3)]
+    envelope = (2.0 if pole.imag != 0.0 else 1.0) * abs(fit.amplitudes[j, state]) * np.exp(pole.real * fit.dt * k)
+    ok = envelope >= 100.0 * local
+    # the longest stretch where the mode stands out
+    edges = np.diff(np.concatenate([[0], ok.astype(int), [0]]))
+    starts, ends = np.nonzero(edges == 1)[0], np.nonzero(edges == -1)[0]
+    if starts.size == 0:
+        return fit.times[:0], y[:0]
+    i = int(np.argmax(ends - starts))
+    return fit.times[starts[i] : ends[i]], y[starts[i] : ends[i]]
 
 
 #: An oscillatory mode is the dominant one when its RMS in the state is at least this

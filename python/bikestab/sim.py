@@ -140,7 +140,7 @@ class Metrics:
     >>> model = Extended(Bicycle.named("pista_rider"), rigid_front=True)
     >>> m = model.simulate(10.0, 0.001, speed=13.0).metrics()
     >>> m.mode, round(m.t_half, 3), round(m.damping_ratio, 3), m.peaks
-    ('weave', 0.318, 0.344, 13)
+    ('weave', 0.318, 0.344, 18)
     """
 
     t_half: float
@@ -338,7 +338,7 @@ class Response:
         ('weave', -2.182, 0.948)
         >>> m = model.simulate(10.0, 0.001, speed=13.0).metrics("delta", band=(5.0, 12.0))
         >>> m.mode, round(m.frequency, 3), round(m.eigenvalue.real, 3), round(m.eigenvalue.imag, 3)
-        ('wobble', 9.74, -24.896, 61.197)
+        ('wobble', 9.739, -24.896, 61.197)
         """
         from bikestab.free_modes import fit_modes, mode_signal, name_poles, select_pole
 
@@ -362,15 +362,21 @@ class Response:
             known = sorted({n for n, _ in self._labelled(float(speed[0]))})
             raise invalid("mode", mode, tuple(known), f"mode = {mode!r}: the model's modes are {', '.join(known)}")
         j = select_pole(fit, self.state_names.index(state), names, mode, band)
-        y = np.ascontiguousarray(mode_signal(fit, j, self.state_names.index(state)))
-        row = _core.sim_envelope_metrics(np.ascontiguousarray(fit.times[: len(y)]), y, float(fit.times[0]))
-        m = Metrics._from_row(row).to_dict()
+        tm, y = mode_signal(fit, j, self.state_names.index(state))
+        if len(y) >= 3:
+            row = _core.sim_envelope_metrics(np.ascontiguousarray(tm), np.ascontiguousarray(y), float(tm[0]))
+            m = Metrics._from_row(row).to_dict()
+        else:  # the mode never stands out of the rounding of the others: the fitted pole alone
+            nan = float("nan")
+            m = {"t_half": nan, "t_double": nan, "exponent": nan, "frequency": nan, "damping_ratio": nan,
+                 "initial_amplitude": nan, "initial_time": nan, "peaks": 0}  # fmt: skip
         pole = complex(fit.poles[j])
-        if m["peaks"] == 0 and pole.imag > 0:  # too short a record for three peaks: the fitted pole
+        if m["peaks"] == 0 and (pole.imag > 0 or len(y) < 3):  # fewer than three peaks: the fitted pole
             ln2, w = np.log(2.0), abs(pole)
-            m |= {"exponent": pole.real, "frequency": pole.imag / (2 * np.pi), "damping_ratio": -pole.real / w,
-                  "t_half": ln2 / -pole.real if pole.real < 0 else np.nan,
-                  "t_double": ln2 / pole.real if pole.real > 0 else np.nan}  # fmt: skip
+            m |= {"exponent": pole.real, "frequency": pole.imag / (2 * np.pi) if pole.imag > 0 else np.nan,
+                  "damping_ratio": -pole.real / w if pole.imag > 0 else np.nan,
+                  "t_half": ln2 / -pole.real if pole.real < 0 and pole.imag > 0 else np.nan,
+                  "t_double": ln2 / pole.real if pole.real > 0 and pole.imag > 0 else np.nan}  # fmt: skip
         return Metrics(**{**m, "mode": names[j], "eigenvalue": pole})
 
     def _labelled(self, speed: float) -> list[tuple[str, complex]]:

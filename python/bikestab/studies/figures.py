@@ -159,7 +159,7 @@ def plot_battery_map(
         ("carrier_rear", "carrier_front"),
     ):
         ax.plot([p[a][0], p[b][0]], [-p[a][1], -p[b][1]], color="w", lw=1.5)
-    ax.plot(bike["xB"], -bike["zB"], "w+", ms=10, label="rear frame + rider CoM")
+    ax.plot(bike["xB"], -bike["zB"], "P", color="w", mec="k", ms=9, label="rear frame + rider CoM")
     for k, mt in mounts.items():
         ax.plot(mt.x, -mt.z, "o", ms=6, mec="k", label=k.replace("_", " "))
     ax.set_aspect("equal")
