@@ -114,7 +114,7 @@ def plot_half_normal(
     the origin of slope about Lenth's PSE (drawn); Lenth's margin of error ME and
     simultaneous margin SME are horizontal lines at those effect sizes (Lenth 1989,
     doi:10.1080/00401706.1989.10488595). The ``label_top`` largest effects beyond ME are
-    named.
+    named, largest first.
 
     Parameters
     ----------
@@ -125,8 +125,8 @@ def plot_half_normal(
     title : str, default ""
         Axes title.
     label_top : int, default 5
-        How many of the largest significant effects to label (a label that would overlap
-        the previous one is left out).
+        How many of the largest significant effects to label (in a column, each with a
+        leader line to its point).
     ax : matplotlib.axes.Axes or None, default None
         Axes to draw into (None: a new figure with the legend outside).
     main_terms : set of str or None, default None
@@ -169,13 +169,10 @@ def plot_half_normal(
     ax.axhline(lenth.me, color="#D55E00", lw=1.0, ls="--", label=f"ME {lenth.me:.3g} (95 %)")
     ax.axhline(lenth.sme, color="#D55E00", lw=1.0, ls=":", label=f"SME {lenth.sme:.3g} (95 % simultaneous)")
     big = [t for t in a.index[::-1] if a[t] > lenth.me][:label_top]
-    last = np.inf
-    for t in big:
+    for n, t in enumerate(big):  # labels in a column, each with a leader to its point
         i = list(a.index).index(t)
-        if last - a[t] < 0.05 * a.iloc[-1]:
-            continue
-        ax.annotate(t, (q[i], a[t]), xytext=(-4, 0), textcoords="offset points", ha="right", va="center", fontsize=7)
-        last = a[t]
+        ax.annotate(t, (q[i], a[t]), xytext=(0.62, 0.9 - 0.1 * n), textcoords="axes fraction", ha="right",
+                    va="center", fontsize=7, arrowprops={"arrowstyle": "-", "lw": 0.5, "color": "0.5"})  # fmt: skip
     ax.set_xlabel("half-normal quantile [-]")
     ax.set_ylabel(f"|effect| [{unit}]")
     ax.set_xlim(0.0, q[-1] * 1.05)
