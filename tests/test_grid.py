@@ -82,6 +82,34 @@ def test_dask_local_cluster_equals_local_run() -> None:
     assert remote.equals(local)
 
 
+def _bits(df):
+    """Every column's values as raw bits (floats as int64 views), NaN-exact."""
+    out = {}
+    for name in df.columns:
+        col = df[name].to_numpy()
+        out[name] = col.view(np.int64) if col.dtype == np.float64 else col
+    return out
+
+
+def test_dask_extended_grid_is_bit_identical_to_the_serial_run() -> None:
+    """Extended-model grid (tyre and compliance axes): two worker processes of a
+    LocalCluster give the bits of the serial run, whatever chunk lands on which worker."""
+    distributed = pytest.importorskip("distributed")
+    axes = {"C_alpha": [10.0, 14.0, 18.0], "k_beta": [1500.0, 3000.0], "sigma_alpha": [0.02, 0.05]}
+    serial = grid(Bicycle.benchmark(), axes, model="extended", chunk_size=5, progress=False, as_frame=True, threads=1)
+    assert len(serial) == 12 and (serial["error"] == "").all()
+    assert np.isfinite(serial["self_stability_area"]).all() and (serial["n_solves"] > 100).all()
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cl:
+        with distributed.Client(cl) as client:
+            remote = grid(Bicycle.benchmark(), axes, model="extended", chunk_size=5, progress=False, as_frame=True,
+                          client=client)  # fmt: skip
+    assert list(remote.index) == list(serial.index)
+    a, b = _bits(remote), _bits(serial)
+    assert a.keys() == b.keys()
+    for name in a:
+        np.testing.assert_array_equal(a[name], b[name], err_msg=name)
+
+
 @pytest.mark.parametrize(
     ("params", "kwargs", "match"),
     [

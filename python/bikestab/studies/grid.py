@@ -465,11 +465,14 @@ def grid(
         Folder of finished chunks: an interrupted run resumes there with identical results
         (a folder of another grid is refused).
     client : dask.distributed.Client or None, default None
-        Evaluate the chunks on this cluster instead of here.
+        Evaluate the chunks on this cluster instead of here (a ``LocalCluster`` or a
+        remote scheduler, ``Client("tcp://host:8786")``; the workers need the same
+        bikestab build). The results are bit-identical to a local run.
     progress : bool or None, default None
         Progress bar; None shows it from 4 chunks on.
     threads : int or None, default None
-        Worker threads for local evaluation (results do not depend on it).
+        Threads per chunk, here or on each dask worker (results do not depend on it);
+        None: all cores of the machine that evaluates the chunk.
     as_frame : bool or None, default None
         True: a DataFrame; False: an ``xarray.Dataset`` (ImportError without xarray);
         None: a Dataset if xarray is installed, else a DataFrame.
@@ -530,10 +533,11 @@ def grid(
         else:
             from distributed import as_completed
 
-            futures = {client.submit(evaluate_chunk, spec, i, None, pure=True): i for i in todo}
+            futures = {client.submit(evaluate_chunk, spec, i, threads, pure=True): i for i in todo}
             for fut in as_completed(list(futures)):
-                i = futures[fut]
+                i = futures.pop(fut)
                 results[i] = fut.result()
+                fut.release()  # the worker may drop the chunk's result now
                 if store is not None:
                     store.save(i, results[i])
                 bar.update(1)
