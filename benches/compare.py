@@ -19,10 +19,12 @@ Not part of the test suite.
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import platform
 import time
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -70,7 +72,7 @@ def environment() -> list[str]:
     return lines
 
 
-def run(n: int, n_bp: int) -> None:
+def run(n: int, n_bp: int) -> dict[str, float]:
     for line in environment():
         print(line)
     bike = Bicycle.benchmark()
@@ -134,14 +136,23 @@ def run(n: int, n_bp: int) -> None:
         f"sanity: max |bikestab - numpy| / max(1, |lambda|) = {dev.max():.2e} "
         f"(at v = {speeds[worst[0]]:.6f} m/s); threads=1 and all threads bit-identical"
     )
+    return {
+        "whipple_eigenvalues/bikestab_1_thread_us": t_one / n * us,
+        "whipple_eigenvalues/bikestab_all_threads_us": t_all / n * us,
+        "whipple_eigenvalues/numpy_us": t_np / n * us,
+        "whipple_eigenvalues/numpy_over_bikestab_per_core": t_np / t_one,
+    }
 
 
 def main(argv: list[str] | None = None) -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--quick", action="store_true", help="10x fewer speeds")
+    p.add_argument("--json", default=None, help="also write the tracked figures to this JSON file")
     args = p.parse_args(argv)
     n = 100_000 if args.quick else 1_000_000
-    run(n, n // 100)
+    figures = run(n, n // 100)
+    if args.json is not None:
+        Path(args.json).write_text(json.dumps(figures, indent=1))
 
 
 if __name__ == "__main__":

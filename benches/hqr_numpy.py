@@ -62,7 +62,7 @@ def max_distance(ours: np.ndarray, theirs: np.ndarray, a: np.ndarray) -> float:
     return float((d / np.linalg.norm(a, axis=(1, 2))).max())
 
 
-def compare(label: str, model: Extended, speeds: np.ndarray) -> None:
+def compare(label: str, model: Extended, speeds: np.ndarray) -> tuple[float, float]:
     a = model.state_matrix(speeds)
     n = a.shape[1]
     t_np = t_bs = float("inf")
@@ -77,16 +77,29 @@ def compare(label: str, model: Extended, speeds: np.ndarray) -> None:
     print(f"  bikestab Extended.eigenvalues (assembly included)   {us_bs:7.3f}")
     print(f"  ratio numpy / bikestab                              {us_np / us_bs:7.2f}x")
     print(f"  max |lambda_bikestab - lambda_numpy| / ||A||_F      {err:9.2e}")
+    return us_np, us_bs
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
+    import argparse
+
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--json", default=None, help="also write the tracked figures to this JSON file")
+    args = p.parse_args(argv)
     speeds = np.linspace(5.0, 25.0, N_SPEEDS)
     blas = os.environ.get("OPENBLAS_NUM_THREADS", "(unset)")
     print(f"numpy {np.__version__}, OPENBLAS_NUM_THREADS={blas}; {N_SPEEDS} speeds 5..25 m/s,")
     print(f"single thread, best of {ROUNDS} alternating rounds of best-of-7 calls")
     bike = Bicycle.benchmark()
-    compare("extended model, compliant front", Extended(bike), speeds)
-    compare("extended model, rigid front", Extended(bike, rigid_front=True), speeds)
+    figures = {}
+    for key, label, model in (
+        ("compliant", "extended model, compliant front", Extended(bike)),
+        ("rigid", "extended model, rigid front", Extended(bike, rigid_front=True)),
+    ):
+        us_np, us_bs = compare(label, model, speeds)
+        figures[f"hqr_numpy/{key}_bikestab_us"] = us_bs
+        figures[f"hqr_numpy/{key}_numpy_us"] = us_np
+        figures[f"hqr_numpy/{key}_numpy_over_bikestab"] = us_np / us_bs
     rows = [
         ("hqr12real", "batch"),
         ("hqr12real", "cold"),
@@ -102,6 +115,8 @@ def main() -> None:
         for g, n, m in med:
             if m is not None:
                 print(f"  {g}/{n:<10} {m:7.3f}")
+    if args.json is not None:
+        Path(args.json).write_text(json.dumps(figures, indent=1))
 
 
 if __name__ == "__main__":

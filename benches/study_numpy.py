@@ -48,11 +48,13 @@ Not part of the tests; timings on a shared machine are noisy.
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import platform
 import time
 from collections.abc import Callable
 from importlib import resources
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -187,6 +189,7 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--bikes", default="benchmark,pista_rider")
     p.add_argument("--repeat", type=int, default=3, help="interleaved rounds, best of (default 3)")
     p.add_argument("--no-labelled", action="store_true", help="skip the labelled-grid reference")
+    p.add_argument("--json", default=None, help="also write the tracked figures to this JSON file")
     p.add_argument("--only", choices=["bikestab", "numpy", "setup"], default=None,
                    help="one untimed pass of one pipeline on the subset (for valgrind --tool=callgrind)")  # fmt: skip
     args = p.parse_args(argv)
@@ -248,6 +251,15 @@ def main(argv: list[str] | None = None) -> None:
     bn = sum(best[b.name, "bsN"] for b in bikes) / n_sub
     tn = sum(best[b.name, "np"] for b in bikes) / n_sub
     print(f"  {'all':<12} {b1 * ms:15.3f} {bn * ms:12.3f} {tn * ms:10.3f} {tn / b1:6.1f}x")
+    if args.json is not None:
+        figures = {
+            "study_numpy/bikestab_1_thread_ms_per_run": b1 * ms,
+            "study_numpy/bikestab_all_threads_ms_per_run": bn * ms,
+            "study_numpy/numpy_ms_per_run": tn * ms,
+            "study_numpy/numpy_over_bikestab_per_core": tn / b1,
+            "study_numpy/solves_per_run": float(np.mean(np.concatenate([res[b.name]["n_solves"] for b in bikes]))),
+        }
+        Path(args.json).write_text(json.dumps(figures, indent=1))
     st = {k: sum(stages[b.name][k] for b in bikes) / n_sub for k in ("assembly", "eigvals", "indexes")}
     print("  numpy stages: " + ", ".join(f"{k} {t * ms:.3f} ms ({t / v.size * 1e6:.2f} us per speed)"
                                         for k, t in st.items()))  # fmt: skip
