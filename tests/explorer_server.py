@@ -7,6 +7,7 @@ import json
 import socket
 import subprocess
 import sys
+import tempfile
 import time
 import urllib.error
 import urllib.request
@@ -20,21 +21,38 @@ def free_port() -> int:
         return int(s.getsockname()[1])
 
 
+class Server(str):
+    """The base URL of a running explorer, with its process (``proc``) and the file its
+    output goes to (``log``; read it with :meth:`output`)."""
+
+    proc: subprocess.Popen
+    log: Any
+
+    def output(self) -> str:
+        self.log.flush()
+        self.log.seek(0)
+        return self.log.read().decode(errors="replace")
+
+
 @contextlib.contextmanager
-def running_server(timeout: float = 30.0) -> Iterator[str]:
-    """Yield the base URL of a fresh explorer; stop it afterwards (SIGTERM, then kill)."""
+def running_server(timeout: float = 30.0) -> Iterator[Server]:
+    """Yield the base URL of a fresh explorer; stop it afterwards (SIGTERM, then kill).
+
+    Its output goes to a temporary file (a pipe nobody reads would fill and stall it)."""
     port = free_port()
+    log = tempfile.TemporaryFile()
     proc = subprocess.Popen(
         [sys.executable, "-m", "bikestab.cli", "serve", "--host", "127.0.0.1", "--port", str(port)],
-        stdout=subprocess.PIPE,
+        stdout=log,
         stderr=subprocess.STDOUT,
     )
-    url = f"http://127.0.0.1:{port}"
+    url = Server(f"http://127.0.0.1:{port}")
+    url.proc, url.log = proc, log
     try:
         deadline = time.monotonic() + timeout
         while True:
             if proc.poll() is not None:
-                out = proc.stdout.read().decode(errors="replace") if proc.stdout else ""
+                out = url.output()
                 raise RuntimeError(f"bikestab serve exited with {proc.returncode}:\n{out}")
             try:
                 with urllib.request.urlopen(url + "/healthz", timeout=1) as r:
@@ -53,8 +71,7 @@ def running_server(timeout: float = 30.0) -> Iterator[str]:
         except subprocess.TimeoutExpired:
             proc.kill()
             proc.wait()
-        if proc.stdout:
-            proc.stdout.close()
+        log.close()
 
 
 def post(url: str, body: Any, raw: bytes | None = None) -> tuple[int, dict[str, str], bytes]:

@@ -41,7 +41,7 @@ def test_compute_and_errors(url):
     status, _, body = post(url + "/api/compute", None, raw=b"{not json")
     assert status == 400 and "not JSON" in json.loads(body)["errors"]["form"]
     assert post(url + "/api/compute", [1, 2])[0] == 400
-    assert post(url + "/api/compute", None, raw=b" " * (2 * 10**6 + 10))[0] == 400
+    # A body over the limit: tests/test_explorer_load.py (refused before it is read).
     assert get(url + "/healthz") == b"ok"  # still up
 
 

@@ -4,20 +4,31 @@ Routes: ``/`` (the page), ``/static/*`` (its script and style, and Plotly.js fro
 ``plotly`` package), ``/api/defaults``, ``/api/bike``, ``/api/compute``,
 ``/api/export.toml``, ``/api/export.csv``, ``/healthz``. Every ``/api`` route answers
 bad input with a message (HTTP 200 with ``ok: false`` from ``compute``, 422 from the
-downloads, 400 for a body that is not JSON); an unexpected exception becomes a 500
+downloads, 400 for a body that is not JSON, 413 for one over :data:`MAX_BODY` bytes, 503
+when :data:`MAX_WAITING` requests already wait); an unexpected exception becomes a 500
 answer, never a dead server.
+
+Under load: a body is counted while it streams in (a ``Content-Length`` over the limit is
+refused before any of it is read), and the work of a request (JSON parsing, the
+computation, the answer's encoding) runs in a pool of :data:`WORKERS` threads (the core
+releases the GIL), so ``/healthz`` and the page stay responsive during a burst or a slow
+upload. A client that goes away before its answer is dropped without a log line.
 """
 
 from __future__ import annotations
 
+import functools
 import json
 import time
+from collections.abc import Callable
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
+import anyio
+import anyio.to_thread
 from starlette.applications import Starlette
-from starlette.requests import Request
+from starlette.requests import ClientDisconnect, Request
 from starlette.responses import FileResponse, JSONResponse, PlainTextResponse, Response
 from starlette.routing import Mount, Route
 from starlette.staticfiles import StaticFiles
@@ -25,7 +36,16 @@ from starlette.staticfiles import StaticFiles
 from bikestab.explorer import compute as C
 
 STATIC = Path(str(resources.files("bikestab.explorer") / "static"))
+#: Largest request body [bytes]: an upload of :data:`compute.MAX_UPLOAD` characters as JSON.
 MAX_BODY = 2 * C.MAX_UPLOAD
+#: Threads that compute (the machine's cores are few; the core itself is fast).
+WORKERS = 2
+#: Requests that may wait for a worker before new ones get 503.
+MAX_WAITING = 64
+
+
+class BodyTooLarge(Exception):
+    """A request body over :data:`MAX_BODY` bytes (answered with 413)."""
 
 
 def plotly_js() -> Path:
@@ -38,14 +58,25 @@ def plotly_js() -> Path:
     return path
 
 
-async def _state(request: Request) -> dict[str, Any]:
-    body = await request.body()
-    if len(body) > MAX_BODY:
-        raise C.InputError({"form": f"request larger than {MAX_BODY} bytes"})
+async def _body(request: Request) -> bytes:
+    """The body, counted while it streams in; :class:`BodyTooLarge` as soon as it is over."""
+    length = request.headers.get("content-length")
+    if length is not None and length.strip().isdigit() and int(length) > MAX_BODY:
+        raise BodyTooLarge
+    chunks, size = [], 0
+    async for chunk in request.stream():
+        size += len(chunk)
+        if size > MAX_BODY:
+            raise BodyTooLarge
+        chunks.append(chunk)
+    return b"".join(chunks)
+
+
+def _state(body: bytes) -> dict[str, Any]:
     try:
         state = json.loads(body or b"{}")
-    except (json.JSONDecodeError, UnicodeDecodeError) as e:
-        raise C.InputError({"form": f"request body is not JSON: {e}"}) from None
+    except (json.JSONDecodeError, UnicodeDecodeError, RecursionError) as e:
+        raise C.InputError({"form": f"request body is not JSON: {str(e)[:200]}"}) from None
     if not isinstance(state, dict):
         raise C.InputError({"form": "expected a JSON object"})
     return state
@@ -53,6 +84,47 @@ async def _state(request: Request) -> dict[str, Any]:
 
 def _errors(e: Exception) -> dict[str, str]:
     return e.errors if isinstance(e, C.InputError) else {"form": str(e)}
+
+
+class _Pool:
+    """A bounded pool: at most :data:`WORKERS` running, :data:`MAX_WAITING` waiting."""
+
+    def __init__(self) -> None:
+        self.limiter: anyio.CapacityLimiter | None = None
+        self.waiting = 0
+
+    async def run(self, fn: Callable[[], Response]) -> Response:
+        if self.limiter is None:  # made inside the event loop
+            self.limiter = anyio.CapacityLimiter(WORKERS)
+        if self.waiting >= MAX_WAITING:
+            return JSONResponse({"ok": False, "errors": {"form": "server busy: try again"}}, status_code=503)
+        self.waiting += 1
+        try:
+            return await anyio.to_thread.run_sync(fn, limiter=self.limiter)
+        finally:
+            self.waiting -= 1
+
+
+_POOL = _Pool()
+
+
+def _endpoint(work: Callable[[bytes], Response]) -> Callable[[Request], Any]:
+    """An API route: read the body (size-checked), then ``work(body)`` in the pool."""
+
+    @functools.wraps(work)
+    async def endpoint(request: Request) -> Response:
+        try:
+            body = await _body(request)
+        except BodyTooLarge:
+            msg = f"request larger than {MAX_BODY} bytes"
+            return JSONResponse(
+                {"ok": False, "errors": {"form": msg}}, status_code=413, headers={"Connection": "close"}
+            )
+        except ClientDisconnect:
+            return Response(status_code=400)  # nobody is listening
+        return await _POOL.run(lambda: work(body))
+
+    return endpoint
 
 
 async def index(request: Request) -> Response:
@@ -67,21 +139,20 @@ async def api_defaults(request: Request) -> Response:
     return JSONResponse(C.defaults())
 
 
-async def api_bike(request: Request) -> Response:
+def api_bike(body: bytes) -> Response:
     """The controls' values of a bundled or uploaded vehicle: its bicycle, and its own
     tyre, compliance and damper (``params``, ``tyre``, ``compliance``, ``c_delta``)."""
     try:
-        state = await _state(request)
-        veh = C.base_vehicle(state.get("bike"))
+        veh = C.base_vehicle(_state(body).get("bike"))
     except (ValueError, TypeError) as e:
         return JSONResponse({"ok": False, "errors": {"bike": "; ".join(_errors(e).values())}})
     return JSONResponse({"ok": True, "name": veh.bike.name, **C.vehicle_controls(veh)})
 
 
-async def api_compute(request: Request) -> Response:
+def api_compute(body: bytes) -> Response:
     t0 = time.perf_counter()
     try:
-        state = await _state(request)
+        state = _state(body)
     except (ValueError, TypeError) as e:
         return JSONResponse({"ok": False, "errors": _errors(e)}, status_code=400)
     out = C.compute(state)
@@ -89,15 +160,15 @@ async def api_compute(request: Request) -> Response:
     return JSONResponse(out)
 
 
-def _download(kind: str):  # noqa: ANN202
+def _download(kind: str) -> Callable[[bytes], Response]:
     make, media, suffix = {
         "toml": (C.export_toml, "application/toml", "toml"),
         "csv": (C.export_csv, "text/csv", "csv"),
     }[kind]
 
-    async def endpoint(request: Request) -> Response:
+    def work(body: bytes) -> Response:
         try:
-            state = await _state(request)
+            state = _state(body)
             text = make(state)
             name = C.parse(state).bike.name
         except (ValueError, TypeError) as e:
@@ -108,7 +179,8 @@ def _download(kind: str):  # noqa: ANN202
             text, media_type=media, headers={"Content-Disposition": f'attachment; filename="{filename}"'}
         )
 
-    return endpoint
+    work.__name__ = f"export_{kind}"
+    return work
 
 
 async def healthz(request: Request) -> Response:
@@ -128,10 +200,10 @@ def create_app() -> Starlette:
         Route("/static/plotly.min.js", plotly),
         Mount("/static", StaticFiles(directory=STATIC), name="static"),
         Route("/api/defaults", api_defaults),
-        Route("/api/bike", api_bike, methods=["POST"]),
-        Route("/api/compute", api_compute, methods=["POST"]),
-        Route("/api/export.toml", _download("toml"), methods=["POST"]),
-        Route("/api/export.csv", _download("csv"), methods=["POST"]),
+        Route("/api/bike", _endpoint(api_bike), methods=["POST"]),
+        Route("/api/compute", _endpoint(api_compute), methods=["POST"]),
+        Route("/api/export.toml", _endpoint(_download("toml")), methods=["POST"]),
+        Route("/api/export.csv", _endpoint(_download("csv")), methods=["POST"]),
     ]
     return Starlette(routes=routes, exception_handlers={Exception: server_error})
 
