@@ -28,7 +28,7 @@ MODULES = (
     "studies.batch", "studies.doe", "studies.factorial", "studies.grid",
     "studies.checkpoint", "studies.ebike", "studies.motorcycle",
     "studies.figures",
-    "explorer.compute",
+    "explorer.compute", "explorer.controls", "explorer.formatting", "explorer.outline",
 )
 
 

@@ -298,3 +298,85 @@ def test_no_input_raises(key, value, model):
 def test_malformed_states(state):
     r = C.compute(state)
     assert not r["ok"] and all(isinstance(m, str) and m for m in r["errors"].values())
+
+
+def test_every_bicycle_parameter_has_a_control():
+    """All 26 benchmark parameters are edited (issue 18: 7 of 26 were), each changes the
+    numbers as the API does."""
+    from bikestab.bicycle import PARAMETER_NAMES
+    from bikestab.explorer.controls import CONTROLS, GROUPS
+
+    assert [k for k in CONTROLS if k in PARAMETER_NAMES] == list(PARAMETER_NAMES)
+    groups = {CONTROLS[k].group for k in PARAMETER_NAMES}
+    assert groups == {"geometry", "rear_wheel", "rear_frame", "front_frame", "front_wheel"}
+    assert all(c.group in GROUPS and c.unit for c in CONTROLS.values())
+    for key, value in (("IBxz", 1.8), ("zH", -0.75), ("IFyy", 0.27), ("g", 9.0)):
+        r = C.compute(form(**{key: str(value)}))
+        want = Whipple(Bicycle.benchmark().replace(**{key: value})).critical_speeds()
+        assert r["weave_speed"] == pytest.approx(want.weave_speed, abs=1e-12), key
+
+
+def test_shown_numbers_have_units_and_no_float_noise():
+    r = C.compute(form(model="extended"))
+    ix = Extended(Bicycle.benchmark()).indexes(0.0, 25.0)
+    ((a, b),) = ix.self_stable_intervals
+    assert r["text"]["stable_interval"] == f"[{a:.6f}, {b:.6f}] m/s"
+    assert r["text"]["indexes"]["weave_area"] == f"{ix.weave_area:.6g} 1/s × m/s"
+    assert r["text"]["indexes"]["self_stability_range"] == f"{ix.self_stability_range:.6g} m/s"
+    from bikestab.explorer.formatting import rounded
+
+    assert rounded(Vehicle.named("electra_glide").bike["c"]) == "0.136144"
+    assert C.compute(form())["text"]["indexes"]["wobble_area"] == "no such mode"
+
+
+def test_curve_styles_come_from_the_style_table():
+    from bikestab.style import mode_style, style_table
+
+    r = C.compute(form(model="extended"))
+    assert r["styles"] == [{"colour": mode_style(k).colour, "dash": mode_style(k).dash} for k in r["labels"]]
+    assert C.defaults()["styles"] == style_table()
+    js = (Path(C.__file__).parent / "static" / "explorer.js").read_text()
+    assert not any(s["colour"].lower() in js.lower() for s in style_table().values())
+
+
+def test_unknown_fields_are_rejected_with_the_known_ones():
+    r = C.compute({"params": {"cc": "1"}, "speed": 3})
+    assert r["errors"]["params"].startswith("params: unknown field(s) ['cc']; known: w, c, lam, g, rR")
+    assert r["errors"]["form"].startswith("unknown field(s) ['speed']; known: bike, model")
+
+
+def test_whipple_export_keeps_the_tyre_controls(tmp_path):
+    """The download is the whole vehicle whatever model is shown: tyre, compliance and damper
+    set in the page are real keys of the file, and it loads back through Vehicle.load."""
+    state = form(model="whipple", C_alpha="10.5", k_beta="3000", c_delta="1.5")
+    path = tmp_path / "v.toml"
+    path.write_text(C.export_toml(state))
+    back = Vehicle.load(path)
+    assert back.tyre == Tyre.nominal().replace(C_alpha=10.5)
+    assert back.compliance == Compliance.nominal().replace(k_beta=3000.0) and back.c_delta == 1.5
+    bad = form(model="whipple", C_alpha="-1")  # unused by Whipple: the vehicle's own is kept
+    path.write_text(C.export_toml(bad))
+    assert Vehicle.load(path).tyre == Tyre.nominal()
+
+
+@pytest.mark.parametrize("name", ["benchmark", "electra_glide"])
+def test_outline_is_the_benchmark_geometry(name):
+    """The side view: wheels of radius rR, rF at 0 and w; the steer axis meets the ground at
+    w + c with tilt lam; the front hub is the fork offset rF sin(lam) - c cos(lam) from it."""
+    from bikestab.explorer.outline import outline
+
+    bike = Vehicle.named(name).bike
+    o = outline(bike)
+    rear, front = o["circles"]
+    assert (rear["x"], rear["y"], rear["r"]) == (0.0, bike["rR"], bike["rR"])
+    assert (front["x"], front["y"], front["r"]) == (bike["w"], bike["rF"], bike["rF"])
+    (gx, gy), (tx, ty) = o["lines"][1]["points"]
+    assert (gx, gy) == (bike["w"] + bike["c"], 0.0)
+    assert math.atan2(gx - tx, ty - gy) == pytest.approx(bike["lam"], abs=1e-12)
+    ux, uy = (tx - gx) / math.hypot(tx - gx, ty - gy), (ty - gy) / math.hypot(tx - gx, ty - gy)
+    offset = abs((bike["w"] - gx) * uy - (bike["rF"] - gy) * ux)
+    assert offset == pytest.approx(bike["rF"] * math.sin(bike["lam"]) - bike["c"] * math.cos(bike["lam"]), abs=1e-12)
+    assert [(m["x"], m["y"], m["m"]) for m in o["masses"]][1:3] == [
+        (bike["xB"], -bike["zB"], bike["mB"]),
+        (bike["xH"], -bike["zH"], bike["mH"]),
+    ]

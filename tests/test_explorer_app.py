@@ -14,6 +14,8 @@ if os.environ.get("BIKESTAB_REQUIRE_BROWSER") != "1":
 
 from explorer_server import post, running_server  # noqa: E402
 
+from bikestab.bicycle import PARAMETER_NAMES  # noqa: E402
+
 
 @pytest.fixture(scope="module")
 def url():
@@ -48,7 +50,8 @@ def test_compute_and_errors(url):
 def test_bike_endpoint(url):
     r = json.loads(post(url + "/api/bike", {"bike": {"name": "pista_rider"}})[2])
     assert r["ok"] and r["name"] == "pista_rider"
-    assert set(r["params"]) == {"w", "c", "lam", "mR", "mB", "mH", "mF"}
+    assert list(r["params"]) == list(PARAMETER_NAMES)  # all 26 have a control
+    assert r["ranges"]["mB"] == [19.1225, 191.225, 0.3]  # the slider spans mB / 4 to 2.5 mB
     bad = json.loads(post(url + "/api/bike", {"bike": {"name": "penny_farthing"}})[2])
     assert not bad["ok"] and "no bundled bicycle 'penny_farthing'" in bad["errors"]["bike"]
 

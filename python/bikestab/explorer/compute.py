@@ -28,18 +28,25 @@ from typing import Any
 
 import numpy as np
 
-from bikestab.bicycle import Bicycle, bundled_names
+from bikestab.bicycle import PARAMETER_NAMES, Bicycle, bundled_names
+from bikestab.errors import shorten
+from bikestab.explorer.controls import CONTROLS, control_table, slider_range
+from bikestab.explorer.formatting import change_text, format_interval, format_speed, index_text
+from bikestab.explorer.outline import outline
 from bikestab.extended import Extended
 from bikestab.kinds import MODEL_KINDS, check_kind
+from bikestab.style import mode_style, style_table
 from bikestab.tables import critical_speeds, eigen_table
 from bikestab.tyres import COMPLIANCE_NAMES, TYRE_NAMES, Compliance, Tyre
 from bikestab.vehicle import Vehicle
 from bikestab.whipple import Whipple
 
-#: Bicycle parameters that have a control of their own.
-BIKE_FIELDS: tuple[str, ...] = ("w", "c", "lam", "mR", "mB", "mH", "mF")
+#: Bicycle parameters that have a control of their own: all 26 (:data:`PARAMETER_NAMES`).
+BIKE_FIELDS: tuple[str, ...] = PARAMETER_NAMES
 #: Lumped masses added by the explorer: control id -> (group, argument).
 BATTERY_FIELDS: tuple[str, ...] = ("battery_m", "battery_x", "battery_z")
+#: The battery's controls in a new page: no mass, 0.6 m ahead of and 0.5 m above the rear contact.
+BATTERY_DEFAULTS: dict[str, float] = {"battery_m": 0.0, "battery_x": 0.6, "battery_z": -0.5}
 HUB_FIELDS: dict[str, tuple[str, ...]] = {
     "rear": ("hub_rear_m", "hub_rear_Ixx", "hub_rear_Iyy"),
     "front": ("hub_front_m", "hub_front_Ixx", "hub_front_Iyy"),
@@ -51,31 +58,26 @@ V_LIMIT = 100.0
 N_SPEEDS = 251
 #: Most characters accepted for an uploaded parameter file.
 MAX_UPLOAD = 1_000_000
-
-
-def format_speed(v: float | None) -> str:
-    """How the explorer prints a speed: ``'4.292383 m/s'``, or ``'none in range'``.
-
-    Parameters
-    ----------
-    v : float or None
-        Speed [m/s]; None or not finite means no such speed in the range.
-
-    Returns
-    -------
-    str
-        Six decimals and the unit, or ``'none in range'``.
-
-    Examples
-    --------
-    >>> format_speed(4.2923825363)
-    '4.292383 m/s'
-    >>> format_speed(float("nan"))
-    'none in range'
-    """
-    if v is None or not math.isfinite(v):
-        return "none in range"
-    return f"{v:.6f} m/s"
+#: The keys a form's state may have, and those of its groups.
+STATE_KEYS: tuple[str, ...] = (
+    "bike",
+    "model",
+    "v_min",
+    "v_max",
+    "params",
+    "battery",
+    "hubs",
+    "tyre",
+    "compliance",
+    "c_delta",
+)
+GROUP_KEYS: dict[str, tuple[str, ...]] = {
+    "params": BIKE_FIELDS,
+    "battery": BATTERY_FIELDS,
+    "hubs": tuple(k for ks in HUB_FIELDS.values() for k in ks),
+    "tyre": TYRE_NAMES,
+    "compliance": COMPLIANCE_NAMES,
+}
 
 
 class InputError(ValueError):
@@ -111,7 +113,9 @@ def defaults() -> dict[str, Any]:
         ``bikes`` (bundled names), ``bike`` (``"benchmark"``), the keys of
         :func:`vehicle_controls` (``params``, ``tyre``, ``compliance``, ``c_delta``,
         ``sources``), ``battery`` and ``hubs`` (zero masses), ``model`` (``"whipple"``),
-        ``v_min``, ``v_max`` [m/s], ``tyre_names`` and ``compliance_names``.
+        ``v_min``, ``v_max`` [m/s], ``tyre_names``, ``compliance_names``, ``controls``
+        (:func:`bikestab.explorer.controls.control_table`) and ``styles``
+        (:func:`bikestab.style.style_table`, the mode colours of the plots).
 
     Examples
     --------
@@ -123,13 +127,15 @@ def defaults() -> dict[str, Any]:
         "bikes": bundled_names(),
         "bike": "benchmark",
         **vehicle_controls(Vehicle.named("benchmark")),
-        "battery": {"battery_m": 0.0, "battery_x": 0.6, "battery_z": -0.5},
+        "battery": dict(BATTERY_DEFAULTS),
         "hubs": {k: 0.0 for ks in HUB_FIELDS.values() for k in ks},
         "model": "whipple",
         "v_min": 0.0,
         "v_max": 25.0,
         "tyre_names": list(TYRE_NAMES),
         "compliance_names": list(COMPLIANCE_NAMES),
+        "controls": control_table(),
+        "styles": style_table(),
     }
 
 
@@ -144,13 +150,14 @@ def bike_controls(bike: Bicycle) -> dict[str, float]:
     Returns
     -------
     dict of str to float
-        ``w``, ``c`` [m], ``lam`` [rad], ``mR``, ``mB``, ``mH``, ``mF`` [kg].
+        The 26 benchmark parameters [SI units] (:meth:`Bicycle.to_dict`).
 
     Examples
     --------
     >>> from bikestab import Bicycle
-    >>> bike_controls(Bicycle.benchmark())
-    {'w': 1.02, 'c': 0.08, 'lam': 0.3141592653589793, 'mR': 2.0, 'mB': 85.0, 'mH': 4.0, 'mF': 3.0}
+    >>> c = bike_controls(Bicycle.benchmark())
+    >>> len(c), c["c"], c["IBxz"]
+    (26, 0.08, 2.4)
     """
     return {k: bike[k] for k in BIKE_FIELDS}
 
@@ -170,7 +177,9 @@ def vehicle_controls(veh: Vehicle) -> dict[str, Any]:
         :data:`bikestab.tyres.TYRE_NAMES`; ``sigma_gamma`` None = blank when it is 0.1
         ``sigma_alpha``), ``compliance`` (``k_beta`` [N m/rad], ``c_beta`` [N m s/rad],
         ``h_beta`` [m]; nominal when the vehicle has none), ``c_delta`` [N m s/rad] and
-        ``sources`` (part -> where it came from).
+        ``sources`` (part -> where it came from), ``ranges`` (control -> the slider's
+        ``[low, high, step]`` around this vehicle's value,
+        :func:`bikestab.explorer.controls.slider_range`).
 
     Examples
     --------
@@ -182,13 +191,19 @@ def vehicle_controls(veh: Vehicle) -> dict[str, Any]:
     tyre: dict[str, Any] = veh.front_tyre.to_dict()
     if Tyre(**{**tyre, "sigma_gamma": None}) == veh.front_tyre:
         tyre["sigma_gamma"] = None  # blank = 0.1 sigma_alpha
-    return {
+    out: dict[str, Any] = {
         "params": bike_controls(veh.bike),
         "tyre": tyre,
         "compliance": (veh.compliance or Compliance.nominal()).to_dict(),
         "c_delta": veh.c_delta,
         "sources": dict(veh.sources),
     }
+    values = {**out["params"], **tyre, **out["compliance"], "c_delta": veh.c_delta}
+    if values["sigma_gamma"] is None:
+        values["sigma_gamma"] = 0.1 * tyre["sigma_alpha"]
+    values.update(BATTERY_DEFAULTS, **{k: 0.0 for ks in HUB_FIELDS.values() for k in ks})
+    out["ranges"] = {k: slider_range(k, values[k]) for k in CONTROLS}
+    return out
 
 
 # -- parsing ----------------------------------------------------------------------------
@@ -236,6 +251,8 @@ def _parse_upload(filename: str, text: str) -> Vehicle:
             veh = Vehicle.from_file(path)
         except (ValueError, TypeError) as e:
             raise ValueError(str(e).replace(str(path), filename)) from None
+        except RecursionError:
+            raise ValueError(f"{filename}: nested too deeply to be a parameter file") from None
     said = {k: v.replace(str(path), filename) for k, v in veh.sources.items()}
     return veh.replace(sources=said)
 
@@ -340,6 +357,48 @@ class Setup:
     vehicle: Vehicle | None = None
 
 
+def _parts(veh: Vehicle, state: Mapping[str, Any], group: Any, num: Any, errors: dict[str, str],
+           uses_tyres: bool, uses_compliance: bool) -> Vehicle:  # fmt: skip
+    """The vehicle with the tyre, compliance and damper controls that differ from its own;
+    a bad value is an error only where the model uses it (``errors`` gets the message)."""
+    own = vehicle_controls(veh)
+    found: dict[str, str] = {}
+
+    def value(table: Mapping[str, Any], key: str, **kw: Any) -> float | None:
+        before = dict(errors)
+        v = num(table, key, **kw)
+        for k in set(errors) - set(before):
+            found[k] = errors.pop(k)
+        return v
+
+    tyre_vals = {k: value({**own["tyre"], **group("tyre")}, k) for k in TYRE_NAMES}
+    comp_vals = {k: value({**own["compliance"], **group("compliance")}, k) for k in COMPLIANCE_NAMES}
+    c_delta = value({"c_delta": veh.c_delta, **state}, "c_delta", blank=veh.c_delta)
+    if not any(k in found for k in TYRE_NAMES):
+        try:
+            tyre = Tyre(**tyre_vals)  # type: ignore[arg-type]
+            if tyre != veh.front_tyre or veh.rear_tyre != veh.front_tyre:
+                veh = veh.with_tyre(tyre, source="explorer controls")
+        except (ValueError, TypeError) as e:
+            found[_field_of(e, TYRE_NAMES, "tyre")] = str(e)
+    if not any(k in found for k in COMPLIANCE_NAMES):
+        try:
+            compliance = Compliance(**comp_vals)  # type: ignore[arg-type]
+            if compliance != veh.compliance:
+                veh = veh.with_compliance(compliance, source="explorer controls")
+        except (ValueError, TypeError) as e:
+            found[_field_of(e, COMPLIANCE_NAMES, "compliance")] = str(e)
+    if "c_delta" not in found and c_delta != veh.c_delta and (uses_tyres or c_delta >= 0):  # type: ignore[operator]
+        veh = veh.with_c_delta(c_delta, source="explorer controls")  # type: ignore[arg-type]
+    for key, msg in found.items():
+        if key in TYRE_NAMES or key in ("tyre", "c_delta"):
+            if uses_tyres:
+                errors[key] = msg
+        elif uses_compliance:
+            errors[key] = msg
+    return veh
+
+
 def parse(state: Mapping[str, Any]) -> Setup:
     """Validate a form's state into a :class:`Setup`.
 
@@ -396,7 +455,14 @@ def parse(state: Mapping[str, Any]) -> Setup:
         if not isinstance(value, Mapping):
             errors[name] = f"{name}: expected an object of control values, got {type(value).__name__}"
             return {}
+        unknown = [str(k) for k in value if k not in GROUP_KEYS[name]]
+        if unknown:
+            errors[name] = f"{name}: unknown field(s) {shorten(unknown)}; known: {', '.join(GROUP_KEYS[name])}"
         return value
+
+    unknown = [str(k) for k in state if k not in STATE_KEYS]
+    if unknown:
+        errors["form"] = f"unknown field(s) {shorten(unknown)}; known: {', '.join(STATE_KEYS)}"
 
     # The bicycle and the changes to its own parameters.
     try:
@@ -408,7 +474,8 @@ def parse(state: Mapping[str, Any]) -> Setup:
     changes = {k: num(params, k) for k in BIKE_FIELDS if k in params}
     if not errors:
         try:
-            bike = bike.replace(**changes)  # type: ignore[arg-type]
+            with np.errstate(over="ignore", invalid="ignore"):  # huge values: the range check says so
+                bike = bike.replace(**changes)  # type: ignore[arg-type]
         except (ValueError, TypeError) as e:
             errors[_field_of(e, BIKE_FIELDS, "bicycle")] = str(e)
     # A battery on the rear frame and hub motors (explorer controls add mass only).
@@ -447,33 +514,11 @@ def parse(state: Mapping[str, Any]) -> Setup:
     except ValueError as e:
         errors["model"] = str(e)
     model: Whipple | Extended | None = None
-    if model_name != "whipple" and model_name in MODEL_KINDS:
-        # Absent values are the vehicle's own; blank or bad ones are errors.
-        own = vehicle_controls(veh)
-        tyre_in = {**own["tyre"], **group("tyre")}
-        tyre_vals = {k: num(tyre_in, k) for k in TYRE_NAMES}
-        comp_in = {**own["compliance"], **group("compliance")}
-        comp_vals = {k: num(comp_in, k) for k in COMPLIANCE_NAMES} if model_name == "extended" else {}
-        c_delta = num({"c_delta": veh.c_delta, **state}, "c_delta", blank=veh.c_delta)
-        if not any(k in errors for k in TYRE_NAMES):
-            try:
-                tyre = Tyre(**tyre_vals)  # type: ignore[arg-type]
-                if tyre != veh.front_tyre or veh.rear_tyre != veh.front_tyre:
-                    veh = veh.with_tyre(tyre, source="explorer controls")
-            except (ValueError, TypeError) as e:
-                errors[_field_of(e, TYRE_NAMES, "tyre")] = str(e)
-        if model_name == "extended" and not any(k in errors for k in COMPLIANCE_NAMES):
-            try:
-                compliance = Compliance(**comp_vals)  # type: ignore[arg-type]
-                if compliance != veh.compliance:
-                    veh = veh.with_compliance(compliance, source="explorer controls")
-            except (ValueError, TypeError) as e:
-                errors[_field_of(e, COMPLIANCE_NAMES, "compliance")] = str(e)
-        if "c_delta" not in errors and c_delta != veh.c_delta:
-            try:
-                veh = veh.with_c_delta(c_delta, source="explorer controls")  # type: ignore[arg-type]
-            except (ValueError, TypeError) as e:
-                errors[_field_of(e, ("c_delta",), "model")] = str(e)
+    if model_name in MODEL_KINDS:
+        # Absent values are the vehicle's own; blank or bad ones are errors where the model
+        # uses them, and leave the vehicle's own part (kept in the download) where not.
+        uses_tyres, uses_compliance = model_name != "whipple", model_name == "extended"
+        veh = _parts(veh, state, group, num, errors, uses_tyres, uses_compliance)
     if not errors:
         try:
             if bike != veh.bike:
@@ -578,14 +623,7 @@ def compute(state: Mapping[str, Any]) -> dict[str, Any]:
     Parameters
     ----------
     state : Mapping[str, Any]
-        The form's state as the browser sends it (JSON object): ``bike`` (``{"name": ...}``
-        or ``{"filename": ..., "text": ...}``, :func:`base_vehicle`), ``params`` (the
-        :data:`BIKE_FIELDS` [m], [rad], [kg]), ``battery`` (``battery_m`` [kg],
-        ``battery_x``, ``battery_z`` [m]), ``hubs`` (mass [kg] and ``Ixx``, ``Iyy``
-        [kg m^2] per wheel), ``model`` (``"whipple"``, ``"extended"`` or ``"rigid"``),
-        ``v_min``, ``v_max`` [m/s] (``0 <= v_min < v_max <= V_LIMIT``), ``tyre``,
-        ``compliance`` and ``c_delta`` [N m s/rad]. Numbers may be strings; absent values
-        are the defaults (the vehicle's own parts, 0-25 m/s).
+        The form's state, as for :func:`parse`.
 
     Returns
     -------
@@ -593,17 +631,22 @@ def compute(state: Mapping[str, Any]) -> dict[str, Any]:
         ``{"ok": False, "errors": {control id: message}}`` for bad values, else
         ``{"ok": True, ...}`` with the curves ``speeds`` [m/s], ``real`` [1/s] and
         ``frequency`` [Hz] (base64 little-endian float64, row-major
-        ``(n_speeds, n_eigenvalues)``), ``n_speeds``, ``n_eigenvalues``, ``labels``, the
-        critical speeds [m/s] (None when absent) and ``critical`` events, ``vehicle`` (what
-        the model used), ``text`` (the numbers as shown), ``changes``,
+        ``(n_speeds, n_eigenvalues)``), ``n_speeds``, ``n_eigenvalues``, ``labels`` and
+        ``styles`` (each curve's ``colour`` and ``dash``, :func:`bikestab.style.mode_style`
+        of its label), the critical speeds [m/s] (None when absent) and ``critical``
+        events, ``vehicle`` (what the model used), ``text`` (the numbers as shown, with
+        units: the speeds, ``stable_interval``, ``indexes``), ``changes``,
         ``stable_intervals``, ``indexes`` (:func:`modal_summary`), ``params`` and
-        ``effective`` (every bicycle parameter).
+        ``effective`` (every bicycle parameter), ``outline`` (the side view,
+        :func:`bikestab.explorer.outline.outline`).
 
     Examples
     --------
     >>> r = compute({"bike": {"name": "benchmark"}, "v_max": 10})
-    >>> r["ok"], r["text"]["weave_speed"], r["text"]["stable_range"], r["n_eigenvalues"]
-    (True, '4.292383 m/s', '1.731879 m/s', 4)
+    >>> r["ok"], r["text"]["weave_speed"], r["text"]["stable_interval"], r["n_eigenvalues"]
+    (True, '4.292383 m/s', '[4.292383, 6.024262] m/s', 4)
+    >>> r["text"]["indexes"]["weave_area"], r["styles"][0]["colour"]
+    ('12.1489 1/s × m/s', '#0072B2')
     >>> compute({"v_max": -1})
     {'ok': False, 'errors': {'v_max': 'v_max = -1: must be > v_min = 0 m/s'}}
     """
@@ -634,21 +677,22 @@ def compute(state: Mapping[str, Any]) -> dict[str, Any]:
         "capsize_speed": _clean(res["capsize_speed"]),
         "coalescence_speed": _clean(res["coalescence_speed"]),
         "labels": res["labels"],
+        "styles": [{"colour": st.colour, "dash": st.dash} for st in map(mode_style, res["labels"])],
         "critical": [{"mode": m, "speed": s, "crossing": c} for m, s, c in res["events"]],
         "vehicle": vehicle,
         "text": {
             "weave_speed": format_speed(res["weave_speed"]),
             "capsize_speed": format_speed(res["capsize_speed"]),
-            "stable_range": f"{res['indexes']['self_stability_range']:.6f} m/s",
+            "stable_interval": format_interval(res["stable_intervals"]),
+            "indexes": {k: index_text(k, x) for k, x in res["indexes"].items()},
             "vehicle": vehicle,
         },
-        "changes": [
-            {**c, "text": f"{format_speed(c['speed'])} {c['crossing']} ({c['mode']})"} for c in res["changes"]
-        ],
+        "changes": [{**c, "text": change_text(c)} for c in res["changes"]],
         "stable_intervals": res["stable_intervals"],
         "indexes": res["indexes"],
         "params": bike_controls(setup.bike),
         "effective": setup.bike.to_dict(),
+        "outline": outline(setup.bike),
     }
 
 
@@ -663,14 +707,7 @@ def export_toml(state: Mapping[str, Any]) -> str:
     Parameters
     ----------
     state : Mapping[str, Any]
-        The form's state as the browser sends it (JSON object): ``bike`` (``{"name": ...}``
-        or ``{"filename": ..., "text": ...}``, :func:`base_vehicle`), ``params`` (the
-        :data:`BIKE_FIELDS` [m], [rad], [kg]), ``battery`` (``battery_m`` [kg],
-        ``battery_x``, ``battery_z`` [m]), ``hubs`` (mass [kg] and ``Ixx``, ``Iyy``
-        [kg m^2] per wheel), ``model`` (``"whipple"``, ``"extended"`` or ``"rigid"``),
-        ``v_min``, ``v_max`` [m/s] (``0 <= v_min < v_max <= V_LIMIT``), ``tyre``,
-        ``compliance`` and ``c_delta`` [N m s/rad]. Numbers may be strings; absent values
-        are the defaults (the vehicle's own parts, 0-25 m/s).
+        The form's state, as for :func:`parse`.
 
     Returns
     -------
@@ -706,14 +743,7 @@ def export_csv(state: Mapping[str, Any]) -> str:
     Parameters
     ----------
     state : Mapping[str, Any]
-        The form's state as the browser sends it (JSON object): ``bike`` (``{"name": ...}``
-        or ``{"filename": ..., "text": ...}``, :func:`base_vehicle`), ``params`` (the
-        :data:`BIKE_FIELDS` [m], [rad], [kg]), ``battery`` (``battery_m`` [kg],
-        ``battery_x``, ``battery_z`` [m]), ``hubs`` (mass [kg] and ``Ixx``, ``Iyy``
-        [kg m^2] per wheel), ``model`` (``"whipple"``, ``"extended"`` or ``"rigid"``),
-        ``v_min``, ``v_max`` [m/s] (``0 <= v_min < v_max <= V_LIMIT``), ``tyre``,
-        ``compliance`` and ``c_delta`` [N m s/rad]. Numbers may be strings; absent values
-        are the defaults (the vehicle's own parts, 0-25 m/s).
+        The form's state, as for :func:`parse`.
 
     Returns
     -------

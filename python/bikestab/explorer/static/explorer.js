@@ -1,77 +1,77 @@
-// bikestab explorer: collects the form, posts it to /api/compute, draws the answer.
-// One request in flight at a time; a change made meanwhile is sent when it returns
-// (the latest state always wins, nothing queues up).
+// bikestab explorer: builds its controls from /api/defaults, posts the form to
+// /api/compute, draws the answer. One request in flight at a time; a change made
+// meanwhile is sent when it returns (the latest state always wins, nothing queues up).
+// Mode colours and line styles come from the server (bikestab.style), never from here.
 "use strict";
 
-const FIELDS = {
-  speeds: [["v_min", "v_min [m/s]"], ["v_max", "v_max [m/s]"]],
-  geometry: [["w", "wheelbase w [m]"], ["c", "trail c [m]"], ["lam", "steer tilt lam [rad]"]],
-  masses: [["mR", "rear wheel mR [kg]"], ["mB", "rear frame + rider mB [kg]"],
-           ["mH", "front frame mH [kg]"], ["mF", "front wheel mF [kg]"]],
-  battery: [["battery_m", "mass [kg]"], ["battery_x", "x [m] (forward)"], ["battery_z", "z [m] (down)"]],
-  hubs: [["hub_rear_m", "rear: mass [kg]"], ["hub_front_m", "front: mass [kg]"],
-         ["hub_rear_Ixx", "rear: Ixx [kg m²]"], ["hub_front_Ixx", "front: Ixx [kg m²]"],
-         ["hub_rear_Iyy", "rear: Iyy [kg m²]"], ["hub_front_Iyy", "front: Iyy [kg m²]"]],
-  tyre: [["C_alpha", "C_alpha [1/rad]"], ["C_gamma", "C_gamma [1/rad]"],
-         ["C_Malpha", "C_Malpha [m/rad]"], ["C_Mgamma", "C_Mgamma [m/rad]"],
-         ["C_Mx", "C_Mx [m/rad]"], ["sigma_alpha", "sigma_alpha [m]"],
-         ["sigma_gamma", "sigma_gamma [m] (blank: 0.1 sigma_alpha)"], ["c_delta", "steer damper c_delta [N m s/rad]"]],
-  compliance: [["k_beta", "k_beta [N m/rad]"], ["c_beta", "c_beta [N m s/rad]"], ["h_beta", "h_beta [m]"]],
-};
-
-let bikeSource = { name: "benchmark" };
+let CONTROLS = [], STYLES = {}, bikeSource = { name: "benchmark" };
 let inFlight = false, dirty = false, seq = 0;
+const GROUP_OF_STATE = { tyre: "tyre", compliance: "compliance", battery: "battery", hubs: "hubs" };
 
 const $ = (id) => document.getElementById(id);
-const val = (key) => $("f-" + key).value;
+// A value as shown: 6 significant digits, no float noise (0.13614400000000002 -> 0.136144).
+const shown = (x) => (x === null || x === undefined || x === "" ? "" : String(Number(Number(x).toPrecision(6))));
 
-function buildControls() {
-  for (const [group, fields] of Object.entries(FIELDS)) {
-    const box = $(group);
-    for (const [key, label] of fields) {
-      const div = document.createElement("div");
-      div.className = "field";
-      div.innerHTML = `<label for="f-${key}">${label}</label>` +
-        `<input id="f-${key}" name="${key}" inputmode="decimal">` +
-        `<span class="hint" id="h-${key}"></span><span class="err" id="e-${key}"></span>`;
-      box.appendChild(div);
-    }
+function buildControls(table) {
+  const box = $("groups");
+  for (const [gid, title] of table.groups) {
+    const det = document.createElement("details");
+    det.id = "g-" + gid;
+    det.open = gid === "geometry";
+    det.innerHTML = `<summary>${title}</summary><span class="err" id="e-${gid}"></span>`;
+    box.appendChild(det);
+  }
+  for (const c of table.controls) {
+    const div = document.createElement("div");
+    div.className = "field";
+    const unit = c.unit ? ` [${c.unit}]` : "";
+    div.innerHTML = `<label for="f-${c.key}">${c.label}${unit} <span class="hint" id="h-${c.key}"></span></label>` +
+      `<div class="ctl"><input type="range" id="s-${c.key}" aria-label="${c.key} slider">` +
+      `<input type="number" step="any" id="f-${c.key}" name="${c.key}"></div><span class="err" id="e-${c.key}"></span>`;
+    $("g-" + c.group).appendChild(div);
+  }
+  $("e-hub_rear") || $("g-hubs").insertAdjacentHTML("beforeend", '<span class="err" id="e-hub_rear"></span><span class="err" id="e-hub_front"></span>');
+}
+
+// The number field shows a rounded value and keeps the exact one: an untouched field sends
+// the exact value, so the benchmark stays the benchmark.
+function setValue(key, v) {
+  const el = $("f-" + key);
+  if (!el) return;
+  el.value = shown(v);
+  el.dataset.exact = v === null || v === undefined ? "" : String(v);
+  el.dataset.shown = el.value;
+  const s = $("s-" + key);
+  if (s && el.value !== "") s.value = el.value;
+}
+
+function setRanges(ranges) {
+  for (const [key, [lo, hi, step]] of Object.entries(ranges || {})) {
+    const s = $("s-" + key);
+    if (!s) continue;
+    s.min = lo; s.max = hi; s.step = step;
+    if ($("f-" + key).value !== "") s.value = $("f-" + key).value;
   }
 }
 
-function setValues(values) {
-  for (const [k, v] of Object.entries(values)) {
-    const el = $("f-" + k);
-    if (el) el.value = v === null || v === undefined ? "" : String(v);
-  }
-  lamHint();
+function read(key) {
+  const el = $("f-" + key);
+  return el.value === el.dataset.shown ? el.dataset.exact : el.value;
 }
 
 function lamHint() {
-  const lam = parseFloat(val("lam"));
+  const lam = parseFloat(read("lam"));
   $("h-lam").textContent = Number.isFinite(lam) ? `= ${(lam * 180 / Math.PI).toFixed(2)}°` : "";
 }
 
-function group(fields) {
-  const out = {};
-  for (const [k] of fields) out[k] = val(k);
-  return out;
-}
-
 function state() {
-  const tyre = group(FIELDS.tyre);
-  const c_delta = tyre.c_delta;
-  delete tyre.c_delta;
-  return {
-    bike: bikeSource,
-    model: val("model"),
-    v_min: val("v_min"), v_max: val("v_max"),
-    params: { ...group(FIELDS.geometry), ...group(FIELDS.masses) },
-    battery: group(FIELDS.battery),
-    hubs: group(FIELDS.hubs),
-    tyre, c_delta,
-    compliance: group(FIELDS.compliance),
-  };
+  const out = { bike: bikeSource, model: $("f-model").value, v_min: read("v_min"), v_max: read("v_max"),
+                params: {}, battery: {}, hubs: {}, tyre: {}, compliance: {} };
+  for (const c of CONTROLS) {
+    if (c.key === "c_delta") out.c_delta = read("c_delta");
+    else (out[GROUP_OF_STATE[c.group]] || out.params)[c.key] = read(c.key);
+  }
+  return out;
 }
 
 function showErrors(errors) {
@@ -81,16 +81,20 @@ function showErrors(errors) {
     const el = $("e-" + key) || $("e-form");
     el.textContent = msg;
     const input = $("f-" + key);
-    if (input) input.classList.add("invalid");
+    if (input) {
+      input.classList.add("invalid");
+      const det = input.closest("details");
+      if (det) det.open = true;
+    }
   }
 }
 
 function modelVisibility() {
-  const m = val("model");
-  $("g-tyre").classList.toggle("off", m === "whipple");
-  $("g-compliance").classList.toggle("off", m !== "extended");
-  for (const el of document.querySelectorAll("#g-tyre input")) el.disabled = m === "whipple";
-  for (const el of document.querySelectorAll("#g-compliance input")) el.disabled = m !== "extended";
+  const m = $("f-model").value;
+  for (const [gid, on] of [["tyre", m !== "whipple"], ["steering", m !== "whipple"], ["compliance", m === "extended"]]) {
+    $("g-" + gid).classList.toggle("off", !on);
+    for (const el of $("g-" + gid).querySelectorAll("input")) el.disabled = !on;
+  }
 }
 
 function f64(b64) {
@@ -100,20 +104,20 @@ function f64(b64) {
   return new Float64Array(bytes.buffer);
 }
 
-// One line per tracked curve of the Sweep, coloured by its mode label (r.labels); the
-// frequency of a complex pair is drawn once (its +Im member). Lines with fixed axis
-// ranges draw several times faster than thousands of SVG markers.
-const MODE_COLOURS = { weave: "#1f77b4", capsize: "#d62728", castering: "#7f7f7f", wobble: "#9467bd" };
-
-function modeColour(label) {
-  return MODE_COLOURS[label] || "#2ca02c";
+function rgba(hex, a) {
+  const n = parseInt(hex.slice(1), 16);
+  return `rgba(${n >> 16},${(n >> 8) & 255},${n & 255},${a})`;
 }
 
+const modeColour = (mode) => (STYLES[String(mode).split("_")[0]] || STYLES.other).colour;
+
+// One line per tracked curve of the Sweep in its mode's colour and dash (r.styles), one
+// legend entry per mode (below the plot, off the data); the frequency of a complex pair is
+// drawn once (its +Im member).
 function draw(r) {
   const v = f64(r.speeds), re = f64(r.real), fr = f64(r.frequency);
   const n = r.n_speeds, k = r.n_eigenvalues;
-  const labels = r.labels || [];
-  const reTraces = [], frTraces = [];
+  const reTraces = [], frTraces = [], seen = new Set(), seenF = new Set();
   let fmax = 1;
   for (let j = 0; j < k; j++) {
     const reCol = new Float64Array(n), frCol = new Float64Array(n);
@@ -122,50 +126,79 @@ function draw(r) {
       frCol[i] = fr[i * k + j];
       if (Number.isFinite(frCol[i]) && frCol[i] > fmax) fmax = frCol[i];
     }
-    const label = labels[j] || "";
-    const colour = modeColour(label);
-    reTraces.push({ x: v, y: reCol, type: "scatter", mode: "lines", name: label, line: { width: 1.6, color: colour },
-      hovertemplate: `${label}<br>v=%{x:.3f} m/s<br>Re=%{y:.4f} 1/s<extra></extra>` });
+    const label = r.labels[j], st = r.styles[j];
+    const line = { width: 1.8, color: st.colour, dash: st.dash };
+    reTraces.push({ x: v, y: reCol, type: "scatter", mode: "lines", name: label, legendgroup: label,
+      showlegend: !seen.has(label), line,
+      hovertemplate: `${label}<br>v = %{x:.3f} m/s<br>Re λ = %{y:.4f} 1/s<extra></extra>` });
+    seen.add(label);
     if (frCol.some(Number.isFinite)) {
       frTraces.push({ x: v, y: frCol, type: "scatter", mode: "lines", connectgaps: false, name: label,
-        line: { width: 1.6, color: colour }, hovertemplate: `${label}<br>v=%{x:.3f} m/s<br>f=%{y:.3f} Hz<extra></extra>` });
+        legendgroup: label, showlegend: !seenF.has(label), line,
+        hovertemplate: `${label}<br>v = %{x:.3f} m/s<br>f = %{y:.3f} Hz<extra></extra>` });
+      seenF.add(label);
     }
   }
-  const bands = r.stable_intervals.map(([a, b]) => ({
-    type: "rect", xref: "x", yref: "paper", x0: a, x1: b, y0: 0, y1: 1,
-    fillcolor: "rgba(40,160,60,0.15)", line: { width: 0 }, layer: "below",
+  const band = rgba(STYLES.self_stable.colour, 0.16);
+  const shapes = r.stable_intervals.map(([a, b]) => ({
+    type: "rect", xref: "x", yref: "paper", x0: a, x1: b, y0: 0, y1: 1, fillcolor: band, line: { width: 0 }, layer: "below",
   }));
-  const lines = r.changes.map((c) => ({
-    type: "line", xref: "x", yref: "paper", x0: c.speed, x1: c.speed, y0: 0, y1: 1,
-    line: { dash: "dash", width: 1, color: c.crossing === "stabilises" ? "#1a7f37" : "#c00" },
-  }));
+  const notes = [];
+    for (const c of r.changes) {
+    const colour = modeColour(c.mode);
+    shapes.push({ type: "line", xref: "x", yref: "paper", x0: c.speed, x1: c.speed, y0: 0, y1: 1,
+                  line: { dash: "dot", width: 1.2, color: colour } });
+    const right = c.speed > v[0] + 0.6 * (v[n - 1] - v[0]);
+    notes.push({ x: c.speed, y: 1, xref: "x", yref: "paper", yanchor: "bottom", xanchor: right ? "right" : "left", showarrow: false,
+                 text: `${c.mode} ${c.speed.toFixed(2)} m/s`, font: { size: 11, color: colour } });
+  }
   const span = [v[0], v[n - 1]];
-  const common = { margin: { l: 60, r: 10, t: 30, b: 40 }, showlegend: false, shapes: [...bands, ...lines],
-                   uirevision: "keep-zoom" };
+  const legend = { orientation: "h", x: 0, y: -0.2, yanchor: "top", font: { size: 11 } };
+  const common = { margin: { l: 55, r: 10, t: 22, b: 80 }, showlegend: true, legend, shapes, annotations: notes,
+                   uirevision: "keep-zoom", hovermode: "closest" };
+  const cfg = { responsive: true, displaylogo: false };
+  $("t-real").textContent = `${r.bike_name}, ${r.model} model: real parts of the eigenvalues (self-stable speeds shaded)`;
   Plotly.react("plot-real", reTraces, {
-    ...common, title: { text: `${r.bike_name}, ${r.model}: real parts (stable bands shaded)`, font: { size: 13 } },
-    xaxis: { range: span, title: { text: "speed v [m/s]" } },
+    ...common, xaxis: { range: span, title: { text: "speed v [m/s]", standoff: 4 } },
     yaxis: { range: [-30, 10], title: { text: "Re λ [1/s]" }, zeroline: true },
-  }, { responsive: true, displaylogo: false });
+  }, cfg);
   Plotly.react("plot-freq", frTraces, {
-    ...common, title: { text: "damped natural frequencies |Im λ|/2π", font: { size: 13 } },
-    xaxis: { range: span, title: { text: "speed v [m/s]" } },
+    ...common, xaxis: { range: span, title: { text: "speed v [m/s]", standoff: 4 } },
     yaxis: { range: [0, Math.min(fmax, 60) * 1.05], title: { text: "frequency [Hz]" } },
-  }, { responsive: true, displaylogo: false });
+  }, cfg);
+}
+
+// The side view (r.outline: circles, polylines and mass points in m, y up) as SVG.
+function drawOutline(o) {
+  const svg = $("drawing"), xs = [], ys = [];
+  for (const c of o.circles) { xs.push(c.x - c.r, c.x + c.r); ys.push(c.y + c.r); }
+  for (const l of o.lines) for (const [x, y] of l.points) { xs.push(x); ys.push(y); }
+  for (const m of o.masses) { xs.push(m.x); ys.push(m.y); }
+  const x0 = Math.min(...xs) - 0.05, x1 = Math.max(...xs) + 0.05, y1 = Math.max(...ys) + 0.12;
+  svg.setAttribute("viewBox", `${x0} ${-y1} ${x1 - x0} ${y1 + 0.05}`);
+  const sw = 0.012 * (x1 - x0) / 1.6, mmax = Math.max(...o.masses.map((m) => m.m));
+  const style = { ground: `stroke="#999" stroke-width="${sw}"`,
+                  "steer axis": `stroke="#555" stroke-width="${sw * 0.7}" stroke-dasharray="${4 * sw} ${2 * sw}"` };
+  let html = "";
+  for (const c of o.circles) html += `<circle cx="${c.x}" cy="${-c.y}" r="${c.r}" fill="none" stroke="#333" stroke-width="${sw * 1.5}"><title>${c.name}</title></circle>`;
+  for (const l of o.lines) {
+    const pts = l.points.map(([x, y]) => `${x},${-y}`).join(" ");
+    html += `<polyline points="${pts}" fill="none" ${style[l.name] || `stroke="#333" stroke-width="${sw * 1.3}"`}><title>${l.name}</title></polyline>`;
+  }
+  for (const m of o.masses) {
+    const rad = 0.09 * Math.sqrt(m.m / mmax) * (x1 - x0) / 1.6 + sw;
+    html += `<circle cx="${m.x}" cy="${-m.y}" r="${rad}" fill="#555" fill-opacity="0.55"><title>${m.name}: ${shown(m.m)} kg at x = ${shown(m.x)} m, height ${shown(m.y)} m</title></circle>`;
+  }
+  svg.innerHTML = html;
 }
 
 function showNumbers(r) {
   $("r-weave").textContent = r.text.weave_speed;
   $("r-capsize").textContent = r.text.capsize_speed;
-  $("r-changes").textContent = r.changes.length
-    ? r.changes.map((c) => `${c.text} (${c.kind}${c.kind === "oscillatory" ? ", " + c.frequency_hz.toFixed(3) + " Hz" : ""})`).join("; ")
-    : "none in range";
-  $("r-stable-range").textContent = r.text.stable_range;
+  $("r-stable-interval").textContent = r.text.stable_interval;
+  $("r-changes").textContent = r.changes.length ? r.changes.map((c) => c.text).join("; ") : "none in range";
   $("r-vehicle").textContent = r.text.vehicle;
-  for (const key of ["weave_area", "capsize_area", "wobble_area", "self_stability_area", "self_stability_range"]) {
-    const x = r.indexes[key];
-    $("i-" + key).textContent = x === null || x === undefined ? "no such mode" : x.toPrecision(8);
-  }
+  for (const [key, text] of Object.entries(r.text.indexes)) $("i-" + key).textContent = text;
 }
 
 async function recompute() {
@@ -181,6 +214,7 @@ async function recompute() {
     showErrors(r.errors);
     if (r.ok) {
       draw(r);
+      drawOutline(r.outline);
       showNumbers(r);
       $("status").textContent = `server ${r.compute_ms.toFixed(1)} ms, ` +
         `answer after ${(t1 - t0).toFixed(0)} ms, drawn after ${(performance.now() - t0).toFixed(0)} ms`;
@@ -197,6 +231,12 @@ async function recompute() {
   }
 }
 
+function fill(r) {
+  for (const [k, v] of Object.entries({ ...r.params, ...r.tyre, ...r.compliance, c_delta: r.c_delta })) setValue(k, v);
+  setRanges(r.ranges);
+  lamHint();
+}
+
 async function loadBike(source) {
   const resp = await fetch("/api/bike", {
     method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify({ bike: source }),
@@ -204,8 +244,7 @@ async function loadBike(source) {
   const r = await resp.json();
   if (!r.ok) { showErrors(r.errors); return false; }
   bikeSource = source;
-  // The vehicle's own tyre, compliance and damper become the controls' values.
-  setValues({ ...r.params, ...r.tyre, ...r.compliance, c_delta: r.c_delta });
+  fill(r);  // the vehicle's own tyre, compliance and damper become the controls' values
   return r;
 }
 
@@ -232,17 +271,23 @@ async function download(kind) {
 }
 
 async function init() {
-  buildControls();
   const d = await (await fetch("/api/defaults")).json();
+  CONTROLS = d.controls.controls;
+  STYLES = d.styles;
+  buildControls(d.controls);
   const sel = $("f-bike");
   for (const name of d.bikes) sel.add(new Option(name, name, name === d.bike, name === d.bike));
-  setValues({ ...d.params, ...d.tyre, ...d.compliance, ...d.battery, ...d.hubs,
-              c_delta: d.c_delta, v_min: d.v_min, v_max: d.v_max });
+  fill(d);
+  for (const [k, v] of Object.entries({ ...d.battery, ...d.hubs, v_min: d.v_min, v_max: d.v_max })) setValue(k, v);
+  setRanges(d.ranges);
   $("f-model").value = d.model;
   modelVisibility();
-  for (const el of document.querySelectorAll("#controls input:not([type=file])")) {
-    el.addEventListener("input", () => { if (el.id === "f-lam") lamHint(); recompute(); });
+  for (const c of CONTROLS) {
+    const f = $("f-" + c.key), s = $("s-" + c.key);
+    f.addEventListener("input", () => { if (f.value !== "" && Number.isFinite(+f.value)) s.value = f.value; if (c.key === "lam") lamHint(); recompute(); });
+    s.addEventListener("input", () => { f.value = shown(s.value); if (c.key === "lam") lamHint(); recompute(); });
   }
+  for (const key of ["v_min", "v_max"]) $("f-" + key).addEventListener("input", recompute);
   $("f-model").addEventListener("change", () => { modelVisibility(); recompute(); });
   sel.addEventListener("change", async () => {
     for (const o of [...sel.options]) if (o.value === "__upload__") o.remove();
