@@ -76,7 +76,8 @@ def test_a_200_mb_body_is_refused_early(server):
     assert sent < 50 * MB
     # No Content-Length (chunked): counted while it streams, refused past the limit.
     chunk = b" " * MB
-    answer, sent = _push(port, head + b"Transfer-Encoding: chunked\r\n\r\n", b"%x\r\n%s\r\n" % (len(chunk), chunk), 200 * MB)
+    framed = b"%x\r\n%s\r\n" % (len(chunk), chunk)
+    answer, sent = _push(port, head + b"Transfer-Encoding: chunked\r\n\r\n", framed, 200 * MB)
     assert answer.startswith(b"HTTP/1.1 413 ")
     assert sent < 50 * MB
     assert _peak_mb(server.proc.pid) - before < 40
