@@ -14,6 +14,11 @@ def weave_text(bike: Bicycle) -> str:
     return format_speed(Whipple(bike).critical_speeds().weave_speed)
 
 
+def open_groups(page) -> None:
+    """Unfold every group of controls (all but the geometry start folded)."""
+    page.evaluate("document.querySelectorAll('#groups details').forEach((d) => { d.open = true; })")
+
+
 def test_trail_changes_the_weave_speed(page):
     bike = Bicycle.benchmark()
     expect(page.locator("#r-weave")).to_have_text(weave_text(bike))
@@ -27,6 +32,7 @@ def test_trail_changes_the_weave_speed(page):
 def test_negative_mass_shows_the_message(page):
     with pytest.raises(ValueError) as e:
         Bicycle.benchmark().replace(mB=-5)
+    open_groups(page)
     page.fill("#f-mB", "-5")
     expect(page.locator("#e-mB")).to_have_text(str(e.value))
     expect(page.locator("#f-mB")).to_have_class("invalid")
@@ -42,6 +48,7 @@ def test_negative_mass_shows_the_message(page):
 
 
 def test_download_toml_loads_back(page, tmp_path):
+    open_groups(page)
     page.fill("#f-c", "0.1")
     page.fill("#f-battery_m", "4")
     page.fill("#f-hub_rear_m", "3")
@@ -84,7 +91,8 @@ def test_extended_model(page):
     from bikestab import Bicycle, Extended
 
     area = Extended(Bicycle.benchmark()).indexes(0.0, 25.0).weave_area
-    expect(page.locator("#i-weave_area")).to_have_text(f"{area:.8g}")
+    expect(page.locator("#i-weave_area")).to_have_text(f"{area:.6g} 1/s × m/s")
+    open_groups(page)
     page.fill("#f-k_beta", "-1")
     expect(page.locator("#e-k_beta")).to_have_text("k_beta = -1: must be > 0")
 
@@ -98,6 +106,6 @@ def test_a_vehicle_fills_its_own_tyre_and_says_so(page):
     expect(page.locator("#r-vehicle")).to_contain_text("tyres: nominal (Doria & Roa 2017)")
     page.select_option("#f-bike", "electra_glide")
     own = Vehicle.named("electra_glide")
-    expect(page.locator("#f-C_alpha")).to_have_value(str(own.tyre.C_alpha))
-    expect(page.locator("#f-c_delta")).to_have_value(str(own.c_delta))
+    expect(page.locator("#f-C_alpha")).to_have_value(f"{own.tyre.C_alpha:.6g}")  # shown rounded
+    expect(page.locator("#f-c_delta")).to_have_value(f"{own.c_delta:.6g}")
     expect(page.locator("#r-vehicle")).to_contain_text("tyres: from electra_glide; compliance: from electra_glide")

@@ -158,12 +158,13 @@ function draw(r) {
                    uirevision: "keep-zoom", hovermode: "closest" };
   const cfg = { responsive: true, displaylogo: false };
   $("t-real").textContent = `${r.bike_name}, ${r.model} model: real parts of the eigenvalues (self-stable speeds shaded)`;
+  $("t-freq").textContent = "damped natural frequencies |Im λ|/2π (modes as in the legend above)";
   Plotly.react("plot-real", reTraces, {
     ...common, xaxis: { range: span, title: { text: "speed v [m/s]", standoff: 4 } },
     yaxis: { range: [-30, 10], title: { text: "Re λ [1/s]" }, zeroline: true },
   }, cfg);
   Plotly.react("plot-freq", frTraces, {
-    ...common, xaxis: { range: span, title: { text: "speed v [m/s]", standoff: 4 } },
+    ...common, showlegend: false, margin: { ...common.margin, b: 40 }, xaxis: { range: span, title: { text: "speed v [m/s]", standoff: 4 } },
     yaxis: { range: [0, Math.min(fmax, 60) * 1.05], title: { text: "frequency [Hz]" } },
   }, cfg);
 }
