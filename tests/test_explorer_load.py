@@ -157,5 +157,8 @@ def test_a_full_pool_says_busy(monkeypatch):
     async def _status(coro):
         statuses.append((await coro).status_code)
 
-    anyio.run(main)
+    # In a thread of its own: the browser tests' Playwright keeps an event loop in this one.
+    runner = threading.Thread(target=anyio.run, args=(main,))
+    runner.start()
+    runner.join(30)
     assert sorted(statuses) == [200, 200, 200, 503, 503] and peak[0] == 2
