@@ -14,6 +14,8 @@ if os.environ.get("BIKESTAB_REQUIRE_BROWSER") != "1":
 
 from explorer_server import post, running_server  # noqa: E402
 
+from bikestab.bicycle import PARAMETER_NAMES  # noqa: E402
+
 
 @pytest.fixture(scope="module")
 def url():
@@ -41,14 +43,15 @@ def test_compute_and_errors(url):
     status, _, body = post(url + "/api/compute", None, raw=b"{not json")
     assert status == 400 and "not JSON" in json.loads(body)["errors"]["form"]
     assert post(url + "/api/compute", [1, 2])[0] == 400
-    assert post(url + "/api/compute", None, raw=b" " * (2 * 10**6 + 10))[0] == 400
+    # A body over the limit: tests/test_explorer_load.py (refused before it is read).
     assert get(url + "/healthz") == b"ok"  # still up
 
 
 def test_bike_endpoint(url):
     r = json.loads(post(url + "/api/bike", {"bike": {"name": "pista_rider"}})[2])
     assert r["ok"] and r["name"] == "pista_rider"
-    assert set(r["params"]) == {"w", "c", "lam", "mR", "mB", "mH", "mF"}
+    assert list(r["params"]) == list(PARAMETER_NAMES)  # all 26 have a control
+    assert r["ranges"]["mB"] == [19.1225, 191.225, 0.3]  # the slider spans mB / 4 to 2.5 mB
     bad = json.loads(post(url + "/api/bike", {"bike": {"name": "penny_farthing"}})[2])
     assert not bad["ok"] and "no bundled bicycle 'penny_farthing'" in bad["errors"]["bike"]
 
