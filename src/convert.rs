@@ -15,24 +15,36 @@ use pyo3::exceptions::{PyKeyError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// Bicycles from a `(n, 26)` float array in the order of `Bicycle::NAMES`, validated.
+/// Bicycles from a `(n, 26)` float array in the order of `Bicycle::NAMES`, validated; a
+/// `(n, 27)` array carries each set's `Bicycle::triangle_tolerance` \[kg m^2\] in its last
+/// column (measured inertias accepted within measurement error; 26 columns: 0).
 pub fn bicycles(params: &PyReadonlyArray2<'_, f64>) -> bikecore::Result<Vec<Bicycle>> {
     bicycles_of(params.as_array())
 }
 
 fn bicycles_of(a: ArrayView2<'_, f64>) -> bikecore::Result<Vec<Bicycle>> {
-    if a.ncols() != Bicycle::NAMES.len() {
+    let n = Bicycle::NAMES.len();
+    if a.ncols() != n && a.ncols() != n + 1 {
         return Err(BikestabError::Shape(format!(
-            "bicycle parameters must have shape (n, {}) in the order {}, got {:?}",
-            Bicycle::NAMES.len(),
+            "bicycle parameters must have shape (n, {n}) in the order {}, or (n, {}) with the \
+             triangle tolerance last, got {:?}",
             Bicycle::NAMES.join(", "),
+            n + 1,
             a.shape()
         )));
     }
     a.rows()
         .into_iter()
-        .map(|r| Bicycle::from_slice(&r.to_vec()))
+        .map(|r| bicycle_row(&r.to_vec()))
         .collect()
+}
+
+/// One bicycle from its 26 values, or 26 values and its triangle tolerance; validated.
+pub fn bicycle_row(row: &[f64]) -> bikecore::Result<Bicycle> {
+    match row.split_at_checked(Bicycle::NAMES.len()) {
+        Some((values, [tol])) => Bicycle::from_slice_with_tolerance(values, *tol),
+        _ => Bicycle::from_slice(row),
+    }
 }
 
 /// A `[[f64; C]; R]` as an ndarray.

@@ -67,7 +67,7 @@ impl PyExtendedModel {
         let (bike, front, rear) = (vec(&bike), vec(&front), vec(&rear));
         let compliance = compliance.as_ref().map(vec);
         attached(|| {
-            let b = Bicycle::from_slice(&bike)?;
+            let b = crate::convert::bicycle_row(&bike)?;
             let inner = extended_model(&b, &front, &rear, compliance.as_deref(), c_delta)?;
             Ok(Self { inner })
         })

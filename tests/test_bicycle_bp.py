@@ -21,6 +21,7 @@ from bicycleparameters.parameter_sets import Meijaard2007ParameterSet, Moore2019
 from scipy.optimize import linear_sum_assignment
 
 from bikestab import Bicycle, Extended, InvalidParameterError, Whipple
+from bikestab import eigenvalues as bikestab_eigenvalues
 from bikestab._bpcompat import TRIANGLE_K, triangle_violations, txt_value
 from bikestab.errors import ParameterFileWarning
 
@@ -33,16 +34,20 @@ SPEEDS = np.linspace(0.0, 10.0, 101)
 #: uncertainties warns about ufloats with std_dev == 0, which BP makes from "+/-0.0".
 ZERO_STD = "ignore:Using UFloat objects with std_dev==0:UserWarning"
 
-_WITHIN = "within measurement error, but the Rust core rejects every triangle violation (needs a relaxed flag)"
 #: The shipped files that do not load, and why (each raises InvalidParameterError).
 CANNOT_LOAD = {
-    "YellowBenchmark.txt": _WITHIN + " (front frame, 0.88 standard uncertainties)",
-    "YellowrevBenchmark.txt": _WITHIN + " (front frame, 1.4 standard uncertainties)",
     "BrowserBenchmark.txt": "rear frame violates I3 <= I1 + I2 by 5.2 standard uncertainties (> k = 3)",
     "benchmark-browser.yml": "the rear frame of BrowserBenchmark.txt, with no uncertainty given",
     "benchmark-extendedoptc.yml": "optimiser output: rear wheel IRyy = 4 IRxx (not a rigid body)",
     "benchmark-realizedopttwo.yml": "optimiser output: rear wheel IRyy = 4.97 IRxx (not a rigid body)",
     "principal-extendedoptf.yml": "optimiser output: rear wheel IRyy = 4 IRxx (not a rigid body)",
+}
+#: The shipped files whose inertias violate a triangle inequality within measurement error:
+#: they load with a warning naming the body, the inequality and its margin in standard
+#: uncertainties (Moore 2012's measured Yellow bicycle, front frame).
+WITHIN_ERROR = {
+    "YellowBenchmark.txt": ("front frame", "I3 <= I1 + I2", 0.884),
+    "YellowrevBenchmark.txt": ("front frame", "I3 <= I1 + I2", 1.36),
 }
 
 
@@ -89,10 +94,29 @@ def test_every_bp_txt_file_loads_with_bp_values_and_uncertainties(path):
     for name, value in bike.to_dict().items():
         assert value == pytest.approx(want[name].nominal_value, rel=1e-15, abs=0), name
         assert bike.uncertainty[name] == pytest.approx(want[name].std_dev, rel=1e-12, abs=0), name
+    triangle = [m for m in messages if "violate" in m]
+    messages = [m for m in messages if m not in triangle]
     extra = sorted(set(want) - set(bike.to_dict()))
     assert bool(extra) == bool(messages)
     for name in extra:
         assert name in messages[0]
+    _check_within_error(path.name, bike, triangle)
+
+
+def _check_within_error(filename, bike, triangle):
+    """A file of WITHIN_ERROR warns once, naming body, inequality and margin in sigmas, and
+    its bicycle carries the tolerance 3 u(margin) (the violation recomputed here)."""
+    if filename not in WITHIN_ERROR:
+        assert triangle == [] and bike.triangle_tolerance == 0.0
+        return
+    body, inequality, sigmas = WITHIN_ERROR[filename]
+    (message,) = triangle
+    assert body in message and inequality in message and f"{sigmas:.3g} x its combined" in message, message
+    assert "values unchanged" in message and "strict=True" in message
+    (t,) = triangle_violations(bike.to_dict(), bike.uncertainty)
+    assert t.margin / t.std == pytest.approx(sigmas, abs=5e-3)
+    assert bike.triangle_tolerance == pytest.approx(TRIANGLE_K * t.std, rel=1e-12)
+    assert t.margin < bike.triangle_tolerance
 
 
 @pytest.mark.parametrize("path", _marked(YML_FILES))
@@ -162,11 +186,11 @@ def test_triangle_margin_and_its_uncertainty():
     assert v.margin == pytest.approx(0.004, rel=1e-12)
     # margin = IRyy - 2 IRxx: u^2 = u(IRyy)^2 + 4 u(IRxx)^2
     assert v.std == pytest.approx(np.sqrt(0.002**2 + 4 * 0.001**2), rel=1e-12)
-    assert v.within and TRIANGLE_K == 3.0
+    assert v.within() and TRIANGLE_K == 3.0
     (v,) = triangle_violations(d, {"IRyy": 0.001})
-    assert not v.within  # 4 standard uncertainties
+    assert not v.within() and v.within(4.0 + 1e-9) and v.sigmas == pytest.approx(4.0)  # 4 standard uncertainties
     (v,) = triangle_violations(d, {})
-    assert not v.within  # no uncertainty stated: no tolerance
+    assert not v.within(1e9)  # no uncertainty stated: no tolerance
 
 
 def test_triangle_uncertainty_of_a_tilted_frame_matches_finite_differences():
@@ -184,18 +208,47 @@ def test_triangle_uncertainty_of_a_tilted_frame_matches_finite_differences():
     assert v.std == pytest.approx(want, rel=1e-6)
 
 
-def test_within_tolerance_says_so_and_strict_raises_as_today():
+def test_within_tolerance_loads_with_a_warning_and_strict_raises_as_today():
     yellow = APP_DATA / "bicycles/Yellow/Parameters/YellowBenchmark.txt"
-    with pytest.raises(InvalidParameterError, match=r"I3 <= I1 \+ I2 by 0.002317.*within measurement error") as e:
-        Bicycle.from_file(yellow)
-    assert e.value.field == "front frame inertia"
+    with pytest.warns(ParameterFileWarning, match=r"front frame .* violate I3 <= I1 \+ I2 by 0.002317 kg m\^2, 0.884 x"):
+        bike = Bicycle.from_file(yellow)
+    want = load_parameter_text_file(str(yellow))
+    assert all(bike[k] == want[k].nominal_value for k in bike.to_dict())  # never changed
+    # The tolerance travels with the bicycle into every model the core builds.
+    assert bike.core_row.shape == (1, 27) and bike.core_row[0, -1] == bike.triangle_tolerance
+    assert np.isfinite(Whipple(bike).critical_speeds().weave_speed)
+    assert Extended(bike).eigenvalues([5.0]).shape == (1, 12)
+    with pytest.warns(ParameterFileWarning, match="0.884 x"):  # every copy is checked again
+        assert bike.replace(c=0.07).triangle_tolerance == bike.triangle_tolerance
     with pytest.raises(InvalidParameterError, match="violate the triangle inequality: a principal moment") as e:
         Bicycle.from_file(yellow, strict=True)
-    assert "within measurement error" not in str(e.value)
-    # Browser's rear frame is 5.2 standard uncertainties out: the core's error, strict or not.
+    assert e.value.field == "front_frame (IHxx, IHyy, IHzz, IHxz) inertia"
+    # A tighter explicit tolerance (0.5 sigma) refuses it, naming the strict= that would accept it.
+    with pytest.raises(InvalidParameterError, match=r"0.884 x .*tolerance 0.5 x.*pass strict=0.9") as e:
+        Bicycle.from_file(yellow, strict=0.5)
+    assert e.value.field == "front frame inertia"
+    # The core refuses a row whose tolerance is smaller than the excess.
+    row = bike.core_row.copy()
+    row[0, -1] = 0.5 * 0.002317
+    with pytest.raises(InvalidParameterError, match="by more than the triangle tolerance"):
+        bikestab_eigenvalues(row, [5.0])
+    for bad in (0.0, -1.0, float("inf"), float("nan")):
+        with pytest.raises(InvalidParameterError, match="strict"):
+            Bicycle.from_file(yellow, strict=bad)
+    with pytest.raises(TypeError, match="strict"):
+        Bicycle.from_file(yellow, strict="yes")
+
+
+def test_browser_is_refused_unless_a_looser_tolerance_is_explicit():
     browser = APP_DATA / "bicycles/Browser/Parameters/BrowserBenchmark.txt"
-    with pytest.raises(InvalidParameterError, match="violate the triangle inequality: a principal moment"):
+    with pytest.raises(InvalidParameterError, match=r"rear frame .* 5.21 x .*tolerance 3 x.*pass strict=5.3") as e:
         Bicycle.from_file(browser)
+    assert e.value.field == "rear frame inertia" and e.value.value == pytest.approx(0.03, rel=1e-9)
+    with pytest.warns(ParameterFileWarning, match=r"rear frame .* 5.21 x .*tolerance 5.3 x"):
+        bike = Bicycle.from_file(browser, strict=5.3)
+    bp_bike = _bp_bicycle("Browser")
+    want, _ = bp_bike.eig(SPEEDS)
+    assert matched_error(np.asarray(Whipple(bike).eigenvalues(SPEEDS)), np.asarray(want)) < 1e-8
 
 
 # -- 2. BP objects and dicts ----------------------------------------------------------------

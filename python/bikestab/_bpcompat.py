@@ -12,11 +12,14 @@ from __future__ import annotations
 
 import math
 import re
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+
+from bikestab.errors import ParameterFileWarning, invalid
 
 #: Keys of BP's YAML files that describe the file, not the bicycle (ignored silently).
 BP_METADATA = frozenset({"parameterization", "parameters", "rider", "description"})
@@ -61,6 +64,34 @@ def txt_value(text: str) -> tuple[float, float | None]:
         raise ValueError(text)
     std = float(np.sqrt(np.sum(np.square(stds))) / len(stds)) if stds else None
     return float(np.mean(values)), std
+
+
+def parse_benchmark_txt(text: str, where: str) -> tuple[dict[str, float], dict[str, float]]:
+    """The values and standard uncertainties of a BP ``*Benchmark.txt`` file's text
+    (``name = value`` or ``name = value+/-u`` lines, ``#`` comments); ``where`` names the file
+    in errors."""
+    values: dict[str, float] = {}
+    stds: dict[str, float] = {}
+    for lineno, raw in enumerate(text.splitlines(), start=1):
+        line = raw.split("#", 1)[0].strip()
+        if not line:
+            continue
+        key, sep, rest = line.partition("=")
+        key, rest = key.strip(), rest.strip()
+        try:
+            if not sep or not key:
+                raise ValueError
+            value, std = txt_value(rest)
+        except ValueError:
+            raise ValueError(
+                f"{where}, line {lineno}: expected 'name = value' or 'name = value+/-uncertainty', got {raw!r}"
+            ) from None
+        if key in values:
+            raise ValueError(f"{where}, line {lineno}: {key} given twice")
+        values[key] = value
+        if std is not None:
+            stds[key] = std
+    return values, stds
 
 
 def is_ufloat(x: Any) -> bool:
@@ -134,15 +165,20 @@ class TriangleViolation:
     std: float
 
     @property
-    def within(self) -> bool:
-        return self.std > 0 and self.margin <= TRIANGLE_K * self.std
+    def sigmas(self) -> float:
+        """The margin in combined standard uncertainties (inf without an uncertainty)."""
+        return self.margin / self.std if self.std > 0 else math.inf
 
-    def describe(self) -> str:
+    def within(self, k: float = TRIANGLE_K) -> bool:
+        """Whether the margin is at most ``k`` combined standard uncertainties."""
+        return self.std > 0 and self.margin <= k * self.std
+
+    def describe(self, k: float = TRIANGLE_K) -> str:
         return (
             f"{self.body} ({', '.join(self.names)}): principal moments "
             f"({', '.join(f'{m:.6g}' for m in self.moments)}) violate {self.inequality} by "
-            f"{self.margin:.4g} kg m^2, {self.margin / self.std if self.std else math.inf:.3g} x its "
-            f"combined standard uncertainty {self.std:.4g} kg m^2 (tolerance {TRIANGLE_K:g} x)"
+            f"{self.margin:.4g} kg m^2, {self.sigmas:.3g} x its "
+            f"combined standard uncertainty {self.std:.4g} kg m^2 (tolerance {k:g} x)"
         )
 
 
@@ -211,3 +247,47 @@ def bp_object_values(obj: Any) -> tuple[Mapping[str, Any], str | None]:
         "from_bicycleparameters needs a bicycleparameters Bicycle (with benchmark parameters), "
         f"a parameter set that converts to Meijaard2007, or a parameter dict; got {type(obj).__name__}"
     )
+
+
+def triangle_tolerance(values: Mapping[str, float], std: Mapping[str, float], strict: bool | float, name: str) -> float:
+    """The triangle tolerance [kg m^2] a bicycle carries into the core's validation.
+
+    ``strict=True``: 0 (the core's check). ``strict=False`` (``k = TRIANGLE_K``) or a
+    number ``k > 0``: every violated inequality must lie within ``k`` combined standard
+    uncertainties of its margin; each one warns (:class:`ParameterFileWarning`, naming the
+    inequality and its margin in standard uncertainties) and the tolerance is the largest
+    ``k u(margin)``; a violation beyond it raises, saying which ``strict=`` would accept
+    it. Violations of inertias without uncertainties are left to the core's error. The
+    values are never changed.
+    """
+    if strict is True:
+        return 0.0
+    if strict is False:
+        k = TRIANGLE_K
+    else:
+        if isinstance(strict, bool) or not isinstance(strict, (int, float)):
+            raise TypeError(f"strict must be a bool or a number of standard uncertainties, got {strict!r}")
+        k = float(strict)
+        if not (0 < k < math.inf):
+            raise invalid("strict", strict, "True, False or a number k > 0", "strict: a tolerance of k > 0 standard uncertainties")
+    found = triangle_violations(values, std)
+    if not found or any(t.std == 0 for t in found):
+        return 0.0
+    for t in found:
+        if not t.within(k):
+            need = math.ceil(t.sigmas * 10) / 10
+            raise invalid(
+                t.body + " inertia",
+                t.margin,
+                f"a triangle violation within {k:g} standard uncertainties",
+                f"{t.describe(k)}: beyond the tolerance, so not accepted as measurement error; "
+                f"pass strict={need:g} (an explicit looser tolerance, in standard uncertainties) to load it "
+                "with a warning, or correct the inertias",
+            )
+    for t in found:
+        warnings.warn(
+            f"{name}: {t.describe(k)}: accepted as measurement error, values unchanged (strict=True refuses it)",
+            ParameterFileWarning,
+            stacklevel=4,
+        )
+    return max(k * t.std for t in found)

@@ -1,6 +1,8 @@
 """Type stubs of the compiled core (``src/``): conversion and error mapping only.
 
-Parameter arrays have shape ``(n, 26)`` in the order of :func:`bicycle_names`. Invalid
+Parameter arrays have shape ``(n, 26)`` in the order of :func:`bicycle_names`, or
+``(n, 27)`` with each set's triangle tolerance [kg m^2] last (``Bicycle::triangle_tolerance``:
+the excess over a triangle inequality accepted as measurement error). Invalid
 values and option strings raise :class:`InvalidParameterError` (a ``ValueError``) naming
 the field, its value and what is allowed; bad shapes raise ``ValueError``; solver
 failures and internal errors raise ``RuntimeError``. ``threads=None`` uses all cores

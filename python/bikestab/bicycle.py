@@ -90,13 +90,14 @@ class Bicycle:
         Standard uncertainties of some parameters (same units as the values, >= 0). A value
         that is an ``uncertainties`` number (``.nominal_value``, ``.std_dev``) gives its
         own. Kept, not used in any computation: :attr:`uncertainty`, ``to_dict(uncertainty=True)``.
-    strict : bool, optional
+    strict : bool or float, optional
         If False (default), inertias that violate a triangle inequality by no more than
         ``k = 3`` combined standard uncertainties of the inequality's margin (first-order
-        propagation of the stated uncertainties of the body's inertias) are reported as
-        measurement error: the core has no relaxed validation yet (``Bicycle::from_slice``
-        always checks), so such a set raises an error saying so instead of loading with a
-        :class:`~bikestab.errors.ParameterFileWarning`. If True, the core's error as is.
+        propagation of the stated uncertainties of the body's inertias) load as
+        measurement error, unchanged, with a :class:`~bikestab.errors.ParameterFileWarning`
+        naming the inequality and its margin; the bicycle carries that tolerance
+        (:attr:`triangle_tolerance`) into every validation of the core. A number ``k``:
+        the same with ``k`` standard uncertainties. True: no violation is accepted.
 
     Raises
     ------
@@ -114,14 +115,14 @@ class Bicycle:
     0.06
     """
 
-    __slots__ = ("_uncertainty", "_values", "name")
+    __slots__ = ("_triangle_tolerance", "_uncertainty", "_values", "name")
 
     def __init__(
         self,
         values: Mapping[str, Any],
         name: str = "bicycle",
         uncertainty: Mapping[str, float] | None = None,
-        strict: bool = False,
+        strict: bool | float = False,
     ) -> None:
         values, stds = _bp.split_ufloats(values)
         missing = [k for k in PARAMETER_NAMES if k not in values]
@@ -140,24 +141,10 @@ class Bicycle:
         neg = [k for k, v in stds.items() if not (v >= 0 and np.isfinite(v))]
         if neg:
             raise invalid(f"uncertainty[{neg[0]!r}]", stds[neg[0]], "a finite standard uncertainty >= 0")
-        if not strict:
-            within = [
-                t for t in _bp.triangle_violations(dict(zip(PARAMETER_NAMES, vals, strict=True)), stds) if t.within
-            ]
-            if within:
-                # Within measurement error: this would load with a ParameterFileWarning, but the
-                # Rust core rejects every violation and has no relaxed validation flag yet.
-                raise invalid(
-                    within[0].body + " inertia",
-                    within[0].margin,
-                    "the triangle inequalities",
-                    f"{within[0].describe()}: within measurement error, but bikestab's core "
-                    "validation cannot be relaxed yet (it rejects every triangle violation), so this "
-                    "set cannot be loaded; pass strict=True for the core's own error",
-                )
-        _core.validate_bicycles(vals.reshape(1, -1))
-        vals.flags.writeable = False
+        self._triangle_tolerance = _bp.triangle_tolerance(dict(zip(PARAMETER_NAMES, vals, strict=True)), stds, strict, name)
         self._values = vals
+        _core.validate_bicycles(self.core_row)
+        vals.flags.writeable = False
         self._uncertainty = {k: stds[k] for k in PARAMETER_NAMES if k in stds}
         self.name = name
 
@@ -169,7 +156,7 @@ class Bicycle:
         name: str | None = None,
         *,
         uncertainty: Mapping[str, float] | None = None,
-        strict: bool = False,
+        strict: bool | float = False,
         extra: str = "error",
     ) -> Bicycle:
         """Build from flat benchmark names or the nested TOML layout.
@@ -228,7 +215,7 @@ class Bicycle:
         return cls(flat, name=name or str(params.get("name", "bicycle")), uncertainty=stds, strict=strict)
 
     @classmethod
-    def from_bicycleparameters(cls, obj: Any, name: str | None = None, *, strict: bool = False) -> Bicycle:
+    def from_bicycleparameters(cls, obj: Any, name: str | None = None, *, strict: bool | float = False) -> Bicycle:
         """Build from a BicycleParameters object or parameter dict.
 
         Parameters
@@ -317,7 +304,7 @@ class Bicycle:
         return cls._from_toml_text(path.read_text(encoding="utf-8"), f"bundled {name}", name)
 
     @classmethod
-    def from_file(cls, path: str | Path, *, strict: bool = False) -> Bicycle:
+    def from_file(cls, path: str | Path, *, strict: bool | float = False) -> Bicycle:
         """Read a parameter file.
 
         Parameters
@@ -372,7 +359,7 @@ class Bicycle:
         raise ValueError(f"{p}: unknown parameter file type {suffix!r} (use .toml, .yml or .txt)")
 
     @classmethod
-    def _from_toml_text(cls, text: str, where: str, default_name: str, strict: bool = False) -> Bicycle:
+    def _from_toml_text(cls, text: str, where: str, default_name: str, strict: bool | float = False) -> Bicycle:
         doc = parse_toml(text, where)
         try:
             return cls.from_dict(doc, name=str(doc.get("name", default_name)), strict=strict)
@@ -380,7 +367,7 @@ class Bicycle:
             raise _located(e, where) from None
 
     @classmethod
-    def _from_yaml_text(cls, text: str, where: str, default_name: str, strict: bool = False) -> Bicycle:
+    def _from_yaml_text(cls, text: str, where: str, default_name: str, strict: bool | float = False) -> Bicycle:
         import yaml
 
         try:
@@ -397,28 +384,8 @@ class Bicycle:
             raise _located(e, where) from None
 
     @classmethod
-    def _from_benchmark_txt(cls, text: str, where: str, default_name: str, strict: bool = False) -> Bicycle:
-        values: dict[str, float] = {}
-        stds: dict[str, float] = {}
-        for lineno, raw in enumerate(text.splitlines(), start=1):
-            line = raw.split("#", 1)[0].strip()
-            if not line:
-                continue
-            key, sep, rest = line.partition("=")
-            key, rest = key.strip(), rest.strip()
-            try:
-                if not sep or not key:
-                    raise ValueError
-                value, std = _bp.txt_value(rest)
-            except ValueError:
-                raise ValueError(
-                    f"{where}, line {lineno}: expected 'name = value' or 'name = value+/-uncertainty', got {raw!r}"
-                ) from None
-            if key in values:
-                raise ValueError(f"{where}, line {lineno}: {key} given twice")
-            values[key] = value
-            if std is not None:
-                stds[key] = std
+    def _from_benchmark_txt(cls, text: str, where: str, default_name: str, strict: bool | float = False) -> Bicycle:
+        values, stds = _bp.parse_benchmark_txt(text, where)
         try:
             flat = _drop_extra({k: v for k, v in values.items() if k not in _IGNORED_KEYS}, where)
             return cls(flat, name=default_name, uncertainty={k: v for k, v in stds.items() if k in flat}, strict=strict)
@@ -439,6 +406,17 @@ class Bicycle:
         ndarray of float, shape (26,), read-only.
         """
         return self._values
+
+    @property
+    def triangle_tolerance(self) -> float:
+        """The excess over a triangle inequality [kg m^2] accepted as measurement error (0: none)."""
+        return self._triangle_tolerance
+
+    @property
+    def core_row(self) -> np.ndarray:
+        """The parameter row of the core: ``(1, 26)``, or ``(1, 27)`` with :attr:`triangle_tolerance` last."""
+        t = self._triangle_tolerance
+        return self._values.reshape(1, -1) if t == 0 else np.append(self._values, t).reshape(1, -1)
 
     @property
     def uncertainty(self) -> dict[str, float]:
@@ -580,7 +558,7 @@ class Bicycle:
             if len(tensor) != 4:
                 raise ValueError("inertia must be (Ixx, Iyy, Izz, Ixz)")
         values = _core.design_add_mass(
-            self._values.reshape(1, -1), body, _as_float("m", m), _as_float("x", x), _as_float("z", z), tensor
+            self.core_row, body, _as_float("m", m), _as_float("x", x), _as_float("z", z), tensor
         )
         return self._changed(values)
 
@@ -620,7 +598,7 @@ class Bicycle:
         6.0
         """
         values = _core.design_add_hub_motor(
-            self._values.reshape(1, -1),
+            self.core_row,
             wheel,
             _as_float("m", m),
             _as_float("Ixx", Ixx),
@@ -750,8 +728,9 @@ def as_parameter_array(bikes: Any) -> np.ndarray:
 
     Returns
     -------
-    ndarray of float, shape (n_bikes, 26)
-        C-contiguous parameters [SI units] (not validated here).
+    ndarray of float, shape (n_bikes, 26) or (n_bikes, 27)
+        C-contiguous parameters [SI units] (not validated here); 27 columns when a
+        bicycle carries a :attr:`Bicycle.triangle_tolerance` (its last column).
 
     Raises
     ------
@@ -766,7 +745,7 @@ def as_parameter_array(bikes: Any) -> np.ndarray:
     [[1.02, 0.06, 0.3142], [1.02, 0.08, 0.3142]]
     """
     if isinstance(bikes, Bicycle):
-        return bikes.values.reshape(1, -1)
+        return bikes.core_row
     if isinstance(bikes, Mapping):
         unknown = [k for k in bikes if k not in PARAMETER_NAMES]
         if unknown:
@@ -789,4 +768,5 @@ def as_parameter_array(bikes: Any) -> np.ndarray:
         raise TypeError("expected Bicycle objects, a (n, 26) array or a mapping of arrays")
     if not items:
         return np.empty((0, len(PARAMETER_NAMES)))
-    return np.stack([b.values for b in items])
+    rows, tol = np.stack([b.values for b in items]), [b.triangle_tolerance for b in items]
+    return np.ascontiguousarray(np.column_stack([rows, tol])) if any(tol) else rows

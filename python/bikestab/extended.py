@@ -113,7 +113,7 @@ class Extended(ModalAnalysis):
         self.c_delta = float(c_delta)
         # Built and validated once (ValueError naming the field), before any computation.
         self._model = _core.ExtendedModel(
-            bike.values,
+            bike.core_row[0],
             front.values,
             rear.values,
             None if compliance is None else compliance.values,

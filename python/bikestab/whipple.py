@@ -166,7 +166,7 @@ class Whipple(ModalAnalysis):
         if not isinstance(bike, Bicycle):
             raise not_a_bicycle("Whipple", bike)
         self.bike = bike
-        self._params = bike.values.reshape(1, -1)
+        self._params = bike.core_row
 
     def canonical_matrices(self) -> CanonicalMatrices:
         """The canonical matrices M, C1, K0, K2 (Meijaard et al. 2007, appendix A).

@@ -18,10 +18,15 @@ use crate::error::{BikestabError, Result};
 /// literature's names without hand-written tables.
 macro_rules! named_params {
     ($(#[$meta:meta])* $ty:ident { $($(#[$fmeta:meta])* $field:ident),+ $(,)? }) => {
+        named_params! { $(#[$meta])* $ty { $($(#[$fmeta])* $field),+ } extra {} }
+    };
+    ($(#[$meta:meta])* $ty:ident { $($(#[$fmeta:meta])* $field:ident),+ $(,)? }
+     extra { $($(#[$emeta:meta])* $efield:ident = $edefault:expr),* $(,)? }) => {
         $(#[$meta])*
         #[derive(Debug, Clone, Copy, PartialEq)]
         pub struct $ty {
             $($(#[$fmeta])* pub $field: f64,)+
+            $($(#[$emeta])* pub $efield: f64,)*
         }
 
         impl $ty {
@@ -64,7 +69,10 @@ macro_rules! named_params {
                     )));
                 }
                 let mut it = values.iter().copied();
-                let p = Self { $($field: it.next().unwrap_or(f64::NAN),)+ };
+                let p = Self {
+                    $($field: it.next().unwrap_or(f64::NAN),)+
+                    $($efield: $edefault,)*
+                };
                 p.validate()?;
                 Ok(p)
             }
@@ -130,6 +138,13 @@ named_params! {
         IFxx,
         /// Front wheel polar (spin) inertia [kg m^2].
         IFyy,
+    }
+    extra {
+        /// Triangle tolerance \[kg m^2\], not a parameter (not in `NAMES`, 0 unless set):
+        /// the largest excess `I_i - (I_j + I_k)` of a principal moment over the sum of the
+        /// other two that [`Bicycle::validate`] accepts, for measured inertias whose
+        /// violation lies within measurement error. The values are never changed.
+        triangle_tolerance = 0.0,
     }
 }
 
@@ -231,6 +246,20 @@ fn check_nonnegative(name: &str, value: f64) -> Result<()> {
 /// definite and that its principal moments satisfy the triangle inequalities
 /// (each at most the sum of the other two), as every rigid body's must.
 pub fn check_inertia(body: &str, xx: f64, yy: f64, zz: f64, xz: f64) -> Result<()> {
+    check_inertia_within(body, xx, yy, zz, xz, 0.0)
+}
+
+/// [`check_inertia`] accepting a principal moment that exceeds the sum of the other two by
+/// at most `tolerance` \[kg m^2\] (`I_i <= I_j + I_k + tolerance`; measured inertias whose
+/// violation is within measurement error). Positive definiteness is always required.
+pub fn check_inertia_within(
+    body: &str,
+    xx: f64,
+    yy: f64,
+    zz: f64,
+    xz: f64,
+    tolerance: f64,
+) -> Result<()> {
     let name = format!("{body} inertia");
     if !(xx > 0.0 && yy > 0.0 && zz > 0.0 && xx * zz - xz * xz > 0.0) {
         return Err(BikestabError::invalid(
@@ -246,17 +275,24 @@ pub fn check_inertia(body: &str, xx: f64, yy: f64, zz: f64, xz: f64) -> Result<(
     let mean = 0.5 * (xx + zz);
     let rad = (0.25 * (xx - zz) * (xx - zz) + xz * xz).sqrt();
     let p = [mean + rad, mean - rad, yy];
-    let slack = 1e-9 * (p[0] + p[1] + p[2]);
+    let slack = 1e-9 * (p[0] + p[1] + p[2]) + tolerance;
     for i in 0..3 {
         let others = p[(i + 1) % 3] + p[(i + 2) % 3];
         if p[i] > others + slack {
+            let allowed = if tolerance > 0.0 {
+                format!(" by more than the triangle tolerance {tolerance:e} kg m^2")
+            } else {
+                String::new()
+            };
             return Err(BikestabError::invalid(
                 name,
                 p[i],
                 format!(
-                    "principal moments {:?} violate the triangle inequality: \
-                     a principal moment may not exceed the sum of the other two ({others})",
-                    p
+                    "principal moments {:?} violate the triangle inequality{allowed}: \
+                     a principal moment may not exceed the sum of the other two ({others}) \
+                     (excess {:e} kg m^2)",
+                    p,
+                    p[i] - others
                 ),
             ));
         }
@@ -294,6 +330,7 @@ impl Bicycle {
             mF: 3.0,
             IFxx: 0.1405,
             IFyy: 0.28,
+            triangle_tolerance: 0.0,
         }
     }
 
@@ -301,7 +338,18 @@ impl Bicycle {
     /// `w`, radii and masses in [[`MIN_BICYCLE_SIZE`], [`MAX_BICYCLE_MAGNITUDE`]]; `g >= 0`;
     /// `|lam| < pi/2`; every inertia tensor positive definite with principal moments
     /// satisfying the triangle inequalities.
+    ///
+    /// The triangle inequalities allow an excess of [`Bicycle::triangle_tolerance`]
+    /// (finite, in `[0, MAX_BICYCLE_MAGNITUDE]`).
     pub fn validate(&self) -> Result<()> {
+        let tol = self.triangle_tolerance;
+        check_range(
+            "triangle_tolerance",
+            tol,
+            0.0,
+            MAX_BICYCLE_MAGNITUDE,
+            "the triangle tolerance (kg m^2)",
+        )?;
         for (name, value) in Self::NAMES.iter().zip(self.to_vec()) {
             check_finite(name, value)?;
             if value.abs() > MAX_BICYCLE_MAGNITUDE {
@@ -338,35 +386,58 @@ impl Bicycle {
                 "steer axis tilt must satisfy |lam| < pi/2 rad",
             ));
         }
-        check_inertia(
+        check_inertia_within(
             "rear_wheel (IRxx, IRyy)",
             self.IRxx,
             self.IRyy,
             self.IRxx,
             0.0,
+            tol,
         )?;
-        check_inertia(
+        check_inertia_within(
             "rear_frame (IBxx, IByy, IBzz, IBxz)",
             self.IBxx,
             self.IByy,
             self.IBzz,
             self.IBxz,
+            tol,
         )?;
-        check_inertia(
+        check_inertia_within(
             "front_frame (IHxx, IHyy, IHzz, IHxz)",
             self.IHxx,
             self.IHyy,
             self.IHzz,
             self.IHxz,
+            tol,
         )?;
-        check_inertia(
+        check_inertia_within(
             "front_wheel (IFxx, IFyy)",
             self.IFxx,
             self.IFyy,
             self.IFxx,
             0.0,
+            tol,
         )?;
         Ok(())
+    }
+
+    /// [`Bicycle::from_slice`] with a [`Bicycle::triangle_tolerance`] \[kg m^2\], validated.
+    pub fn from_slice_with_tolerance(values: &[f64], triangle_tolerance: f64) -> Result<Self> {
+        let mut b = Self::from_slice_unvalidated(values)?;
+        b.triangle_tolerance = triangle_tolerance;
+        b.validate()?;
+        Ok(b)
+    }
+
+    fn from_slice_unvalidated(values: &[f64]) -> Result<Self> {
+        if values.len() != Self::NAMES.len() {
+            return Self::from_slice(values);
+        }
+        let mut b = Self::benchmark();
+        for (name, v) in Self::NAMES.iter().zip(values) {
+            b.set(name, *v)?;
+        }
+        Ok(b)
     }
 
     /// Total mass \[kg\].
@@ -502,6 +573,35 @@ mod tests {
         assert_eq!(b, back);
         assert_eq!(b.get("IBxz"), Some(2.4));
         assert!(b.get("nope").is_none());
+    }
+
+    #[test]
+    fn triangle_tolerance_accepts_exactly_the_excess_it_allows() {
+        // IRyy = 0.5 exceeds IRxx + IRxx = 0.1206 by 0.3794 kg m^2.
+        let mut v = Bicycle::benchmark().to_vec();
+        let excess = 0.5 - 2.0 * 0.0603;
+        v[7] = 0.5;
+        assert!(Bicycle::from_slice(&v).is_err());
+        let e = Bicycle::from_slice_with_tolerance(&v, 0.99 * excess).unwrap_err();
+        assert!(e.to_string().contains("triangle tolerance"), "{e}");
+        let b = Bicycle::from_slice_with_tolerance(&v, 1.01 * excess).unwrap();
+        assert_eq!(b.to_vec(), v, "the values are never changed");
+        assert_eq!(b.triangle_tolerance, 1.01 * excess);
+        // Every model re-validates with the bicycle's own tolerance.
+        assert!(crate::whipple::Canonical::new(&b).is_ok());
+        let strict = Bicycle {
+            triangle_tolerance: 0.0,
+            ..b
+        };
+        assert!(crate::whipple::Canonical::new(&strict).is_err());
+        for bad in [-1e-3, f64::NAN, f64::INFINITY] {
+            let e = Bicycle::from_slice_with_tolerance(&v, bad).unwrap_err();
+            assert!(e.to_string().contains("triangle_tolerance"), "{e}");
+        }
+        // Positive definiteness is never relaxed.
+        let mut v = Bicycle::benchmark().to_vec();
+        v[14] = 10.0;
+        assert!(Bicycle::from_slice_with_tolerance(&v, 1e3).is_err());
     }
 
     #[test]
