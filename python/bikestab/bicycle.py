@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 
 from bikestab import _bpcompat as _bp
-from bikestab import _core
+from bikestab import _core, _html
 from bikestab.errors import InvalidParameterError, ParameterFileWarning, invalid
 from bikestab.loading import parse_toml
 from bikestab.loading import real_number as _as_float
@@ -141,8 +141,8 @@ class Bicycle:
         neg = [k for k, v in stds.items() if not (v >= 0 and np.isfinite(v))]
         if neg:
             raise invalid(f"uncertainty[{neg[0]!r}]", stds[neg[0]], "a finite standard uncertainty >= 0")
-        self._triangle_tolerance = _bp.triangle_tolerance(dict(zip(PARAMETER_NAMES, vals, strict=True)), stds, strict, name)
-        self._values = vals
+        named = dict(zip(PARAMETER_NAMES, vals, strict=True))
+        self._triangle_tolerance, self._values = _bp.triangle_tolerance(named, stds, strict, name), vals
         _core.validate_bicycles(self.core_row)
         vals.flags.writeable = False
         self._uncertainty = {k: stds[k] for k in PARAMETER_NAMES if k in stds}
@@ -654,6 +654,9 @@ class Bicycle:
 
         more = f", {len(self._uncertainty)} with uncertainty" if self._uncertainty else ""
         return f"Bicycle({self.name!r}, {show('w')}, {show('c')}, {show('lam')}, ...{more})"
+
+    def _repr_html_(self) -> str:
+        return _html.bicycle(self)
 
 
 def _located(e: Exception, where: str) -> Exception:

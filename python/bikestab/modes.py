@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from bikestab import _core
+from bikestab import _core, _html
 
 
 @dataclass(frozen=True)
@@ -82,6 +82,12 @@ class Indexes:
     tolerance: float
     n_solves: int
     critical: tuple[tuple[str, float, str, complex], ...] = field(default=())
+
+    def __repr__(self) -> str:
+        return _html.indexes_summary(self)
+
+    def _repr_html_(self) -> str:
+        return _html.indexes(self)
 
     @classmethod
     def _from_core(cls, raw: dict[str, Any], v_min: float, v_max: float) -> Indexes:
@@ -313,6 +319,12 @@ class Sweep:
     coalescences: dict[str, list[tuple[float, str]]]
     n_solves: int
     state_space: Any = field(repr=False)
+
+    def __repr__(self) -> str:
+        return _html.sweep_summary(self)
+
+    def _repr_html_(self) -> str:
+        return _html.sweep(self)
 
     @classmethod
     def _compute(cls, ss: Any, speeds: Any) -> Sweep:

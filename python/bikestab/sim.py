@@ -41,7 +41,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from bikestab import _core
+from bikestab import _core, _html
 from bikestab.disturbance import DISTURBANCE_NAMES, Disturbance
 from bikestab.disturbance import LBF_100 as LBF_100
 from bikestab.loading import is_real
@@ -265,6 +265,9 @@ class Response:
             f"Response({len(self.frame)} samples, t_end={self.frame.index[-1]:g} s, "
             f"{self.disturbance.kind} {self.disturbance.input}, tyres={self.tyres})"
         )
+
+    def _repr_html_(self) -> str:
+        return _html.response(self)
 
     def metrics(self, state: str = "phi") -> Metrics:
         """Envelope metrics of one state after the disturbance ends.

@@ -33,6 +33,7 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
+from bikestab import _html
 from bikestab.bicycle import Bicycle, bundled_names
 from bikestab.errors import not_a_bicycle
 from bikestab.extended import Extended
@@ -585,6 +586,9 @@ class Vehicle:
 
     def __repr__(self) -> str:
         return f"Vehicle({self.bike.name!r}, kind={self.kind!r}, {self.describe('extended')})"
+
+    def _repr_html_(self) -> str:
+        return _html.vehicle(self)
 
 
 @functools.cache
