@@ -210,7 +210,9 @@ def test_triangle_uncertainty_of_a_tilted_frame_matches_finite_differences():
 
 def test_within_tolerance_loads_with_a_warning_and_strict_raises_as_today():
     yellow = APP_DATA / "bicycles/Yellow/Parameters/YellowBenchmark.txt"
-    with pytest.warns(ParameterFileWarning, match=r"front frame .* violate I3 <= I1 \+ I2 by 0.002317 kg m\^2, 0.884 x"):
+    with pytest.warns(
+        ParameterFileWarning, match=r"front frame .* violate I3 <= I1 \+ I2 by 0.002317 kg m\^2, 0.884 x"
+    ):
         bike = Bicycle.from_file(yellow)
     want = load_parameter_text_file(str(yellow))
     assert all(bike[k] == want[k].nominal_value for k in bike.to_dict())  # never changed

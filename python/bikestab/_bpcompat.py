@@ -269,7 +269,9 @@ def triangle_tolerance(values: Mapping[str, float], std: Mapping[str, float], st
             raise TypeError(f"strict must be a bool or a number of standard uncertainties, got {strict!r}")
         k = float(strict)
         if not (0 < k < math.inf):
-            raise invalid("strict", strict, "True, False or a number k > 0", "strict: a tolerance of k > 0 standard uncertainties")
+            raise invalid(
+                "strict", strict, "True, False or a number k > 0", "strict: a tolerance of k > 0 standard uncertainties"
+            )
     found = triangle_violations(values, std)
     if not found or any(t.std == 0 for t in found):
         return 0.0
