@@ -27,6 +27,7 @@ from bikestab import _core, _html
 from bikestab.errors import InvalidParameterError, ParameterFileWarning, invalid
 from bikestab.loading import parse_toml
 from bikestab.loading import real_number as _as_float
+from bikestab.rider import add_rider as _add_rider
 
 #: Benchmark parameter names, in the order of every parameter array.
 PARAMETER_NAMES: tuple[str, ...] = tuple(_core.bicycle_names())
@@ -561,6 +562,28 @@ class Bicycle:
             self.core_row, body, _as_float("m", m), _as_float("x", x), _as_float("z", z), tensor
         )
         return self._changed(values)
+
+    def add_rider(self, rider: Any) -> Bicycle:
+        """A copy with a rider (a :class:`bikestab.rider.Rider`) attached to the rear frame.
+
+        Parameters
+        ----------
+        rider : Rider
+            Mass, centre of mass and inertia: numbers, :meth:`Rider.from_yeadon
+            <bikestab.rider.Rider.from_yeadon>` or :meth:`Rider.seated <bikestab.rider.Rider.seated>`.
+
+        Returns
+        -------
+        Bicycle
+            The rear frame combined exactly with the rider (:func:`bikestab.rider.add_rider`).
+
+        Examples
+        --------
+        >>> from bikestab.rider import Rider
+        >>> Bicycle.benchmark().add_rider(Rider(15.0, 0.3, -0.9, (0.0, 0.0, 0.0, 0.0)))["mB"]
+        100.0
+        """
+        return _add_rider(self, rider)  # type: ignore[no-any-return]
 
     def add_hub_motor(self, wheel: str = "rear", m: float = 0.0, Ixx: float = 0.0, Iyy: float = 0.0) -> Bicycle:  # noqa: N803
         """A copy with a hub motor in a wheel.
