@@ -330,3 +330,9 @@ def plot_spectrogram(spec: Any, speed: Any = None, title: str = "", f_max: float
         ax.set_title(title, fontsize=9)
     fig.tight_layout()
     return fig
+
+
+# The geometry, comparison and Bode figures (issue 16) live in their own modules.
+from bikestab.comparison import bode as bode  # noqa: E402
+from bikestab.comparison import compare as compare  # noqa: E402
+from bikestab.geometry import geometry as geometry  # noqa: E402
