@@ -7,7 +7,7 @@ use crate::convert::{extended_model, ParameterSets};
 use crate::modes::PyStateSpace;
 use bikecore::eig::state_space_eigenvalues_batch;
 use bikecore::model::StateSpace;
-use bikecore::{Bicycle, BikestabError, Extended};
+use bikecore::{BikestabError, Extended};
 use num_complex::Complex64;
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyReadonlyArray1};
