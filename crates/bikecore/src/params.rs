@@ -587,13 +587,13 @@ mod tests {
         let b = Bicycle::from_slice_with_tolerance(&v, 1.01 * excess).unwrap();
         assert_eq!(b.to_vec(), v, "the values are never changed");
         assert_eq!(b.triangle_tolerance, 1.01 * excess);
-        // Every model re-validates with the bicycle's own tolerance.
-        assert!(crate::whipple::Canonical::new(&b).is_ok());
+        // Re-validation (every model's) uses the bicycle's own tolerance.
+        assert!(b.validate().is_ok());
         let strict = Bicycle {
             triangle_tolerance: 0.0,
             ..b
         };
-        assert!(crate::whipple::Canonical::new(&strict).is_err());
+        assert!(strict.validate().is_err());
         for bad in [-1e-3, f64::NAN, f64::INFINITY] {
             let e = Bicycle::from_slice_with_tolerance(&v, bad).unwrap_err();
             assert!(e.to_string().contains("triangle_tolerance"), "{e}");

@@ -239,4 +239,17 @@ mod tests {
             assert!((p[3] - det).abs() < 1e-10 * (1.0 + det.abs()));
         }
     }
+
+    #[test]
+    fn the_model_revalidates_with_the_bicycles_triangle_tolerance() {
+        let mut v = Bicycle::benchmark().to_vec();
+        v[7] = 0.5; // IRyy exceeds 2 IRxx by 0.3794 kg m^2
+        let b = Bicycle::from_slice_with_tolerance(&v, 0.38).unwrap();
+        assert!(Canonical::new(&b).is_ok());
+        let strict = Bicycle {
+            triangle_tolerance: 0.0,
+            ..b
+        };
+        assert!(Canonical::new(&strict).is_err());
+    }
 }
