@@ -7,7 +7,7 @@ use crate::convert::{extended_model, ParameterSets};
 use crate::modes::PyStateSpace;
 use bikecore::eig::state_space_eigenvalues_batch;
 use bikecore::model::StateSpace;
-use bikecore::{Bicycle, BikestabError, Extended};
+use bikecore::{BikestabError, Extended};
 use num_complex::Complex64;
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyReadonlyArray1};
@@ -67,7 +67,7 @@ impl PyExtendedModel {
         let (bike, front, rear) = (vec(&bike), vec(&front), vec(&rear));
         let compliance = compliance.as_ref().map(vec);
         attached(|| {
-            let b = Bicycle::from_slice(&bike)?;
+            let b = crate::convert::bicycle_row(&bike)?;
             let inner = extended_model(&b, &front, &rear, compliance.as_deref(), c_delta)?;
             Ok(Self { inner })
         })
