@@ -1,0 +1,200 @@
+"""First derivatives of the outputs with respect to the parameters (the linear method).
+
+- Eigenvalue at a speed: ``d lambda / dp = w^H (dA/dp) x / (w^H x)`` with the left and right
+  eigenvectors ``w``, ``x`` of ``A(v)`` (first-order perturbation of a simple eigenvalue).
+- Critical speed ``v*`` (``Re lambda(v*, p) = 0``): implicit differentiation,
+  ``dv*/dp = -Re(d lambda/dp) / Re(d lambda/dv)``, with ``dA/dv = A1 + 2 v A2`` (a central
+  difference in v, exact for the quadratic ``A(v)`` up to rounding).
+- ``dA/dp``: a central difference of the assembled state matrix (relative step
+  :data:`MATRIX_STEP`); ``A`` is a smooth algebraic function of ``p``, so its truncation
+  error is ``O(h^2) ~ 1e-12`` relative and the eigenvalue and critical-speed derivatives
+  are exact to about 1e-8 relative (tested against central differences of the core's
+  critical speeds).
+- Areas and the self-stability range: a central difference of the core's indexes (relative
+  step :data:`INDEX_STEP`, tolerance :data:`INDEX_RTOL`), a numerical derivative, labelled
+  as such in the results.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from bikestab import _core
+from bikestab.studies.samples import SampleSpec, arrays_of
+
+#: Relative step of the central difference of the state matrix ``dA/dp``.
+MATRIX_STEP = 1e-6
+#: Relative step of the central difference of the indexes (areas, ranges).
+INDEX_STEP = 1e-4
+#: Tolerance of the indexes in that difference.
+INDEX_RTOL = 1e-11
+
+
+def steps(x0: np.ndarray, sigma: np.ndarray, rel: float) -> np.ndarray:
+    """Central-difference steps ``rel * |x0|`` (``rel * sigma`` where ``x0 = 0``).
+
+    Parameters
+    ----------
+    x0, sigma : numpy.ndarray
+        Nominal values and standard uncertainties, shape ``(k,)``.
+    rel : float
+        Relative step.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(k,)``, > 0.
+
+    Examples
+    --------
+    >>> steps(np.array([2.0, 0.0]), np.array([0.1, 0.5]), 1e-3).tolist()
+    [0.002, 0.0005]
+    """
+    scale = np.where(np.abs(x0) > 0, np.abs(x0), sigma)
+    return rel * np.where(scale > 0, scale, 1.0)
+
+
+def _matrices(spec: SampleSpec, rows: np.ndarray, speeds: np.ndarray) -> np.ndarray:
+    """``A(v)`` of every parameter row: shape ``(n_rows, n_speeds, N, N)``."""
+    arrays = arrays_of(spec, {nm: rows[:, j] for j, nm in enumerate(spec.names)}, len(rows))
+    v = np.ascontiguousarray(speeds, dtype=float)
+    out = []
+    for i in range(len(rows)):
+        if spec.model == "whipple":
+            out.append(_core.whipple_state_matrices(np.ascontiguousarray(arrays["bikes"][i : i + 1]), v))
+        else:
+            comp = arrays["compliance"]
+            m = _core.ExtendedModel(arrays["bikes"][i], arrays["front"][i], arrays["rear"][i],
+                                    None if comp is None else comp[i], float(arrays["c_delta"][i]))  # fmt: skip
+            out.append(m.state_matrices(v))
+    return np.asarray(out)
+
+
+def matrix_derivatives(spec: SampleSpec, x0: np.ndarray, h: np.ndarray, speeds: Any) -> tuple[np.ndarray, ...]:
+    """``A``, ``dA/dp_j`` and ``dA/dv`` at the given speeds.
+
+    Parameters
+    ----------
+    spec : SampleSpec
+        Base vehicle and the parameter names.
+    x0 : numpy.ndarray
+        Nominal values of ``spec.names``, shape ``(k,)``.
+    h : numpy.ndarray
+        Steps, shape ``(k,)``.
+    speeds : array_like
+        Speeds [m/s], shape ``(s,)``.
+
+    Returns
+    -------
+    a : numpy.ndarray
+        ``(s, N, N)``.
+    da : numpy.ndarray
+        ``(k, s, N, N)``, central differences.
+    dv : numpy.ndarray
+        ``(s, N, N)``, ``dA/dv``.
+
+    Examples
+    --------
+    >>> from bikestab.studies.samples import sample_spec
+    >>> spec = sample_spec("benchmark", ["c"], np.array([[0.08]]))
+    >>> a, da, dv = matrix_derivatives(spec, np.array([0.08]), np.array([1e-7]), [5.0])
+    >>> a.shape, da.shape, dv.shape
+    ((1, 4, 4), (1, 1, 4, 4), (1, 4, 4))
+    """
+    v = np.atleast_1d(np.asarray(speeds, dtype=float))
+    k = len(x0)
+    rows = np.repeat(x0[None, :], 2 * k + 1, axis=0)
+    for j in range(k):
+        rows[1 + 2 * j, j] += h[j]
+        rows[2 + 2 * j, j] -= h[j]
+    dv_step = 1e-3
+    mats = _matrices(spec, rows, np.concatenate([v, v + dv_step, v - dv_step]))
+    s = len(v)
+    a = mats[0, :s]
+    dv = (mats[0, s : 2 * s] - mats[0, 2 * s :]) / (2 * dv_step)
+    da = np.stack([(mats[1 + 2 * j, :s] - mats[2 + 2 * j, :s]) / (2 * h[j]) for j in range(k)])
+    return a, da, dv
+
+
+def eigen_derivative(a: np.ndarray, da: np.ndarray, target: complex) -> tuple[complex, np.ndarray]:
+    """The eigenvalue of ``a`` nearest ``target`` and its derivatives.
+
+    Parameters
+    ----------
+    a : numpy.ndarray
+        ``(N, N)`` real matrix.
+    da : numpy.ndarray
+        ``(m, N, N)``: derivatives of ``a`` with respect to ``m`` quantities.
+    target : complex
+        Picks the eigenvalue (nearest).
+
+    Returns
+    -------
+    lam : complex
+        The eigenvalue.
+    dlam : numpy.ndarray
+        Complex, shape ``(m,)``: ``w^H da x / (w^H x)``.
+
+    Examples
+    --------
+    >>> a = np.array([[1.0, 2.0], [0.0, 3.0]])
+    >>> da = np.array([[[1.0, 0.0], [0.0, 0.0]]])  # d a[0, 0]
+    >>> lam, d = eigen_derivative(a, da, 1.0)
+    >>> round(lam.real, 12), round(float(d[0].real), 12)
+    (1.0, 1.0)
+    """
+    import scipy.linalg
+
+    lam, wl, xr = scipy.linalg.eig(a, left=True, right=True)
+    i = int(np.argmin(np.abs(lam - target)))
+    w, x = wl[:, i], xr[:, i]
+    den = np.vdot(w, x)
+    num = np.einsum("i,mij,j->m", w.conj(), da, x)
+    return complex(lam[i]), num / den
+
+
+def critical_speed_derivative(spec: SampleSpec, x0: np.ndarray, h: np.ndarray, speed: float,
+                              kind: str) -> np.ndarray:  # fmt: skip
+    """``dv*/dp`` of a critical speed by implicit differentiation of ``Re lambda(v*, p) = 0``.
+
+    Parameters
+    ----------
+    spec : SampleSpec
+        Base vehicle and names.
+    x0, h : numpy.ndarray
+        Nominal values and matrix steps, shape ``(k,)``.
+    speed : float
+        The critical speed ``v*`` [m/s] at ``x0``.
+    kind : {"oscillatory", "real"}
+        A pair crossing (weave, wobble: the eigenvalue of smallest ``|Re|`` with
+        ``Im > 0``) or a real root crossing zero (capsize).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(k,)`` [m/s per unit of each parameter]; NaN if the speed is NaN.
+
+    Examples
+    --------
+    >>> from bikestab.studies.samples import sample_spec
+    >>> spec = sample_spec("benchmark", ["c"], np.array([[0.08]]))
+    >>> d = critical_speed_derivative(spec, np.array([0.08]), np.array([0.08e-6]), 4.2923825363, "oscillatory")
+    >>> round(float(d[0]), 3)  # weave speed per metre of trail (about 11 m/s per m)
+    11.48
+    """
+    k = len(x0)
+    if not np.isfinite(speed):
+        return np.full(k, np.nan)
+    a, da, dv = matrix_derivatives(spec, x0, h, [speed])
+    import scipy.linalg
+
+    lam = scipy.linalg.eigvals(a[0])
+    if kind == "real":
+        cand = np.where(np.abs(lam.imag) < 1e-9, np.abs(lam), np.inf)
+    else:
+        cand = np.where(lam.imag > 1e-9, np.abs(lam.real), np.inf)
+    target = lam[int(np.argmin(cand))]
+    _, d = eigen_derivative(a[0], np.concatenate([da[:, 0], dv[:1]]), target)
+    return -d[:k].real / d[k].real
