@@ -27,7 +27,9 @@ MODULES = (
     "tables", "loading", "calspan", "errors", "style",
     "studies.batch", "studies.doe", "studies.factorial", "studies.grid",
     "studies.checkpoint", "studies.ebike", "studies.motorcycle",
-    "studies.figures",
+    "studies.figures", "studies.samples", "studies.sensitivity", "studies.sensitivity_spec",
+    "studies.sensitivity_figures", "uncertainty", "uncertainty.propagate", "uncertainty.linear",
+    "uncertainty.bands",
     "explorer.compute",
 )
 

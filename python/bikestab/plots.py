@@ -22,6 +22,7 @@ def plot_eigenvalues(
     marks: dict[str, float] | None = None,
     title: str = "",
     ax: Any = None,
+    uncertainty: Any = None,
 ) -> Any:
     """Real and imaginary parts of the eigenvalues against speed.
 
@@ -41,6 +42,8 @@ def plot_eigenvalues(
         Axes title.
     ax : matplotlib.axes.Axes or None, optional
         Axes to draw into (None: a new figure).
+    uncertainty : bikestab.uncertainty.EigenvalueBands or None, optional
+        Shade each mode's ``+/- 2 std`` band (:func:`bikestab.uncertainty.eigenvalue_bands`).
 
     Returns
     -------
@@ -71,6 +74,10 @@ def plot_eigenvalues(
     sel = im > 0
     ax.plot(v[sel], im[sel], ".", ms=1.0, color="tab:blue", label="|imaginary part|")
     ax.axhline(0.0, color="0.5", lw=0.8)
+    if uncertainty is not None:
+        from bikestab.uncertainty.bands import draw_bands
+
+        draw_bands(ax, uncertainty)
     for i, (label, speed) in enumerate((marks or {}).items()):
         if np.isfinite(speed):
             ax.axvline(speed, ls="--", lw=1.0, color=f"C{i + 1}", label=f"{label} {speed:.3f} m/s")

@@ -121,7 +121,7 @@ def register(sub: Any) -> None:
     >>> args.study, args.bike, args.quick
     ('ebike', 'benchmark', True)
     """
-    st = sub.add_parser("study", help="design studies: factorial, grid, ebike, motorcycle",
+    st = sub.add_parser("study", help="design studies: factorial, grid, sobol, ebike, motorcycle",
                         description="Design studies; each writes its tables and figures to a folder.")  # fmt: skip
     kinds = st.add_subparsers(dest="study", required=True, title="studies", metavar="STUDY")
     f = kinds.add_parser("factorial", help="2^k factorial of tyre and compliance factors (the main job)",
@@ -145,6 +145,9 @@ def register(sub: Any) -> None:
     g.add_argument("--jobs", type=checks.jobs, default=None,
                    help=f"threads, 1..{checks.MAX_JOBS} (default: all cores)")  # fmt: skip
     g.set_defaults(func=_grid)
+    from bikestab.cli import sensitivity
+
+    sensitivity.register(kinds)
     e = kinds.add_parser("ebike", help="trail, tilt, hub motor, battery position and mass (Whipple)",
                          description="The e-bike design study: trail, head tube tilt, hub motor, battery position\n"
                          "and mass against the self-stable speed range (Whipple model).")  # fmt: skip
