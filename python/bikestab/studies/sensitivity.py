@@ -150,6 +150,12 @@ def doria_factors() -> list[Factor]:
     return [Factor(f.name, "uniform", f.low, f.high) for f in design.factors]
 
 
+def _bootstrap_seed(seed: int) -> int:
+    """A non-zero seed of SALib's bootstrap derived from ``seed`` (SALib's Sobol' analysis
+    ignores a seed of 0, leaving its intervals unreproducible)."""
+    return int(np.random.SeedSequence(seed).generate_state(1)[0]) or 1
+
+
 def _problem(factors: Sequence[Factor]) -> dict[str, Any]:
     return {"num_vars": len(factors), "names": [f.name for f in factors], "bounds": [[0.0, 1.0]] * len(factors)}
 
@@ -292,14 +298,15 @@ def sobol(
                       {"method": "sobol", "n": int(n), "seed": seed}, "bikestab sobol")  # fmt: skip
     seconds = time.perf_counter() - t0
     ok, skipped = _outputs(frame, outputs)
+    boot = _bootstrap_seed(seed)
     rows = []
     half = (len(x) // 2) // (len(x) // n) * (len(x) // n)
     for o in ok:
         y = frame[o].to_numpy(dtype=float)
         full = analyze.analyze(problem, y, calc_second_order=second_order, num_resamples=num_resamples,
-                               conf_level=conf_level, seed=seed)  # fmt: skip
+                               conf_level=conf_level, seed=boot)  # fmt: skip
         part = analyze.analyze(problem, y[:half], calc_second_order=second_order, num_resamples=num_resamples,
-                               conf_level=conf_level, seed=seed)  # fmt: skip
+                               conf_level=conf_level, seed=boot)  # fmt: skip
         for j, f in enumerate(fs):
             rows.append({"output": o, "parameter": f.name, "S1": full["S1"][j], "S1_conf": full["S1_conf"][j],
                          "ST": full["ST"][j], "ST_conf": full["ST_conf"][j], "S1_half": part["S1"][j],
@@ -376,7 +383,7 @@ def morris(
     rows = []
     for o in ok:
         r = analyze.analyze(problem, u, frame[o].to_numpy(dtype=float), num_resamples=num_resamples,
-                            conf_level=conf_level, num_levels=num_levels, seed=seed)  # fmt: skip
+                            conf_level=conf_level, num_levels=num_levels, seed=_bootstrap_seed(seed))  # fmt: skip
         for j, f in enumerate(fs):
             rows.append({"output": o, "parameter": f.name, "mu": r["mu"][j], "mu_star": r["mu_star"][j],
                          "mu_star_conf": r["mu_star_conf"][j], "sigma": r["sigma"][j]})  # fmt: skip
