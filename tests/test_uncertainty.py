@@ -8,8 +8,7 @@ import pytest
 
 from bikestab import Bicycle, InvalidParameterError, Vehicle, Whipple
 from bikestab.studies.samples import evaluate_samples, sample_spec
-from bikestab.uncertainty import eigenvalue_bands, propagate
-from bikestab.uncertainty import linear
+from bikestab.uncertainty import eigenvalue_bands, linear, propagate
 
 BENCH = Bicycle.benchmark()
 
@@ -43,9 +42,9 @@ def test_extended_critical_speed_derivatives_match_central_differences(bike, nam
     x0 = float(lin.table.loc[out, "nominal"])
     assert np.isfinite(x0)
     spec = sample_spec(veh, [name], np.zeros((1, 1)), model="extended")
-    from bikestab.uncertainty.propagate import _nominal
+    from bikestab.studies.samples import nominal_values
 
-    p0 = float(_nominal(spec, [name])[0])
+    p0 = float(nominal_values(spec, [name])[0])
     fd = central(veh, "extended", name, p0, 1e-5 * abs(p0), out)
     assert float(lin.jacobian.loc[out, name]) == pytest.approx(fd, rel=2e-5), (fd,)
 

@@ -43,7 +43,8 @@ def plot_eigenvalues(
     ax : matplotlib.axes.Axes or None, optional
         Axes to draw into (None: a new figure).
     uncertainty : bikestab.uncertainty.EigenvalueBands or None, optional
-        Shade each mode's ``+/- 2 std`` band (:func:`bikestab.uncertainty.eigenvalue_bands`).
+        Shade each mode's ``+/- 2 std`` band (:func:`bikestab.uncertainty.eigenvalue_bands`,
+        its :meth:`~bikestab.uncertainty.EigenvalueBands.draw`).
 
     Returns
     -------
@@ -74,10 +75,10 @@ def plot_eigenvalues(
     sel = im > 0
     ax.plot(v[sel], im[sel], ".", ms=1.0, color="tab:blue", label="|imaginary part|")
     ax.axhline(0.0, color="0.5", lw=0.8)
-    if uncertainty is not None:
-        from bikestab.uncertainty.bands import draw_bands
-
-        draw_bands(ax, uncertainty)
+    if uncertainty is not None:  # bands drawn by their own object: plots imports no numerics
+        if not callable(getattr(uncertainty, "draw", None)):
+            raise TypeError(f"uncertainty must be an EigenvalueBands, got {type(uncertainty).__name__}")
+        uncertainty.draw(ax)
     for i, (label, speed) in enumerate((marks or {}).items()):
         if np.isfinite(speed):
             ax.axvline(speed, ls="--", lw=1.0, color=f"C{i + 1}", label=f"{label} {speed:.3f} m/s")

@@ -271,6 +271,40 @@ def sample_spec(
     )  # fmt: skip
 
 
+def nominal_values(spec: SampleSpec, names: Any) -> np.ndarray:
+    """Base values of parameters in a sample's base vehicle (a tyre name: the front tyre's).
+
+    Parameters
+    ----------
+    spec : SampleSpec
+        The base vehicle.
+    names : sequence of str
+        Parameter names.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(len(names),)``, SI units.
+
+    Examples
+    --------
+    >>> spec = sample_spec("benchmark", [], np.zeros((1, 0)), model="extended")
+    >>> nominal_values(spec, ["c", "C_alpha", "k_beta", "c_delta"]).round(3).tolist()
+    [0.08, 12.753, 2800.0, 0.0]
+    """
+
+    def value(n: str) -> float:
+        if n == "c_delta":
+            return spec.c_delta
+        if n in TYRE_NAMES:
+            return spec.front_tyre[n]
+        if n in COMPLIANCE_NAMES:
+            return spec.compliance[n]
+        return spec.bike[n]
+
+    return np.array([value(n) for n in names], dtype=float)
+
+
 def arrays_of(spec: SampleSpec, values: Mapping[str, np.ndarray], n: int) -> dict[str, np.ndarray | None]:
     """Keyword arguments of :func:`~bikestab.studies.batch.evaluate_points` for ``n`` rows
     of ``values`` over the base of ``spec`` (``sigma_gamma`` follows ``sigma_alpha`` where it

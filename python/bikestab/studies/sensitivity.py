@@ -420,10 +420,10 @@ def relative_factors(vehicle: Any, names: Sequence[str], rel: float = 0.02,
     >>> [round(r[k]["low"], 5) for k in ("c", "IRxx", "IRyy")]
     [0.0784, 0.0603, 0.1176]
     """
-    from bikestab.uncertainty.propagate import _nominal
+    from bikestab.studies.samples import nominal_values
 
     spec = sample_spec(vehicle, [], np.zeros((1, 0)), model)
-    x0 = _nominal(spec, list(names))
+    x0 = nominal_values(spec, list(names))
     out = {}
     for name, x in zip(names, x0, strict=True):
         lo, hi = (1.0, 1.0 + rel) if name in ("IRxx", "IFxx") else (1.0 - rel, 1.0) if name in ("IRyy", "IFyy") \

@@ -281,4 +281,20 @@ def docs_figures(studies: dict[str, Any], folder: Path) -> list[Path]:
     fig = comparison(sob, studies["factorial"], ["self_stability_area", "wobble_area"])
     out.append(save(fig, folder / "uncertainty_sobol_vs_factorial.png"))
     out.append(save(morris_bars(studies["morris"]), folder / "uncertainty_morris.png"))
+    if "bands" in studies:
+        from bikestab.plots import plot_eigenvalues
+        from bikestab.whipple import Whipple
+
+        b = studies["bands"]
+        model = Whipple(studies["bands_bike"])
+        cs = model.critical_speeds(0.0, 10.0)
+        marks = {"weave": cs.weave_speed, "capsize": cs.capsize_speed}
+        fig, axes = _pyplot().subplots(1, 2, figsize=(12, 4.5))
+        for ax, title in zip(axes, ("Pista with rider, measured +/- (Whipple)", "zoom: the bands at 2 std"),
+                             strict=True):  # fmt: skip
+            plot_eigenvalues(b.speeds, model.eigenvalues(b.speeds), marks, title=title, ax=ax, uncertainty=b)
+        axes[1].set_xlim(3.0, 9.0)
+        axes[1].set_ylim(-3.5, 2.5)
+        axes[1].get_legend().remove()
+        out.append(save(fig, folder / "uncertainty_eig_bands.png"))
     return out

@@ -43,6 +43,28 @@ class EigenvalueBands:
     std_imag: dict[str, np.ndarray]
     names: tuple[str, ...]
 
+    def draw(self, ax: Any, k: float = 2.0) -> None:
+        """Shade the bands into ``ax`` (:func:`draw_bands`).
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes
+        k : float, default 2.0
+            Coverage factor.
+
+        Examples
+        --------
+        >>> import matplotlib
+        >>> matplotlib.use("Agg")
+        >>> import matplotlib.pyplot as plt
+        >>> from bikestab import Bicycle
+        >>> bike = Bicycle.from_dict(Bicycle.benchmark().to_dict(), uncertainty={"c": 0.002})
+        >>> fig, ax = plt.subplots()
+        >>> eigenvalue_bands(bike, [3.0, 5.0]).draw(ax)
+        >>> plt.close(fig)
+        """
+        draw_bands(ax, self, k)
+
 
 def eigenvalue_bands(
     model_or_vehicle: Any,
@@ -78,15 +100,15 @@ def eigenvalue_bands(
     >>> sorted(eigenvalue_bands(bike, [5.0]).modes)
     ['capsize', 'castering', 'weave']
     """
-    from bikestab.studies.samples import base_vehicle, sample_spec
-    from bikestab.uncertainty.propagate import _correlation, _nominal, _uncertain, _vehicle_of
+    from bikestab.studies.samples import base_vehicle, nominal_values, sample_spec
+    from bikestab.uncertainty.propagate import _correlation, _uncertain, _vehicle_of
 
     veh = _vehicle_of(model_or_vehicle)
     v = np.atleast_1d(np.asarray(speeds, dtype=float))
     spec0 = sample_spec(veh, [], np.zeros((1, 0)), model)
     names, sd = _uncertain(spec0, veh, sigma)
     corr = _correlation(correlation, names)
-    x0 = _nominal(spec0, names)
+    x0 = nominal_values(spec0, names)
     spec = sample_spec(veh, names, x0[None, :], spec0.model)
     modes = base_vehicle(spec).model(spec.model).sweep(v).modes
     a, da, _ = linear.matrix_derivatives(spec, x0, linear.steps(x0, sd, linear.MATRIX_STEP), v)
@@ -139,5 +161,6 @@ def draw_bands(ax: Any, bands: EigenvalueBands, k: float = 2.0) -> None:
         im = np.abs(lam.imag)
         if np.any(im > 0):
             sel = im > 0
-            ax.fill_between(bands.speeds, np.where(sel, im - k * bands.std_imag[m], np.nan),
-                            np.where(sel, im + k * bands.std_imag[m], np.nan), color=colour, alpha=0.15, lw=0)  # fmt: skip
+            lo, hi = im - k * bands.std_imag[m], im + k * bands.std_imag[m]
+            ax.fill_between(bands.speeds, np.where(sel, lo, np.nan), np.where(sel, hi, np.nan), color=colour,
+                            alpha=0.15, lw=0)  # fmt: skip

@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 
 from bikestab.errors import invalid
-from bikestab.studies.samples import SAMPLE_OUTPUTS, SampleSpec, evaluate_samples, sample_spec
+from bikestab.studies.samples import SAMPLE_OUTPUTS, SampleSpec, evaluate_samples, nominal_values, sample_spec
 from bikestab.uncertainty import linear
 
 #: Critical speeds differentiated implicitly (output -> crossing kind of the eigenvalue).
@@ -135,21 +135,6 @@ def _uncertain(spec0: SampleSpec, veh: Any, sigma: Mapping[str, float] | None) -
             raise invalid(f"sigma[{k!r}]", s, "a finite standard uncertainty >= 0")
     names = tuple(k for k in allowed if k in given and given[k] > 0)
     return names, np.array([given[k] for k in names], dtype=float)
-
-
-def _nominal(spec0: SampleSpec, names: Sequence[str]) -> np.ndarray:
-    from bikestab.tyres import COMPLIANCE_NAMES, TYRE_NAMES
-
-    def value(n: str) -> float:
-        if n == "c_delta":
-            return spec0.c_delta
-        if n in TYRE_NAMES:
-            return spec0.front_tyre[n]
-        if n in COMPLIANCE_NAMES:
-            return spec0.compliance[n]
-        return spec0.bike[n]
-
-    return np.array([value(n) for n in names], dtype=float)
 
 
 def _correlation(correlation: Any, names: Sequence[str]) -> np.ndarray:
@@ -304,7 +289,7 @@ def propagate(
     eig = _eig_outputs(eigenvalues)
     names, sd = _uncertain(spec0, veh, sigma)
     corr = _correlation(correlation, names)
-    x0 = _nominal(spec0, names)
+    x0 = nominal_values(spec0, names)
     spec = sample_spec(veh, names, x0[None, :], kind, speeds, rtol, chunk_size)
     targets = _mode_targets(base_of(spec), kind, eig)
     nominal = evaluate_samples(spec, progress=False, threads=threads).iloc[0]
