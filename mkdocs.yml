@@ -21,6 +21,7 @@ nav:
       - E-bike design: ebike_study.md
       - Motorcycle: motorcycle_study.md
       - Time domain: time_domain.md
+      - Uncertainty and sensitivity: uncertainty.md
   - Live explorer: explorer.md
   - Gallery: gallery/index.md
   - Performance: performance.md

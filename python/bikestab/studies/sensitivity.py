@@ -343,8 +343,9 @@ def morris(
 
     Parameters
     ----------
-    vehicle, factors, outputs, model, speeds, seed, num_resamples, conf_level, rtol,
-    chunk_size, checkpoint, client, progress, threads
+    vehicle, factors, outputs, model, speeds, seed
+        As :func:`sobol`.
+    num_resamples, conf_level, rtol, chunk_size, checkpoint, client, progress, threads
         As :func:`sobol`.
     trajectories : int, default 20
         Number of trajectories (>= 2).

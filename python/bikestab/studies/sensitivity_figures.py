@@ -138,7 +138,7 @@ def convergence(result: Any) -> Any:
 
 def morris_bars(result: Any) -> Any:
     """Morris ``mu*`` (with interval) and ``sigma`` per factor, one panel per output,
-    factors sorted by ``mu*`` of the first output.
+    factors sorted by ``mu*`` of the self-stability area (else of the first output).
 
     Parameters
     ----------
@@ -163,7 +163,8 @@ def morris_bars(result: Any) -> Any:
     outs = list(dict.fromkeys(result.indices.index.get_level_values(0)))
     k = len(result.factors)
     fig, axes = plt.subplots(1, len(outs), figsize=(2.6 * len(outs) + 1.0, 0.16 * k + 1.6), squeeze=False)
-    order = result.indices.loc[outs[0]]["mu_star"].sort_values().index
+    key = "self_stability_area" if "self_stability_area" in outs else outs[0]
+    order = result.indices.loc[key]["mu_star"].sort_values().index
     for ax, o in zip(axes[0], outs, strict=True):
         t = result.indices.loc[o].loc[order]
         y = np.arange(len(t))

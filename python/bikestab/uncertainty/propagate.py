@@ -214,7 +214,8 @@ def propagate(
         The vehicle (or a name/file, or a model whose parts are used).
     outputs : sequence of str or None
         Of :data:`bikestab.studies.samples.SAMPLE_OUTPUTS`; None: all of the model
-        (without the wobble ones for the Whipple model).
+        but the 0/1 ``wobble_unstable`` (and without the wobble ones for the Whipple
+        model).
     method : {"linear", "montecarlo"}, default "linear"
     n : int, default 1000
         Monte Carlo samples (>= 2).
@@ -281,7 +282,7 @@ def propagate(
     veh = _vehicle_of(model_or_vehicle)
     spec0 = sample_spec(veh, [], np.zeros((1, 0)), model, speeds, rtol, chunk_size)
     kind = spec0.model
-    default = [o for o in SAMPLE_OUTPUTS if kind != "whipple" or "wobble" not in o]
+    default = [o for o in SAMPLE_OUTPUTS if (kind != "whipple" or "wobble" not in o) and o != "wobble_unstable"]
     outs = list(default if outputs is None else outputs)
     for o in outs:
         if o not in SAMPLE_OUTPUTS:
@@ -291,7 +292,7 @@ def propagate(
     corr = _correlation(correlation, names)
     x0 = nominal_values(spec0, names)
     spec = sample_spec(veh, names, x0[None, :], kind, speeds, rtol, chunk_size)
-    targets = _mode_targets(base_of(spec), kind, eig)
+    targets = _mode_targets(_base_of(spec), kind, eig)
     nominal = evaluate_samples(spec, progress=False, threads=threads).iloc[0]
     labels = outs + [f"{p}({m}@{v:g})" for m, v in eig for p in ("re", "im")]
     cov_x = np.outer(sd, sd) * corr
@@ -347,7 +348,7 @@ def _jacobian(spec: SampleSpec, x0: np.ndarray, sd: np.ndarray, outs: list[str],
         for j in range(k):
             rows[2 * j, j] += hi[j]
             rows[2 * j + 1, j] -= hi[j]
-        fd = sample_spec(base_of(spec), spec.names, rows, spec.model, (spec.v_min, spec.v_max),
+        fd = sample_spec(_base_of(spec), spec.names, rows, spec.model, (spec.v_min, spec.v_max),
                          min(spec.rtol, linear.INDEX_RTOL), spec.chunk_size)  # fmt: skip
         y = evaluate_samples(fd, progress=False, threads=threads)
         for o in numeric:
@@ -361,7 +362,7 @@ def _jacobian(spec: SampleSpec, x0: np.ndarray, sd: np.ndarray, outs: list[str],
     return jac, how
 
 
-def base_of(spec: SampleSpec) -> Any:
+def _base_of(spec: SampleSpec) -> Any:
     from bikestab.studies.samples import base_vehicle
 
     return base_vehicle(spec)
@@ -405,7 +406,7 @@ def _probabilities(spec: SampleSpec, frame: pd.DataFrame, properties: Any, threa
         if (float(a), float(b)) == (spec.v_min, spec.v_max):
             y = frame
         else:
-            other = sample_spec(base_of(spec), spec.names, spec.samples, spec.model, (a, b), spec.rtol,
+            other = sample_spec(_base_of(spec), spec.names, spec.samples, spec.model, (a, b), spec.rtol,
                                 spec.chunk_size)  # fmt: skip
             y = evaluate_samples(other, client=client, progress=progress, threads=threads, desc=label)
         ok = y["self_stability_range"] > 0 if kind == "self_stable_somewhere" else y["wobble_unstable"] == 0
