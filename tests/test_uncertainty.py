@@ -60,16 +60,17 @@ def test_eigenvalue_derivative_matches_central_difference_of_eigenvalues():
             assert lin.jacobian.loc[f"im(weave@{v})", name] == pytest.approx(d[k].imag, rel=1e-6)
 
 
-def test_numerical_range_derivative_equals_difference_of_exact_critical_speed_derivatives():
-    # Whipple: the self-stable range is capsize - weave speed, so its (numerical) derivative
-    # must equal the difference of the two exact (implicit) ones.
-    lin = propagate(BENCH, outputs=["weave_speed", "capsize_speed", "self_stability_range"],
-                    sigma={"c": 0.002, "mB": 1.0, "lam": 0.01})  # fmt: skip
-    j = lin.jacobian
-    assert lin.table.loc["self_stability_range", "derivative"].startswith("numerical")
-    for name in ("c", "mB", "lam"):
-        diff = j.loc["capsize_speed", name] - j.loc["weave_speed", name]
-        assert j.loc["self_stability_range", name] == pytest.approx(diff, rel=1e-5)
+@pytest.mark.parametrize(("bike", "model"), [("benchmark", "whipple"), ("pista_rider", "extended"),
+                                             ("benchmark", "extended")])  # fmt: skip
+def test_range_derivative_matches_central_differences(bike, model):
+    # the range ends at the weave and capsize speeds (Whipple), the weave and wobble speeds
+    # (Pista, extended) or the two weave crossings (benchmark, extended, 7.7 and 24.5 m/s)
+    veh = Vehicle.load(bike)
+    lin = propagate(veh, outputs=["self_stability_range"], sigma={"c": 1e-3, "mB": 0.5}, model=model)
+    assert lin.table.loc["self_stability_range", "derivative"] == "exact"
+    for name, p0 in (("c", veh.bike["c"]), ("mB", veh.bike["mB"])):
+        fd = central(veh, model, name, p0, 1e-5 * p0, "self_stability_range")
+        assert lin.jacobian.loc["self_stability_range", name] == pytest.approx(fd, rel=1e-5)
 
 
 def test_linear_agrees_with_monte_carlo_for_small_sigmas():

@@ -10,9 +10,10 @@
   error is ``O(h^2) ~ 1e-12`` relative and the eigenvalue and critical-speed derivatives
   are exact to about 1e-8 relative (tested against central differences of the core's
   critical speeds).
-- Areas and the self-stability range: a central difference of the core's indexes (relative
-  step :data:`INDEX_STEP`, tolerance :data:`INDEX_RTOL`), a numerical derivative, labelled
-  as such in the results.
+- Self-stable range: exact, the sum of the derivatives of the critical speeds that end its
+  intervals (:func:`range_derivative`).
+- Areas: a central difference of the core's indexes (relative step :data:`INDEX_STEP`,
+  tolerance :data:`INDEX_RTOL`), a numerical derivative, labelled as such in the results.
 """
 
 from __future__ import annotations
@@ -156,7 +157,7 @@ def eigen_derivative(a: np.ndarray, da: np.ndarray, target: complex) -> tuple[co
 
 
 def critical_speed_derivative(spec: SampleSpec, x0: np.ndarray, h: np.ndarray, speed: float,
-                              kind: str) -> np.ndarray:  # fmt: skip
+                              kind: str, target: complex | None = None) -> np.ndarray:  # fmt: skip
     """``dv*/dp`` of a critical speed by implicit differentiation of ``Re lambda(v*, p) = 0``.
 
     Parameters
@@ -170,6 +171,8 @@ def critical_speed_derivative(spec: SampleSpec, x0: np.ndarray, h: np.ndarray, s
     kind : {"oscillatory", "real"}
         A pair crossing (weave, wobble: the eigenvalue of smallest ``|Re|`` with
         ``Im > 0``) or a real root crossing zero (capsize).
+    target : complex or None
+        The crossing eigenvalue if known (the one nearest it is differentiated).
 
     Returns
     -------
@@ -195,6 +198,52 @@ def critical_speed_derivative(spec: SampleSpec, x0: np.ndarray, h: np.ndarray, s
         cand = np.where(np.abs(lam.imag) < 1e-9, np.abs(lam), np.inf)
     else:
         cand = np.where(lam.imag > 1e-9, np.abs(lam.real), np.inf)
-    target = lam[int(np.argmin(cand))]
+    if target is None:
+        target = lam[int(np.argmin(cand))]
     _, d = eigen_derivative(a[0], np.concatenate([da[:, 0], dv[:1]]), target)
     return -d[:k].real / d[k].real
+
+
+def range_derivative(spec: SampleSpec, x0: np.ndarray, h: np.ndarray, v_min: float, v_max: float,
+                     rtol: float = 1e-8) -> np.ndarray:  # fmt: skip
+    """Exact derivative of the self-stable range: the sum over the self-stable intervals of
+    ``d end/dp - d start/dp``, each end a critical speed differentiated implicitly with its
+    crossing eigenvalue (ends at ``v_min`` or ``v_max`` do not move).
+
+    Parameters
+    ----------
+    spec : SampleSpec
+        Base vehicle and names.
+    x0, h : numpy.ndarray
+        Nominal values and matrix steps, shape ``(k,)``.
+    v_min, v_max : float
+        The speed range [m/s].
+    rtol : float
+        Tolerance of the indexes that locate the intervals.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(k,)`` [m/s per unit of each parameter].
+
+    Examples
+    --------
+    >>> from bikestab.studies.samples import sample_spec
+    >>> spec = sample_spec("benchmark", ["c"], np.array([[0.08]]))
+    >>> d = range_derivative(spec, np.array([0.08]), np.array([0.08e-6]), 0.0, 10.0)
+    >>> round(float(d[0]), 3)  # capsize minus weave speed derivative [m/s per m]
+    17.409
+    """
+    from bikestab.studies.samples import base_vehicle
+
+    ix = base_vehicle(spec).model(spec.model).indexes(v_min, v_max, rtol)
+    crossings = [(speed, lam) for _, speed, c, lam in ix.critical if c in ("stabilises", "destabilises")]
+    total = np.zeros(len(x0))
+    for a, b in ix.self_stable_intervals:
+        for v, sign in ((a, -1.0), (b, 1.0)):
+            if abs(v - v_min) < 1e-12 or abs(v - v_max) < 1e-12 or not crossings:
+                continue
+            speed, lam = min(crossings, key=lambda c: abs(c[0] - v))
+            kind = "real" if abs(lam.imag) < 1e-9 else "oscillatory"
+            total += sign * critical_speed_derivative(spec, x0, h, float(v), kind, complex(lam))
+    return total

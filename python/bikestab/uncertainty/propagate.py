@@ -341,7 +341,9 @@ def _jacobian(spec: SampleSpec, x0: np.ndarray, sd: np.ndarray, outs: list[str],
     for o in outs:
         if o in CRITICAL:
             jac[o] = linear.critical_speed_derivative(spec, x0, hm, float(nominal[o]), CRITICAL[o])
-    numeric = [o for o in outs if o not in CRITICAL]
+    if "self_stability_range" in outs:
+        jac["self_stability_range"] = linear.range_derivative(spec, x0, hm, spec.v_min, spec.v_max, spec.rtol)
+    numeric = [o for o in outs if o not in CRITICAL and o != "self_stability_range"]
     if numeric:
         hi = linear.steps(x0, sd, linear.INDEX_STEP)
         rows = np.repeat(x0[None, :], 2 * k, axis=0)
