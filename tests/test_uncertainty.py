@@ -73,6 +73,26 @@ def test_range_derivative_matches_central_differences(bike, model):
         assert lin.jacobian.loc["self_stability_range", name] == pytest.approx(fd, rel=1e-5)
 
 
+@pytest.mark.parametrize(("bike", "model", "names"), [
+    ("benchmark", "whipple", ("c", "lam")), ("pista_rider", "extended", ("C_alpha", "k_beta")),
+    ("benchmark", "extended", ("h_beta",)),
+])  # fmt: skip
+def test_area_derivatives_match_central_differences(bike, model, names):
+    # differentiated quadrature (split at critical speeds and where the least stable mode
+    # changes) against central differences of the core's adaptive areas (rtol 1e-12)
+    veh = Vehicle.load(bike)
+    outs = ["weave_area", "capsize_area", "self_stability_area"] + (["wobble_area"] if model != "whipple" else [])
+    lin = propagate(veh, outputs=outs, sigma={n: 1e-3 for n in names}, model=model)
+    assert set(lin.table.loc[outs, "derivative"]) == {"exact (quadrature of the eigenvalue derivatives)"}
+    from bikestab.studies.samples import nominal_values
+
+    spec = sample_spec(veh, list(names), np.zeros((1, len(names))), model=model)
+    for name, p0 in zip(names, nominal_values(spec, names), strict=True):
+        for out in outs:
+            fd = central(veh, model, name, p0, 1e-5 * abs(p0), out)
+            assert lin.jacobian.loc[out, name] == pytest.approx(fd, rel=1e-4, abs=1e-6), (out, name)
+
+
 def test_linear_agrees_with_monte_carlo_for_small_sigmas():
     # 0.5 % standard uncertainties: the outputs are nearly linear; Monte Carlo's std has a
     # relative standard error of 1/sqrt(2 n) = 1.6 % at n = 2000, the test allows 5 %.

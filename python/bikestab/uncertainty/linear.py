@@ -12,8 +12,11 @@
   critical speeds).
 - Self-stable range: exact, the sum of the derivatives of the critical speeds that end its
   intervals (:func:`range_derivative`).
-- Areas: a central difference of the core's indexes (relative step :data:`INDEX_STEP`,
-  tolerance :data:`INDEX_RTOL`), a numerical derivative, labelled as such in the results.
+- Areas: the quadrature differentiated (:func:`area_derivatives`): Gauss-Legendre over
+  the eigenvalue derivatives, split at every critical speed, coalescence and change of
+  the least stable mode.
+- Any other output: a central difference of the core's indexes (relative step
+  :data:`INDEX_STEP`, tolerance :data:`INDEX_RTOL`), labelled numerical in the results.
 """
 
 from __future__ import annotations
@@ -247,3 +250,123 @@ def range_derivative(spec: SampleSpec, x0: np.ndarray, h: np.ndarray, v_min: flo
             kind = "real" if abs(lam.imag) < 1e-9 else "oscillatory"
             total += sign * critical_speed_derivative(spec, x0, h, float(v), kind, complex(lam))
     return total
+
+
+#: Modes whose stability areas are indexes (as :class:`bikestab.Indexes`).
+AREA_MODES = ("weave", "capsize", "wobble")
+
+
+def area_derivatives(spec: SampleSpec, x0: np.ndarray, h: np.ndarray, v_min: float, v_max: float,
+                     nodes: int = 16, piece: float = 0.5, rtol: float = 1e-8) -> dict[str, np.ndarray]:  # fmt: skip
+    """Derivatives of the stability areas by differentiating their quadrature.
+
+    With ``g_m(v) = max Re lambda`` over mode ``m``'s curves, the area
+    ``int max(0, -g_m) dv`` has ``d/dp = int_{g_m < 0} -Re(d lambda_m*/dp) dv`` (the
+    integrand vanishes where the region ends, so its ends contribute nothing), and the
+    self-stability area ``int max(0, min_m -g_m) dv`` the same with the least stable mode
+    ``m*`` at each speed where all are stable. The eigenvalue derivatives come from
+    :func:`eigen_derivative` at Gauss-Legendre nodes (``nodes`` per piece of at most
+    ``piece`` m/s, the range split at every critical speed and coalescence); the modes at
+    the nodes from a tracked sweep.
+
+    Parameters
+    ----------
+    spec : SampleSpec
+        Base vehicle and names.
+    x0, h : numpy.ndarray
+        Nominal values and matrix steps, shape ``(k,)``.
+    v_min, v_max : float
+        The speed range [m/s].
+    nodes : int, default 16
+        Gauss-Legendre nodes per piece.
+    piece : float, default 0.5
+        Longest piece [m/s].
+    rtol : float
+        Tolerance of the indexes that give the breakpoints.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        ``weave_area``, ``capsize_area``, ``wobble_area`` (those of the model) and
+        ``self_stability_area``, each shape ``(k,)`` [1/s * m/s per unit of the parameter].
+
+    Examples
+    --------
+    >>> from bikestab.studies.samples import sample_spec
+    >>> spec = sample_spec("benchmark", ["c"], np.array([[0.08]]))
+    >>> d = area_derivatives(spec, np.array([0.08]), np.array([0.08e-6]), 0.0, 10.0)
+    >>> round(float(d["self_stability_area"][0]), 4)
+    3.4704
+    """
+    from bikestab.studies.samples import base_vehicle
+
+    model = base_vehicle(spec).model(spec.model)
+    ix = model.indexes(v_min, v_max, rtol)
+    cuts = sorted({v_min, v_max, *(s for _, s, _, _ in ix.critical if v_min < s < v_max)})
+    v, wt, g, best, modes = _area_nodes(model, cuts, nodes, piece)
+    # where the least stable mode changes, the integrand of the self-stability area jumps:
+    # split there too (bisection on the tracked sweep), then integrate again
+    worst = np.argmax(g, axis=0)
+    switch = np.flatnonzero((worst[1:] != worst[:-1]) & (g.max(axis=0)[1:] < 0) & (g.max(axis=0)[:-1] < 0))
+    if switch.size:
+        extra = [_switch_speed(model, modes, v[i], v[i + 1], worst[i]) for i in switch]
+        cuts = sorted(set(cuts) | set(extra))
+        v, wt, g, best, modes = _area_nodes(model, cuts, nodes, piece)
+    a, da, _ = matrix_derivatives(spec, x0, h, v)
+    k = len(x0)
+    dg = np.empty((len(modes), len(v), k))
+    for j in range(len(modes)):
+        for i in range(len(v)):
+            _, d = eigen_derivative(a[i], da[:, i], complex(best[j, i]))
+            dg[j, i] = d.real
+    out = {}
+    for j, m in enumerate(modes):
+        inside = g[j] < 0
+        out[f"{m}_area"] = -(wt * inside) @ dg[j]
+    worst = np.argmax(g, axis=0)
+    stable = g.max(axis=0) < 0
+    out["self_stability_area"] = -(wt * stable) @ dg[worst, np.arange(len(v))]
+    return out
+
+
+def _mode_real_parts(model: Any, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, list[str]]:
+    """``g_m(v)`` and the eigenvalue achieving it for the area modes, from a tracked sweep."""
+    sweep = model.sweep(v)
+    modes = [m for m in AREA_MODES if m in sweep.mode_curves]
+    g = np.empty((len(modes), len(v)))
+    best = np.empty((len(modes), len(v)), dtype=complex)
+    for j, m in enumerate(modes):
+        ev = sweep.eigenvalues[:, list(sweep.mode_curves[m])]
+        best[j] = ev[np.arange(len(v)), np.argmax(ev.real, axis=1)]
+        g[j] = best[j].real
+    return g, best, modes
+
+
+def _area_nodes(model: Any, cuts: list[float], nodes: int, piece: float) -> tuple[Any, ...]:
+    t, w = np.polynomial.legendre.leggauss(nodes)
+    vs, ws = [], []
+    for a, b in zip(cuts[:-1], cuts[1:], strict=True):
+        m = max(1, int(np.ceil((b - a) / piece)))
+        edges = np.linspace(a, b, m + 1)
+        for lo, hi in zip(edges[:-1], edges[1:], strict=True):
+            vs.append(0.5 * (hi - lo) * t + 0.5 * (hi + lo))
+            ws.append(0.5 * (hi - lo) * w)
+    v, wt = np.concatenate(vs), np.concatenate(ws)
+    g, best, modes = _mode_real_parts(model, v)
+    return v, wt, g, best, modes
+
+
+def _switch_speed(model: Any, modes: list[str], lo: float, hi: float, first: int) -> float:
+    """Speed in ``(lo, hi)`` where the least stable mode stops being ``modes[first]``."""
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        g, _, here = _mode_real_parts(model, np.array([lo, mid, hi]))
+        if here != modes:
+            break
+        if int(np.argmax(g[:, 1])) == first:
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo < 1e-12:
+            break
+    return 0.5 * (lo + hi)

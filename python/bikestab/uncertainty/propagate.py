@@ -343,7 +343,13 @@ def _jacobian(spec: SampleSpec, x0: np.ndarray, sd: np.ndarray, outs: list[str],
             jac[o] = linear.critical_speed_derivative(spec, x0, hm, float(nominal[o]), CRITICAL[o])
     if "self_stability_range" in outs:
         jac["self_stability_range"] = linear.range_derivative(spec, x0, hm, spec.v_min, spec.v_max, spec.rtol)
-    numeric = [o for o in outs if o not in CRITICAL and o != "self_stability_range"]
+    areas = [o for o in outs if o.endswith("_area")]
+    if areas:
+        d = linear.area_derivatives(spec, x0, hm, spec.v_min, spec.v_max, rtol=spec.rtol)
+        for o in areas:
+            jac[o] = d.get(o, np.full(k, np.nan))
+            how[o] = "exact (quadrature of the eigenvalue derivatives)"
+    numeric = [o for o in outs if o not in CRITICAL and o != "self_stability_range" and o not in areas]
     if numeric:
         hi = linear.steps(x0, sd, linear.INDEX_STEP)
         rows = np.repeat(x0[None, :], 2 * k, axis=0)
