@@ -225,7 +225,8 @@ def test_version(capsys):
 def test_walk_finds_every_command():
     names = {n for n, _ in all_parsers()}
     assert {"bikestab", "bikestab eig", "bikestab simulate", "bikestab list", "bikestab study",
-            "bikestab study factorial", "bikestab study grid", "bikestab study ebike", "bikestab study motorcycle",
+            "bikestab study factorial", "bikestab study grid", "bikestab study sobol", "bikestab study ebike",
+            "bikestab study motorcycle",
             "bikestab serve", "bikestab docs", "bikestab docs build"} == names  # fmt: skip
 
 

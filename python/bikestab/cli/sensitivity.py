@@ -56,7 +56,7 @@ def register(kinds: Any) -> None:
     >>> args.study, args.spec, args.workers
     ('sobol', 's.toml', 2)
     """
-    s = kinds.add_parser("sobol", help="global sensitivity (Sobol' or Morris) from a TOML specification",
+    s = kinds.add_parser("sobol", help="Sobol' or Morris sensitivity from a TOML specification",
                          description="Sobol' indices (S1, ST with bootstrap intervals) or Morris screening of\n"
                          "any bicycle, tyre or compliance parameters (a TOML specification: bike, model,\n"
                          "method, n, [factors]); indices.csv, samples.csv and figures in --out.")  # fmt: skip
