@@ -28,6 +28,9 @@ MODULES = (
     "studies.batch", "studies.doe", "studies.factorial", "studies.grid",
     "studies.checkpoint", "studies.ebike", "studies.motorcycle",
     "studies.figures", "studies.factorial_plots", "studies.factorial_report",
+    "studies.samples", "studies.sensitivity", "studies.sensitivity_spec",
+    "studies.sensitivity_figures", "uncertainty", "uncertainty.propagate", "uncertainty.linear",
+    "uncertainty.bands",
     "explorer.compute", "explorer.controls", "explorer.formatting", "explorer.outline",
 )
 

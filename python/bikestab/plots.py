@@ -22,6 +22,7 @@ def plot_eigenvalues(
     marks: dict[str, float] | None = None,
     title: str = "",
     ax: Any = None,
+    uncertainty: Any = None,
 ) -> Any:
     """Real and imaginary parts of the eigenvalues against speed.
 
@@ -42,6 +43,9 @@ def plot_eigenvalues(
         Axes title.
     ax : matplotlib.axes.Axes or None, optional
         Axes to draw into (None: a new figure).
+    uncertainty : bikestab.uncertainty.EigenvalueBands or None, optional
+        Shade each mode's ``+/- 2 std`` band (:func:`bikestab.uncertainty.eigenvalue_bands`,
+        its :meth:`~bikestab.uncertainty.EigenvalueBands.draw`).
 
     Returns
     -------
@@ -74,6 +78,10 @@ def plot_eigenvalues(
     sel = im > 0
     ax.plot(v[sel], im[sel], ".", ms=1.0, color="0.55", label="|imaginary part|")
     ax.axhline(0.0, color="0.5", lw=0.8)
+    if uncertainty is not None:  # bands drawn by their own object: plots imports no numerics
+        if not callable(getattr(uncertainty, "draw", None)):
+            raise TypeError(f"uncertainty must be an EigenvalueBands, got {type(uncertainty).__name__}")
+        uncertainty.draw(ax)
     for label, speed in (marks or {}).items():
         if np.isfinite(speed):
             colour = mode_style(label).colour if label in MODE_STYLES else "0.3"
