@@ -168,6 +168,9 @@ impl PyStateSpace {
         py: Python<'py>,
         speeds: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyDict>> {
+        let ns = speeds.as_array().len() as f64;
+        let per_speed = 64.0 * self.inner.n as f64; // eigenvalues, labels and tracking
+        attached(|| bikecore::checks::allocation("number of speeds", ns, ns, per_speed, "speeds"))?;
         let v = speeds.as_array().to_vec();
         let ss = &self.inner;
         let s = detached(py, None, || sweep(ss, &v, &ModeOptions::default()))?;

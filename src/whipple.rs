@@ -88,7 +88,11 @@ fn whipple_state_matrices<'py>(
 ) -> PyResult<Bound<'py, PyArray3<f64>>> {
     let c = attached(|| Canonical::new(&one_bicycle(&params)?))?;
     let v = speeds.as_array();
-    attached(|| bikecore::checks::finite_speeds("speeds", v.as_slice().unwrap_or(&v.to_vec())))?;
+    attached(|| {
+        let ns = v.len() as f64;
+        bikecore::checks::allocation("number of speeds", ns, ns, 128.0, "speeds")?;
+        bikecore::checks::finite_speeds("speeds", v.as_slice().unwrap_or(&v.to_vec()))
+    })?;
     let out = Array3::from_shape_fn((v.len(), 4, 4), |(k, i, j)| c.state_matrix(v[k])[i][j]);
     Ok(out.into_pyarray(py))
 }
@@ -124,6 +128,8 @@ fn whipple_eigenvalues<'py>(
         Ok(s) => Cow::Borrowed(s),
         Err(_) => Cow::Owned(speeds.as_array().to_vec()),
     };
+    let (nb, ns) = (bikes.len() as f64, v.len() as f64);
+    attached(|| bikecore::checks::allocation("number of speeds", ns, nb * ns, 64.0, "bikes x speeds"))?;
     let out = PyArray3::<Complex64>::zeros(py, [bikes.len(), v.len(), 4], false);
     {
         let mut rw = out.try_readwrite()?;
@@ -219,6 +225,11 @@ fn whipple_char_poly<'py>(
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let cp = attached(|| Ok(CharPoly::new(&Canonical::new(&one_bicycle(&params)?)?)))?;
     let v = speeds.as_array();
+    attached(|| {
+        let ns = v.len() as f64;
+        bikecore::checks::allocation("number of speeds", ns, ns, 32.0, "speeds")?;
+        bikecore::checks::finite_speeds("speeds", v.as_slice().unwrap_or(&v.to_vec()))
+    })?;
     Ok(Array2::from_shape_fn((v.len(), 4), |(k, i)| cp.at(v[k])[i]).into_pyarray(py))
 }
 

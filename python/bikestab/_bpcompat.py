@@ -18,6 +18,8 @@ from typing import Any
 
 import numpy as np
 
+from bikestab.loading import parse_real
+
 #: Keys of BP's YAML files that describe the file, not the bicycle (ignored silently).
 BP_METADATA = frozenset({"parameterization", "parameters", "rider", "description"})
 #: Keys only BP's ``principal`` (Moore 2019) parameterization has.
@@ -51,12 +53,12 @@ def txt_value(text: str) -> tuple[float, float | None]:
         m = _UFLOAT.match(item)
         if m is None:
             raise ValueError(item)
-        values.append(float(m[1] + m[2]) if m[1] is not None else float(m[3]))
+        values.append(parse_real(m[1] + m[2] if m[1] is not None else m[3], "value"))
         if "+/-" in item:
             std = item.split("+/-", 1)[1].strip()
             if m[1] is not None:
                 std = std.split(")")[0] + m[2]
-            stds.append(float(std))
+            stds.append(parse_real(std, "uncertainty"))
     if stds and len(stds) != len(values):
         raise ValueError(text)
     std = float(np.sqrt(np.sum(np.square(stds))) / len(stds)) if stds else None

@@ -24,8 +24,8 @@ import numpy as np
 
 from bikestab import _bpcompat as _bp
 from bikestab import _core
-from bikestab.errors import InvalidParameterError, ParameterFileWarning, invalid
-from bikestab.loading import parse_toml
+from bikestab.errors import InvalidParameterError, ParameterFileWarning, invalid, shorten
+from bikestab.loading import load_yaml, parse_toml, read_text
 from bikestab.loading import real_number as _as_float
 
 #: Benchmark parameter names, in the order of every parameter array.
@@ -358,9 +358,7 @@ class Bicycle:
         ('benchmark', 0.06)
         """
         p = Path(path)
-        if not p.is_file():
-            raise ValueError(f"no such parameter file: {p}")
-        text = p.read_text(encoding="utf-8")
+        text = read_text(p, "parameter file")
         suffix = p.suffix.lower()
         stem = p.stem
         if suffix == ".toml":
@@ -381,12 +379,7 @@ class Bicycle:
 
     @classmethod
     def _from_yaml_text(cls, text: str, where: str, default_name: str, strict: bool = False) -> Bicycle:
-        import yaml
-
-        try:
-            doc = yaml.safe_load(text)
-        except yaml.YAMLError as e:
-            raise ValueError(f"{where}: malformed YAML: {e}") from None
+        doc = load_yaml(text, where)
         if not isinstance(doc, dict):
             raise ValueError(f"{where}: expected a mapping of parameter names to values")
         try:
@@ -563,6 +556,14 @@ class Bicycle:
         >>> bool(np.allclose(back.values, bike.values, rtol=1e-13, atol=0))
         True
         """
+        if not isinstance(body, str) or body not in ("rear_frame", "front_frame"):
+            allowed = "body must be 'rear_frame' or 'front_frame'"
+            if not isinstance(body, str):
+                raise TypeError(f"{allowed}, got {type(body).__name__}: {shorten(body)}")
+            raise invalid("body", body, ("rear_frame", "front_frame"))
+        if inertia is not None and not isinstance(inertia, (Mapping, tuple, list, np.ndarray)):
+            raise TypeError("inertia must be None, (Ixx, Iyy, Izz, Ixz) [kg m^2] or {'box': (lx, ly, lz)}, got "
+                            f"{type(inertia).__name__}: {shorten(inertia)}")  # fmt: skip
         if inertia is None:
             tensor = (0.0, 0.0, 0.0, 0.0)
         elif isinstance(inertia, Mapping):
@@ -570,7 +571,10 @@ class Bicycle:
                 raise ValueError(
                     f"inertia mapping must be {{'box': (lx, ly, lz)[, 'pitch': rad]}}, got keys {list(inertia)}"
                 )
-            lx, ly, lz = (_as_float("box edge", e) for e in inertia["box"])
+            box = inertia["box"]
+            if not isinstance(box, (tuple, list, np.ndarray)) or len(box) != 3:
+                raise TypeError(f"inertia box must be three edges (lx, ly, lz) [m], got {shorten(box)}")
+            lx, ly, lz = (_as_float("box edge", e) for e in box)
             if min(lx, ly, lz) < 0:
                 raise ValueError(f"box edges {(lx, ly, lz)}: must be >= 0 m")
             pitch = _as_float("pitch", inertia.get("pitch", 0.0))

@@ -56,6 +56,8 @@ def shorten(value: Any, limit: int = 60) -> str:
     >>> shorten(list(range(100)), 20)
     '[0, 1, 2, 3, 4, 5...'
     """
+    if isinstance(value, int) and value.bit_length() > 200:  # repr of a huge int is slow or refused
+        return f"<int of about {int(value.bit_length() * 0.30103)} digits>"
     text = repr(value)
     return text if len(text) <= limit else text[: limit - 3] + "..."
 

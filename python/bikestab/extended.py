@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from bikestab import _core
+from bikestab.arguments import speeds_array, threads_value
 from bikestab.bicycle import Bicycle
 from bikestab.errors import not_a_bicycle
 from bikestab.modes import ModalAnalysis
@@ -27,10 +28,7 @@ from bikestab.tyres import Compliance, Tyre
 
 
 def _speeds(speeds: Any) -> np.ndarray:
-    v = np.ascontiguousarray(np.atleast_1d(np.asarray(speeds, dtype=float)))
-    if v.ndim != 1:
-        raise ValueError(f"speeds must be a scalar or a 1-D array, got shape {v.shape}")
-    return v
+    return speeds_array(speeds)
 
 
 class Extended(ModalAnalysis):
@@ -250,7 +248,7 @@ class Extended(ModalAnalysis):
         >>> ev.shape, ev.real.max(axis=1).round(4).tolist()
         ((2, 12), [1.8122, -1.3443])
         """
-        return self._model.eigenvalues(_speeds(speeds), threads)
+        return self._model.eigenvalues(_speeds(speeds), threads_value(threads))
 
     def _core_state_space(self) -> Any:
         """The model as a ``bikestab._core.StateSpace`` (for sweeps, indexes, responses)."""

@@ -21,6 +21,9 @@ from typing import Any
 import numpy as np
 
 from bikestab import _core
+from bikestab.arguments import frequencies_array, speed_value, speeds_array
+from bikestab.errors import shorten
+from bikestab.loading import real_number
 
 
 @dataclass(frozen=True)
@@ -316,9 +319,7 @@ class Sweep:
 
     @classmethod
     def _compute(cls, ss: Any, speeds: Any) -> Sweep:
-        v = np.ascontiguousarray(np.atleast_1d(np.asarray(speeds, dtype=float)))
-        if v.ndim != 1 or v.size == 0:
-            raise ValueError(f"speeds must be a non-empty 1-D array, got shape {v.shape}")
+        v = speeds_array(speeds, empty=False)
         raw = ss.sweep(v)
         names = [m["name"] for m in raw["modes"]]
         curve_labels = tuple(names[k] for k in raw["curve_mode"])
@@ -402,7 +403,8 @@ class Sweep:
         >>> round(ix.self_stability_range, 9)
         1.731879479
         """
-        raw = self.state_space.indexes(float(v_min), float(v_max), float(rtol))
+        lo, hi = speed_value(v_min, "v_min"), speed_value(v_max, "v_max")
+        raw = self.state_space.indexes(lo, hi, real_number("rtol", rtol))
         return Indexes._from_core(raw, v_min, v_max)
 
     def mode_shape(self, label: str, v: float) -> ModeShape:
@@ -432,7 +434,7 @@ class Sweep:
         >>> shape.magnitudes.round(4).tolist()
         [0.17, 0.2207, 0.7705, 1.0]
         """
-        lam, x = self.state_space.mode_shape(label, float(v))
+        lam, x = self.state_space.mode_shape(label, speed_value(v, "v"))
         return ModeShape(label, float(v), complex(lam), tuple(self.state_space.state_names), x)
 
     def to_frame(self, form: str = "long") -> Any:
@@ -604,7 +606,8 @@ class ModalAnalysis:
         >>> round(ix.self_stability_range, 9), ix.wobble_area
         (1.731879479, None)
         """
-        raw = self._core_state_space().indexes(float(v_min), float(v_max), float(rtol))
+        lo, hi = speed_value(v_min, "v_min"), speed_value(v_max, "v_max")
+        raw = self._core_state_space().indexes(lo, hi, real_number("rtol", rtol))
         return Indexes._from_core(raw, v_min, v_max)
 
     def frequency_response(self, v: float, input: str, output: str, freqs: Any) -> FrequencyResponse:
@@ -644,9 +647,9 @@ class ModalAnalysis:
         ss = self._core_state_space()
         states, inputs = list(ss.state_names), list(ss.input_names)
         if input not in inputs:
-            raise ValueError(f"input must be one of {inputs}, got {input!r}")
+            raise ValueError(f"input must be one of {inputs}, got {shorten(input)}")
         if output not in states:
-            raise ValueError(f"output must be one of {states}, got {output!r}")
-        f = np.ascontiguousarray(np.atleast_1d(np.asarray(freqs, dtype=float)))
-        g = ss.frequency_response(float(v), inputs.index(input), states.index(output), f)
+            raise ValueError(f"output must be one of {states}, got {shorten(output)}")
+        f = frequencies_array(freqs)
+        g = ss.frequency_response(speed_value(v, "v"), inputs.index(input), states.index(output), f)
         return FrequencyResponse(float(v), input, output, f, g)

@@ -42,6 +42,7 @@ import numpy as np
 import pandas as pd
 
 from bikestab import _core
+from bikestab.arguments import threads_value
 from bikestab.disturbance import DISTURBANCE_NAMES, Disturbance
 from bikestab.disturbance import LBF_100 as LBF_100
 from bikestab.loading import is_real
@@ -658,7 +659,7 @@ def response_metrics(
         raise ValueError(f"state {state!r}: allowed {', '.join(m0.state_names)}")
     d = _disturbance(disturbance)
     spec = _spec(m0, t_end, dt_out, d, speed, tyres, None, saturation, "auto", rtol, atol)
-    out = _core.extended_simulate_metrics([m._model for m in models], spec, m0.state_names.index(state), threads)
+    out = _core.extended_simulate_metrics([m._model for m in models], spec, m0.state_names.index(state), threads_value(threads))
     frame = pd.DataFrame(out, columns=list(METRIC_NAMES))
     frame["peaks"] = frame["peaks"].astype(int)
     return frame

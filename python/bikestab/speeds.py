@@ -4,6 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from bikestab.arguments import speeds_array
+from bikestab.errors import invalid, shorten
+from bikestab.limits import check_allocation
+from bikestab.loading import is_real, real_number
+
 
 def speed_range(start: float, stop: float, step: float) -> np.ndarray:
     """Speeds from ``start`` to ``stop`` inclusive in steps of ``step``.
@@ -28,7 +33,9 @@ def speed_range(start: float, stop: float, step: float) -> np.ndarray:
     Raises
     ------
     ValueError
-        On a value that is not finite, ``step <= 0`` or ``stop < start``.
+        On a value that is not finite, ``step <= 0``, ``stop < start`` or more speeds than
+        fit in :data:`bikestab.limits.MAX_BYTES` (the message says how much they would
+        need).
 
     Examples
     --------
@@ -38,13 +45,16 @@ def speed_range(start: float, stop: float, step: float) -> np.ndarray:
     [0.0, 0.3, 0.6, 0.9, 1.0]
     """
     for name, value in (("start", start), ("stop", stop), ("step", step)):
+        value = real_number(f"speed range {name}", value)
         if not np.isfinite(value):
-            raise ValueError(f"speed range {name} = {value}: must be finite")
+            raise invalid(f"speed range {name}", value, "must be finite", f"speed range {name} = {value}: must be finite")
     if step <= 0:
-        raise ValueError(f"speed range step = {step}: must be > 0")
+        raise invalid("speed range step", step, "must be > 0", f"speed range step = {step}: must be > 0")
     if stop < start:
-        raise ValueError(f"speed range stop = {stop}: must be >= start = {start}")
-    n = int(np.floor((stop - start) / step + 1e-9)) + 1
+        raise invalid("speed range stop", stop, f"must be >= start = {start}",
+                      f"speed range stop = {stop}: must be >= start = {start}")  # fmt: skip
+    count = np.floor((stop - start) / step + 1e-9) + 1
+    n = check_allocation("speeds", f"{start}:{stop}:{step}", count, 8, "speeds")
     v = start + step * np.arange(n)
     if abs(v[-1] - stop) <= 1e-9 * max(1.0, abs(stop)):
         v[-1] = stop
@@ -70,7 +80,10 @@ def parse_speeds(spec: str | float | np.ndarray) -> np.ndarray:
     Raises
     ------
     ValueError
-        On a malformed string or a speed that is not finite.
+        On a malformed string, a speed that is not finite or beyond 1e6 m/s, or a range of
+        more speeds than fit in :data:`bikestab.limits.MAX_BYTES`.
+    TypeError
+        Anything else than a string, a real number or an array (e.g. a bool).
 
     Examples
     --------
@@ -78,24 +91,29 @@ def parse_speeds(spec: str | float | np.ndarray) -> np.ndarray:
     [0.0, 2.5, 5.0, 7.5, 10.0]
     """
     if isinstance(spec, np.ndarray):
-        return _finite(np.asarray(spec, dtype=float).ravel(), spec)
-    if isinstance(spec, (int, float)):
-        return _finite(np.array([float(spec)]), spec)
-    parts = str(spec).split(":")
+        return _finite(speeds_array(spec.ravel()), spec)
+    if is_real(spec):
+        return _finite(speeds_array(spec), spec)
+    if not isinstance(spec, str):
+        raise TypeError(f"speeds must be a 'start:stop:step' string, a number or an array [m/s], got "
+                        f"{type(spec).__name__}: {shorten(spec)}")  # fmt: skip
+    parts = spec.split(":")
     try:
         nums = [float(p) for p in parts]
     except ValueError:
-        raise ValueError(f"speeds {spec!r}: expected 'start:stop:step' in m/s, e.g. 0:10:0.01") from None
+        raise invalid("speeds", spec, "'start:stop:step' in m/s",
+                      f"speeds {shorten(spec)}: expected 'start:stop:step' in m/s, e.g. 0:10:0.01") from None  # fmt: skip
     if len(nums) == 1:
         return _finite(np.array(nums), spec)
     if len(nums) == 2:
         return speed_range(nums[0], nums[1], 0.01)
     if len(nums) == 3:
         return speed_range(*nums)
-    raise ValueError(f"speeds {spec!r}: expected 'start:stop:step' in m/s, e.g. 0:10:0.01")
+    raise invalid("speeds", spec, "'start:stop:step' in m/s",
+                  f"speeds {shorten(spec)}: expected 'start:stop:step' in m/s, e.g. 0:10:0.01")
 
 
 def _finite(v: np.ndarray, spec: object) -> np.ndarray:
     if not np.all(np.isfinite(v)):
-        raise ValueError(f"speeds {spec!r}: every speed must be a finite number in m/s")
+        raise invalid("speeds", spec, "finite numbers in m/s", f"speeds {shorten(spec)}: every speed must be a finite number in m/s")
     return v

@@ -34,10 +34,10 @@ from types import MappingProxyType
 from typing import Any
 
 from bikestab.bicycle import Bicycle, bundled_names
-from bikestab.errors import not_a_bicycle
+from bikestab.errors import not_a_bicycle, shorten
 from bikestab.extended import Extended
 from bikestab.kinds import check_kind
-from bikestab.loading import parse_toml, real_number
+from bikestab.loading import parse_toml, read_text, real_number
 from bikestab.tyres import Compliance, Tyre
 from bikestab.whipple import Whipple
 
@@ -191,10 +191,14 @@ class Vehicle:
             raise TypeError(f"vehicle must be a bundled name or a file path, got {type(spec).__name__}")
         if isinstance(spec, str) and spec in bundled_names():
             return cls.named(spec)
-        if Path(spec).exists():
+        try:
+            is_file = Path(spec).exists()
+        except (OSError, ValueError):  # a name too long, a NUL byte
+            is_file = False
+        if is_file:
             return cls.from_file(spec)
         names = ", ".join(bundled_names())
-        raise ValueError(f"{str(spec)!r} is neither a bundled bicycle or vehicle ({names}) nor a file")
+        raise ValueError(f"{shorten(str(spec))} is neither a bundled bicycle or vehicle ({names}) nor a file")
 
     @classmethod
     def named(cls, name: str) -> Vehicle:
@@ -255,11 +259,10 @@ class Vehicle:
         (0.5, 'nominal (Doria & Roa 2017)')
         """
         p = Path(path)
-        if not p.is_file():
-            raise ValueError(f"no such vehicle file: {p}")
         if p.suffix.lower() != ".toml":
+            read_text(p, "vehicle file")  # the message of a missing or unreadable file
             return cls.from_bicycle(Bicycle.from_file(p), source=f"from {p}")
-        return cls._from_text(p.read_text(encoding="utf-8"), str(p), p.stem, f"from {p}")
+        return cls._from_text(read_text(p, "vehicle file"), str(p), p.stem, f"from {p}")
 
     @classmethod
     def from_bicycle(cls, bike: Bicycle, source: str = "given") -> Vehicle:

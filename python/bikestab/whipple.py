@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from bikestab import _core
+from bikestab.arguments import speed_value, speeds_array, threads_value
 from bikestab.bicycle import Bicycle, as_parameter_array
 from bikestab.errors import not_a_bicycle
 from bikestab.modes import ModalAnalysis
@@ -123,10 +124,7 @@ class CriticalSpeeds:
 
 
 def _speeds(speeds: Any) -> np.ndarray:
-    v = np.ascontiguousarray(np.atleast_1d(np.asarray(speeds, dtype=float)))
-    if v.ndim != 1:
-        raise ValueError(f"speeds must be a scalar or a 1-D array, got shape {v.shape}")
-    return v
+    return speeds_array(speeds)
 
 
 class Whipple(ModalAnalysis):
@@ -263,7 +261,7 @@ class Whipple(ModalAnalysis):
         >>> ev.shape, complex(ev[0, 1].round(4))
         ((1, 4), (-0.7753+4.4649j))
         """
-        return _core.whipple_eigenvalues(self._params, _speeds(speeds), threads)[0]
+        return _core.whipple_eigenvalues(self._params, _speeds(speeds), threads_value(threads))[0]
 
     def simulate(self, t_end: float, dt_out: float = 0.001, **kw: Any) -> Any:
         """Time response of this model: ``simulate(self, t_end, dt_out, **kw)``.
@@ -335,7 +333,7 @@ class Whipple(ModalAnalysis):
         >>> round(cs.weave_speed, 10), round(cs.capsize_speed, 10)
         (4.2923825363, 6.0242620154)
         """
-        raw = _core.whipple_critical_speeds(self._params, float(v_min), float(v_max))
+        raw = _core.whipple_critical_speeds(self._params, speed_value(v_min, "v_min"), speed_value(v_max, "v_max"))
         events = tuple(
             sorted(
                 (CriticalEvent(s, complex(ev), c, kind) for kind in raw for s, ev, c in raw[kind]),
@@ -391,4 +389,4 @@ def eigenvalues(bikes: Any, speeds: Any, threads: int | None = None) -> np.ndarr
     >>> complex(ev[1, 1, 1].round(4)), complex(ev[0, 1, 1].round(4))
     ((-0.7753+4.4649j), (-1.0302+4.5663j))
     """
-    return _core.whipple_eigenvalues(as_parameter_array(bikes), _speeds(speeds), threads)
+    return _core.whipple_eigenvalues(as_parameter_array(bikes), _speeds(speeds), threads_value(threads))

@@ -10,7 +10,7 @@ use thiserror::Error;
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum BikestabError {
     /// A parameter has a value outside its allowed range (or is not finite).
-    #[error("{name} = {value}: {allowed}")]
+    #[error("{name} = {}: {allowed}", short(*value))]
     InvalidParameter {
         /// Benchmark name of the parameter, e.g. `mB` or `rear_frame inertia`.
         name: String,
@@ -33,6 +33,18 @@ pub enum BikestabError {
     /// A numerical procedure failed to converge or met a degenerate case.
     #[error("numerical failure: {0}")]
     Numerical(String),
+}
+
+/// `x` for a message, never longer than about 25 characters: plain decimal for
+/// `1e-5 <= |x| < 1e16` (and 0), otherwise scientific (`1e300`, `1.5e-200`), so a huge
+/// value does not print as 300 digits.
+pub fn short(x: f64) -> String {
+    let a = x.abs();
+    if !x.is_finite() || a == 0.0 || (1e-5..1e16).contains(&a) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
 }
 
 /// Shorthand used throughout bikecore.
@@ -75,6 +87,10 @@ mod tests {
     fn prefixed_names_the_nested_field_and_keeps_other_variants() {
         let e = BikestabError::invalid("C_alpha", -1.0, "must be > 0").prefixed("front tyre");
         assert_eq!(e.to_string(), "front tyre C_alpha = -1: must be > 0");
+        let big = BikestabError::invalid("c", 1e300, "must be <= 1e6");
+        assert_eq!(big.to_string(), "c = 1e300: must be <= 1e6");
+        assert_eq!(short(-1.5e-200), "-1.5e-200");
+        assert_eq!(short(0.25), "0.25");
         let s = BikestabError::Shape("3 != 4".into());
         assert_eq!(s.clone().prefixed("front tyre"), s);
     }

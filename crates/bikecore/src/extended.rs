@@ -423,3 +423,5 @@ impl Extended {
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tiny_speed_tests;

@@ -11,6 +11,10 @@
 use crate::error::{BikestabError, Result};
 use crate::whipple::{Canonical, INPUT_NAMES, STATE_NAMES};
 
+/// Below this speed magnitude [m/s] the eigenvalue solvers may use the exact `v = 0`
+/// limit ([`StateSpace::eigen_speed`]): `1e-30`.
+pub const TINY_SPEED: f64 = 1e-30;
+
 /// A linear model whose state matrix is a quadratic polynomial in the forward speed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StateSpace {
@@ -62,6 +66,31 @@ impl StateSpace {
         let [a0, a1, a2] = &self.a;
         for (k, o) in out.iter_mut().enumerate().take(self.n * self.n) {
             *o = a0[k] + v * (a1[k] + v * a2[k]);
+        }
+    }
+
+    /// The speed at which the eigenvalues of `A(v)` are computed: `v` itself, or exactly
+    /// `0` when `|v| <` [`TINY_SPEED`] and `||v A1 + v^2 A2||_max <= ULP^2 ||A0||_max`
+    /// (`ULP = 2^-52`).
+    ///
+    /// Replacing `A(v)` by `A(0)` is then a perturbation `||E|| <= ULP^2 ||A||`, far below
+    /// the backward error `~ULP ||A||` of the QR iteration itself, so the eigenvalues are
+    /// as right as at any other speed (Golub & Van Loan, *Matrix Computations*, 4th ed.,
+    /// sec. 7.2 and 7.5.6); computed at the tiny speed instead, the entries `~v` of the
+    /// relaxation rows (1e-291 <= |v| <= 1e-149) are too small for the deflation test and
+    /// too large for its absolute floor, and the QR iteration did not converge. Speeds
+    /// `|v| >= 1e-30` are returned unchanged (bit-identical results there).
+    pub fn eigen_speed(&self, v: f64) -> f64 {
+        if !(v.abs() < TINY_SPEED) || v == 0.0 {
+            return v;
+        }
+        let max = |m: &[f64]| m.iter().fold(0.0_f64, |s, x| s.max(x.abs()));
+        let [a0, a1, a2] = &self.a;
+        let ulp = f64::EPSILON;
+        if v.abs() * (max(a1) + v.abs() * max(a2)) <= ulp * ulp * max(a0) {
+            0.0
+        } else {
+            v
         }
     }
 

@@ -8,6 +8,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from bikestab import _core
+from bikestab.arguments import speed_value, threads_value
 from bikestab.bicycle import PARAMETER_NAMES
 from bikestab.kinds import check_kind
 from bikestab.tyres import COMPLIANCE_NAMES, TYRE_NAMES
@@ -194,6 +195,8 @@ def evaluate_points(
     ([4.0449, 4.2924, 4.5071], [5.4243, 6.0243, 6.5842])
     """
     check_kind(model, "model")
+    threads = threads_value(threads)
+    v_min, v_max = speed_value(v_min, "v_min"), speed_value(v_max, "v_max")
     bikes = np.ascontiguousarray(bikes, dtype=float)
     if model == "whipple" and not full:
         out = _core.whipple_critical_batch(bikes, v_min, v_max, threads)

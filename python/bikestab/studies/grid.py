@@ -26,6 +26,7 @@ import pandas as pd
 from bikestab.bicycle import PARAMETER_NAMES, Bicycle
 from bikestab.errors import invalid, shorten
 from bikestab.kinds import MODEL_KINDS, check_kind
+from bikestab.limits import check_allocation
 from bikestab.loading import read_toml
 from bikestab.studies.checkpoint import CHECKPOINT_FORMAT, CheckpointWarning, _Checkpoint
 from bikestab.tyres import COMPLIANCE_NAMES, TYRE_NAMES, Compliance, Tyre
@@ -381,12 +382,17 @@ def make_spec(
                 f"grid parameter {name!r} is not a parameter of the {model} model; allowed: "
                 f"{', '.join(sorted(allowed))}"
             )
+        if hasattr(levels, "__len__"):
+            check_allocation(f"grid parameter {name!r}", f"{len(levels)} levels", len(levels), 8, "levels")
         arr = np.asarray(list(levels) if not isinstance(levels, np.ndarray) else levels, dtype=float).ravel()
         if arr.size == 0:
             raise ValueError(f"grid parameter {name!r} has no levels")
         if not np.all(np.isfinite(arr)):
             raise ValueError(f"grid parameter {name!r}: every level must be finite")
         axes.append((name, tuple(float(x) for x in arr)))
+    n_points = float(np.prod([float(len(levels)) for _, levels in axes]))
+    # every point's result row: up to 16 fields of 8 bytes (see evaluate_chunk)
+    check_allocation("params", f"{' x '.join(str(len(lv)) for _, lv in axes)} levels", n_points, 128, "grid points")
     v = np.asarray(speeds, dtype=float).ravel()
     if v.size < 2 or not np.all(np.isfinite(v)) or not v.min() < v.max():
         raise ValueError(f"speeds: need a range with v_min < v_max (finite), got {speeds!r}")
@@ -622,6 +628,7 @@ def grid_from_spec(path: str | Path, checkpoint: str | Path | None = None, threa
             num = number(spec["num"], f"params.{name}.num", integer=True)
             if num < 1:
                 raise invalid(f"{p}: params.{name}.num", num, "must be >= 1")
+            check_allocation(f"{p}: params.{name}.num", num, num, 8, "levels")
             start, stop = (float(number(spec[k], f"params.{name}.{k}")) for k in ("start", "stop"))
             params[name] = np.linspace(start, stop, num)
         else:

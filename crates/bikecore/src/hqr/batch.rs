@@ -52,6 +52,13 @@ pub const BALANCE_SPEED: f64 = 10.0;
 pub fn eigenvalues_batch(ss: &StateSpace, speeds: &[f64], out: &mut [Complex64]) -> Result<()> {
     let n = ss.n;
     check_sweep_shape("eigenvalues_batch", n, speeds.len(), out.len())?;
+    let mapped: Vec<f64>;
+    let speeds = if speeds.iter().any(|v| v.abs() < crate::model::TINY_SPEED) {
+        mapped = speeds.iter().map(|&v| ss.eigen_speed(v)).collect();
+        &mapped[..]
+    } else {
+        speeds
+    };
     macro_rules! dispatch {
         ($($k:literal)*) => {
             match n {

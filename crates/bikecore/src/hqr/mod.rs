@@ -218,6 +218,13 @@ pub fn eigenvalues_sweep(
 ) -> Result<()> {
     let n = ss.n;
     check_sweep_shape("eigenvalues_sweep", n, speeds.len(), out.len())?;
+    let mapped: Vec<f64>;
+    let speeds = if speeds.iter().any(|v| v.abs() < crate::model::TINY_SPEED) {
+        mapped = speeds.iter().map(|&v| ss.eigen_speed(v)).collect();
+        &mapped[..]
+    } else {
+        speeds
+    };
     macro_rules! dispatch {
         ($($k:literal)*) => {
             match n {

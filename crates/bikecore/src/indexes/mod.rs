@@ -152,6 +152,8 @@ impl Phases {
 pub fn indexes(ss: &StateSpace, opts: &IndexOptions) -> Result<Indexes> {
     let (lo, hi) = (opts.v_min, opts.v_max);
     checks::speed_range(lo, hi)?;
+    checks::tracking_speeds("v_min", &[lo])?;
+    checks::tracking_speeds("v_max", &[hi])?;
     checks::tolerance("rtol", opts.rtol)?;
     let mut a = Analysis::new(ss, &[lo, hi], &opts.modes)?;
     let mut phases = Phases::default();

@@ -49,6 +49,7 @@ impl<'a> Analysis<'a> {
     pub fn new(ss: &'a StateSpace, speeds: &[f64], opts: &ModeOptions) -> Result<Self> {
         checks::positive("base_step", opts.base_step)?;
         checks::finite_speeds("speeds", speeds)?;
+        checks::tracking_speeds("speeds", speeds)?;
         checks::finite_speeds("label_speeds", &opts.label_speeds)?;
         if speeds.is_empty() {
             return Err(BikestabError::Shape("no speeds given".into()));

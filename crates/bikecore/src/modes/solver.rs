@@ -121,14 +121,14 @@ impl<'a> Solver<'a> {
 
     /// Eigenvalues of `A(v)`, sorted (one counted solve).
     pub fn eigenvalues(&mut self, v: f64) -> Result<Vec<C>> {
-        checks::finite("speed", v)?;
+        checks::speed("speed", v)?;
         if self.solves >= MAX_SOLVES {
             return Err(BikestabError::Numerical(format!(
                 "mode tracking gave up after {MAX_SOLVES} eigenvalue solves (a model this hard to \
                  track usually has parameters far outside the physical range)"
             )));
         }
-        self.ss.state_matrix_into(v, &mut self.a);
+        self.ss.state_matrix_into(self.ss.eigen_speed(v), &mut self.a);
         self.solves += 1;
         eigenvalues_with(&self.a, self.ss.n, self.kind)
     }
@@ -144,7 +144,7 @@ impl<'a> Solver<'a> {
                 continue;
             }
             if !built {
-                self.ss.state_matrix_into(v, &mut self.a);
+                self.ss.state_matrix_into(self.ss.eigen_speed(v), &mut self.a);
                 built = true;
             }
             self.vectors += 1;

@@ -108,7 +108,7 @@ pub fn frequency_response(
             "input {input} of {m} / output {output} of {n} out of range"
         )));
     }
-    checks::finite("v", v)?;
+    checks::speed("v", v)?;
     let a = ss.state_matrix(v);
     let norm = a.iter().fold(1.0_f64, |s, x| s.max(x.abs()));
     let mut out = Vec::with_capacity(freqs.len());

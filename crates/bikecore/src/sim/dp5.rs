@@ -4,6 +4,7 @@
 //! `dopri5`), restarted at every breakpoint of the signal and the speed profile.
 
 use super::inputs::{apply_impulse, breakpoints, SimSetup};
+use super::check_state;
 use super::model::{Response, Rhs};
 use crate::error::{BikestabError, Result};
 
@@ -64,6 +65,7 @@ pub(super) fn run_adaptive(
     let mut ynew = vec![0.0; n];
     let mut rc: [Vec<f64>; 5] = std::array::from_fn(|_| vec![0.0; n]);
     apply_impulse(setup, &rhs.b, 0.0, tol, x);
+    check_state(x, 0.0, setup.t_end)?;
     out.x.extend_from_slice(x);
     let mut next_sample = 1;
     let mut t = 0.0;
@@ -160,6 +162,7 @@ pub(super) fn run_adaptive(
                             + D7 * k[6][i]);
                 }
                 let t_new = if last { t_seg } else { t + h };
+                check_state(&ynew, t_new, setup.t_end)?;
                 // samples in (t, t_new], except one at a breakpoint with an impulse
                 while next_sample < ns && out.t[next_sample] <= t_new + tol {
                     let ts = out.t[next_sample];

@@ -7,6 +7,7 @@ use std::collections::HashMap;
 use nalgebra::DMatrix;
 
 use super::inputs::{apply_impulse, breakpoints, Piece, SimSetup};
+use super::check_state;
 use super::model::{Response, Rhs};
 use crate::error::Result;
 
@@ -89,6 +90,7 @@ pub(super) fn run_exact(
     };
     let mut tmp = vec![0.0; n];
     apply_impulse(setup, &rhs.b, 0.0, tol, x);
+    check_state(x, 0.0, setup.t_end)?;
     out.x.extend_from_slice(x);
     let mut next_bp = 0;
     let ns = out.t.len();
@@ -111,6 +113,7 @@ pub(super) fn run_exact(
         prop.step(setup.signal.piece(t0, tb), h, x, &mut tmp);
         out.steps += 1;
         apply_impulse(setup, &rhs.b, tb, tol, x);
+        check_state(x, tb, setup.t_end)?;
         out.x.extend_from_slice(x);
     }
     Ok(())

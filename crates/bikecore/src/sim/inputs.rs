@@ -261,7 +261,7 @@ impl Speed {
     /// Check the values.
     pub fn validate(&self) -> Result<()> {
         match self {
-            Self::Constant(v) => checks::finite("speed", *v),
+            Self::Constant(v) => checks::speed("speed", *v),
             Self::Table { t, v } => {
                 if t.len() != v.len() || t.is_empty() {
                     return Err(BikestabError::Shape(format!(
@@ -271,7 +271,7 @@ impl Speed {
                     )));
                 }
                 for &x in v {
-                    checks::finite("speed", x)?;
+                    checks::speed("speed", x)?;
                 }
                 for (k, &x) in t.iter().enumerate() {
                     checks::finite("speed time", x)?;
@@ -394,6 +394,14 @@ impl SimSetup {
                 format!("t_end / dt_out must give at most {MAX_SAMPLES} samples"),
             ));
         }
+        // per sample: t, the n states, 4 tyre loads, input and speed (8 bytes each)
+        checks::allocation(
+            "dt_out",
+            self.dt_out,
+            steps + 1.0,
+            8.0 * (n as f64 + 7.0),
+            "samples (t_end / dt_out)",
+        )?;
         if let Input::LateralForce { x, z } = self.input {
             checks::finite("force point x", x)?;
             checks::finite("force point z", z)?;

@@ -56,6 +56,7 @@ pub use metrics::{envelope_metrics, EnvelopeMetrics};
 pub use model::{Response, SimModel};
 pub use tyres::{MagicFormula, Saturation, Tyres};
 
+use crate::checks;
 use crate::error::{BikestabError, Result};
 use dp5::run_adaptive;
 use exact::run_exact;
@@ -65,8 +66,47 @@ use rayon::prelude::*;
 /// Names of the tyre loads in a [`Response`] of the extended model, in order.
 pub const TYRE_LOAD_NAMES: [&str; 4] = ["Fy_r", "Fy_f", "Mz_r", "Mz_f"];
 
-/// Largest number of output samples of one response (guards memory: 10^8 samples).
+/// Largest number of output samples of one response (10^8 samples); the memory they
+/// need is also held to [`checks::MAX_ALLOCATION_BYTES`] (1 GiB: t, the states, tyre
+/// loads, input and speed, 8 bytes each per sample).
 pub const MAX_SAMPLES: usize = 100_000_000;
+
+/// Largest magnitude of any state (SI units: rad, rad/s, m, m/s) a response may reach:
+/// `1e100`. The model is linear, so a response scales with its input and no smaller bound
+/// holds for every input; but beyond 1e100 it is a hundred orders of magnitude outside
+/// the range where the linearisation means anything, and close enough to overflow (the
+/// tyre loads multiply the states by up to ~1e12; an unstable mode overflows to inf and
+/// then NaN) that it is never a result. A response that grows past it (an unstable model
+/// over a long time, a huge input) stops with [`BikestabError::InvalidParameter`] on
+/// `t_end` naming the time it left the range ([`check_state`]), instead of returning
+/// inf/NaN.
+pub const MAX_STATE: f64 = 1e100;
+
+/// The state `x` at time `t` lies within [`MAX_STATE`]; the error names the first state
+/// `k` beyond it, its value and the time, and says which `t_end` is still valid.
+pub(crate) fn check_state(x: &[f64], t: f64, t_end: f64) -> Result<()> {
+    match x.iter().position(|v| !(v.abs() <= MAX_STATE)) {
+        None => Ok(()),
+        Some(k) if t == 0.0 => Err(BikestabError::invalid(
+            "x0",
+            x[k],
+            format!(
+                "the initial state (x0 plus an impulse at t = 0) has state {k} beyond |x| <= \
+                 1e100 in SI units, far outside the linear range"
+            ),
+        )),
+        Some(k) => Err(BikestabError::invalid(
+            "t_end",
+            t_end,
+            format!(
+                "the response leaves the linear range at t = {t} s (state {k} = {}, beyond \
+                 |x| <= 1e100 in SI units, on its way to overflow: the model is unstable or \
+                 the input too large); choose t_end < {t} s",
+                crate::error::short(x[k])
+            ),
+        )),
+    }
+}
 
 /// Simulate one response.
 ///
@@ -91,13 +131,15 @@ pub fn simulate(model: &SimModel, setup: &SimSetup) -> Result<Response> {
         }),
     };
     let mut rhs = Rhs::new(model, setup)?;
+    let mut t = checks::try_vec("samples", ns)?;
+    t.extend((0..ns).map(|k| k as f64 * setup.dt_out));
     let mut out = Response {
         n,
-        t: (0..ns).map(|k| k as f64 * setup.dt_out).collect(),
-        x: Vec::with_capacity(ns * n),
-        tyre_loads: Vec::with_capacity(if model.has_tyres() { ns * 4 } else { 0 }),
-        input: Vec::with_capacity(ns),
-        speed: Vec::with_capacity(ns),
+        t,
+        x: checks::try_vec("samples", ns * n)?,
+        tyre_loads: checks::try_vec("samples", if model.has_tyres() { ns * 4 } else { 0 })?,
+        input: checks::try_vec("samples", ns)?,
+        speed: checks::try_vec("samples", ns)?,
         steps: 0,
         rejected: 0,
         exact,
@@ -154,5 +196,7 @@ pub fn metrics_batch(
     Ok(out)
 }
 
+#[cfg(test)]
+mod limit_tests;
 #[cfg(test)]
 mod tests;
