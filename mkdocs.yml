@@ -23,6 +23,7 @@ nav:
       - Time domain: time_domain.md
   - Live explorer: explorer.md
   - Gallery: gallery/index.md
+  - Limits and errors: limits.md
   - Performance: performance.md
   - Design: design.md
   - API reference: api.md

@@ -75,9 +75,34 @@ pub fn invalid_choice(py: Python<'_>, field: &str, value: &str, allowed: &[&str]
     }
 }
 
+/// `message` with every decimal number longer than 20 characters (`1e300` printed as 301
+/// digits by Rust's `Display` of `f64`) rewritten in scientific notation (`1e300`), so no
+/// message is long because of one number.
+fn compact_numbers(message: &str) -> String {
+    fn flush(run: &mut String, out: &mut String) {
+        match run.parse::<f64>() {
+            Ok(x) if run.len() > 20 => out.push_str(&bikecore::error::short(x)),
+            _ => out.push_str(run),
+        }
+        run.clear();
+    }
+    let mut out = String::with_capacity(message.len());
+    let mut run = String::new();
+    for c in message.chars() {
+        if c.is_ascii_digit() || (c == '.' && !run.is_empty() && !run.contains('.')) {
+            run.push(c);
+        } else {
+            flush(&mut run, &mut out);
+            out.push(c);
+        }
+    }
+    flush(&mut run, &mut out);
+    out
+}
+
 /// Convert a bikecore error into the matching Python exception.
 pub fn to_py(e: BikestabError) -> PyErr {
-    let message = e.to_string();
+    let message = compact_numbers(&e.to_string());
     match e {
         BikestabError::Numerical(_) => PyRuntimeError::new_err(message),
         BikestabError::Shape(_) => PyValueError::new_err(message),

@@ -36,7 +36,13 @@ fn eigenvalues_of<'py>(
     detached(py, threads, move || {
         let n = ss.first().map_or(0, |s| s.n);
         let (nm, ns) = (ss.len() as f64, v.len() as f64);
-        bikecore::checks::allocation("number of speeds", ns, nm * ns, 16.0 * n as f64, "models x speeds")?;
+        bikecore::checks::allocation(
+            "number of speeds",
+            ns,
+            nm * ns,
+            16.0 * n as f64,
+            "models x speeds",
+        )?;
         let mut out = vec![Complex64::new(0.0, 0.0); ss.len() * v.len() * n];
         state_space_eigenvalues_batch(&ss, &v, &mut out)?;
         Array3::from_shape_vec((ss.len(), v.len(), n), out)
@@ -105,7 +111,13 @@ impl PyExtendedModel {
         let out = attached(|| {
             bikecore::checks::finite_speeds("speeds", &v)?;
             let ns = v.len() as f64;
-            bikecore::checks::allocation("number of speeds", ns, ns, 8.0 * (n * n) as f64, "speeds")?;
+            bikecore::checks::allocation(
+                "number of speeds",
+                ns,
+                ns,
+                8.0 * (n * n) as f64,
+                "speeds",
+            )?;
             let mut buf = vec![0.0; v.len() * n * n];
             for (k, &s) in v.iter().enumerate() {
                 model.state_matrix_into(s, &mut buf[k * n * n..(k + 1) * n * n]);

@@ -129,7 +129,9 @@ fn whipple_eigenvalues<'py>(
         Err(_) => Cow::Owned(speeds.as_array().to_vec()),
     };
     let (nb, ns) = (bikes.len() as f64, v.len() as f64);
-    attached(|| bikecore::checks::allocation("number of speeds", ns, nb * ns, 64.0, "bikes x speeds"))?;
+    attached(|| {
+        bikecore::checks::allocation("number of speeds", ns, nb * ns, 64.0, "bikes x speeds")
+    })?;
     let out = PyArray3::<Complex64>::zeros(py, [bikes.len(), v.len(), 4], false);
     {
         let mut rw = out.try_readwrite()?;

@@ -24,7 +24,7 @@ import bikestab
 #: Library modules whose public names must all be documented (besides ``bikestab.__all__``).
 MODULES = (
     "bicycle", "whipple", "tyres", "speeds", "modes", "sim", "disturbance", "extended", "plots", "vehicle", "kinds",
-    "tables", "loading", "calspan", "errors", "style",
+    "tables", "loading", "calspan", "errors", "style", "limits", "arguments",
     "studies.batch", "studies.doe", "studies.factorial", "studies.grid",
     "studies.checkpoint", "studies.ebike", "studies.motorcycle",
     "studies.figures",

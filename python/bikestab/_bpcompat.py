@@ -158,6 +158,8 @@ def triangle_violations(values: Mapping[str, float], std: Mapping[str, float]) -
     ``Ixz``), so ``u(margin)^2 = sum_p (d margin / d p)^2 u(p)^2`` over the body's inertia
     parameters ``p`` (uncorrelated; a wheel's ``Ixx`` counts for ``Izz`` too).
     """
+    if not all(abs(v) <= 1e6 for v in values.values()):
+        return []  # beyond the parameter bound: the core's range check reports it
     out = []
     for body, (nxx, nyy, nzz, nxz) in _BODY_INERTIA.items():
         xx, yy, zz = values[nxx], values[nyy], values[nzz]

@@ -9,6 +9,7 @@ is allowed.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -17,7 +18,9 @@ from bikestab.errors import invalid, shorten
 from bikestab.limits import MAX_SPEED, MAX_THREADS
 from bikestab.loading import is_real, real_number
 
-__all__ = ["frequencies_array", "speed_value", "speeds_array", "threads_value"]
+__all__ = [
+    "check_mass_arguments", "frequencies_array", "parameter_columns", "speed_value", "speeds_array", "threads_value",
+]
 
 
 def speeds_array(value: Any, name: str = "speeds", empty: bool = True) -> np.ndarray:
@@ -142,14 +145,16 @@ def speed_value(value: Any, name: str) -> float:
     --------
     >>> speed_value(5, "v")
     5.0
-    >>> speed_value(1e26, "v_max")
-    Traceback (most recent call last):
-    ...
-    bikestab._core.InvalidParameterError: v_max = 1e+26: must be finite with |v| <= 1e6 m/s
+    >>> try:
+    ...     speed_value(1e26, "v_max")
+    ... except ValueError as e:
+    ...     print(e)
+    v_max = 1e+26: must be finite with |v| <= 1e6 m/s
     """
     v = real_number(name, value)
     if not abs(v) <= MAX_SPEED:
-        raise invalid(name, v, "finite with |v| <= 1e6 m/s", f"{name} = {shorten(v)}: must be finite with |v| <= 1e6 m/s")
+        allowed = "must be finite with |v| <= 1e6 m/s"
+        raise invalid(name, v, allowed, f"{name} = {shorten(v)}: {allowed}")
     return v
 
 
@@ -187,9 +192,97 @@ def threads_value(value: Any) -> int | None:
         raise TypeError(f"threads must be None or an integer in [1, {MAX_THREADS}], got {type(value).__name__}: "
                         f"{shorten(value)}")  # fmt: skip
     if not 1 <= value <= MAX_THREADS:
-        raise invalid("threads", value, f"None or an integer in [1, {MAX_THREADS}]",
-                      f"threads = {shorten(value)}: must be None (all cores) or an integer in [1, {MAX_THREADS}]")  # fmt: skip
+        allowed = f"must be None (all cores) or an integer in [1, {MAX_THREADS}]"
+        raise invalid("threads", value, allowed, f"threads = {shorten(value)}: {allowed}")
     return int(value)
+
+
+def check_mass_arguments(body: Any, inertia: Any) -> None:
+    """The types of :meth:`bikestab.Bicycle.add_mass`'s ``body`` and ``inertia``.
+
+    Parameters
+    ----------
+    body : Any
+        Must be ``"rear_frame"`` or ``"front_frame"``.
+    inertia : Any
+        Must be None, a sequence ``(Ixx, Iyy, Izz, Ixz)`` or a mapping whose ``"box"`` is
+        three edges.
+
+    Raises
+    ------
+    TypeError
+        ``body`` not a string, ``inertia`` (or its box) of another type.
+    InvalidParameterError
+        ``body`` another string.
+
+    Examples
+    --------
+    >>> check_mass_arguments("rear_frame", None)
+    >>> check_mass_arguments(None, None)
+    Traceback (most recent call last):
+    ...
+    TypeError: body must be 'rear_frame' or 'front_frame', got NoneType: None
+    """
+    if not isinstance(body, str):
+        raise TypeError(f"body must be 'rear_frame' or 'front_frame', got {type(body).__name__}: {shorten(body)}")
+    if body not in ("rear_frame", "front_frame"):
+        raise invalid("body", body, ("rear_frame", "front_frame"))
+    sequence = (tuple, list, np.ndarray)
+    if inertia is not None and not isinstance(inertia, (Mapping, *sequence)):
+        raise TypeError("inertia must be None, (Ixx, Iyy, Izz, Ixz) [kg m^2] or {'box': (lx, ly, lz)}, got "
+                        f"{type(inertia).__name__}: {shorten(inertia)}")  # fmt: skip
+    if isinstance(inertia, Mapping) and "box" in inertia:
+        box = inertia["box"]
+        if not isinstance(box, sequence) or len(box) != 3:
+            raise TypeError(f"inertia box must be three edges (lx, ly, lz) [m], got {shorten(box)}")
+
+
+def parameter_columns(columns: Mapping[str, Any]) -> list[np.ndarray]:
+    """Parameter name -> a number or an array of numbers, as float arrays broadcast to one
+    shape (for :func:`bikestab.bicycle.as_parameter_array`).
+
+    Parameters
+    ----------
+    columns : Mapping[str, Any]
+        The values of each parameter (SI units).
+
+    Returns
+    -------
+    list of ndarray of float
+        One array per parameter, in the mapping's order, all of one shape.
+
+    Raises
+    ------
+    TypeError
+        A value that is not numbers (names the parameter).
+    InvalidParameterError
+        Shapes that do not broadcast.
+
+    Examples
+    --------
+    >>> [c.tolist() for c in parameter_columns({"c": [0.06, 0.08], "w": 1.02})]
+    [[0.06, 0.08], [1.02, 1.02]]
+    """
+    arrays = []
+    for name, value in columns.items():
+        if isinstance(value, (str, bytes, bool, np.bool_)) or value is None:
+            raise TypeError(f"{name} must be a number or an array of numbers, got {type(value).__name__}: "
+                            f"{shorten(value)}")  # fmt: skip
+        try:
+            arr = np.asarray(value)
+            if arr.dtype.kind == "O" and all(is_real(x) for x in arr.ravel().tolist()):
+                arr = np.array([real_number(name, x) for x in arr.ravel().tolist()]).reshape(arr.shape)
+            if arr.dtype.kind not in "iuf":
+                raise TypeError
+        except (TypeError, ValueError, OverflowError):
+            raise TypeError(f"{name} must be a number or an array of numbers, got {shorten(value)}") from None
+        arrays.append(arr.astype(float))
+    try:
+        return list(np.broadcast_arrays(*arrays))
+    except ValueError:
+        shapes = {n: a.shape for n, a in zip(columns, arrays, strict=True) if a.ndim}
+        raise invalid("bikes", shapes, "arrays of one shape", f"bikes: the parameter arrays do not broadcast: "
+                      f"{shorten(shapes)}") from None  # fmt: skip
 
 
 def _type(name: str, value: Any, unit: str) -> TypeError:

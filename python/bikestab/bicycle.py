@@ -24,7 +24,8 @@ import numpy as np
 
 from bikestab import _bpcompat as _bp
 from bikestab import _core
-from bikestab.errors import InvalidParameterError, ParameterFileWarning, invalid, shorten
+from bikestab.arguments import check_mass_arguments, parameter_columns
+from bikestab.errors import InvalidParameterError, ParameterFileWarning, invalid
 from bikestab.loading import load_yaml, parse_toml, read_text
 from bikestab.loading import real_number as _as_float
 
@@ -556,14 +557,7 @@ class Bicycle:
         >>> bool(np.allclose(back.values, bike.values, rtol=1e-13, atol=0))
         True
         """
-        if not isinstance(body, str) or body not in ("rear_frame", "front_frame"):
-            allowed = "body must be 'rear_frame' or 'front_frame'"
-            if not isinstance(body, str):
-                raise TypeError(f"{allowed}, got {type(body).__name__}: {shorten(body)}")
-            raise invalid("body", body, ("rear_frame", "front_frame"))
-        if inertia is not None and not isinstance(inertia, (Mapping, tuple, list, np.ndarray)):
-            raise TypeError("inertia must be None, (Ixx, Iyy, Izz, Ixz) [kg m^2] or {'box': (lx, ly, lz)}, got "
-                            f"{type(inertia).__name__}: {shorten(inertia)}")  # fmt: skip
+        check_mass_arguments(body, inertia)
         if inertia is None:
             tensor = (0.0, 0.0, 0.0, 0.0)
         elif isinstance(inertia, Mapping):
@@ -571,10 +565,7 @@ class Bicycle:
                 raise ValueError(
                     f"inertia mapping must be {{'box': (lx, ly, lz)[, 'pitch': rad]}}, got keys {list(inertia)}"
                 )
-            box = inertia["box"]
-            if not isinstance(box, (tuple, list, np.ndarray)) or len(box) != 3:
-                raise TypeError(f"inertia box must be three edges (lx, ly, lz) [m], got {shorten(box)}")
-            lx, ly, lz = (_as_float("box edge", e) for e in box)
+            lx, ly, lz = (_as_float("box edge", e) for e in inertia["box"])
             if min(lx, ly, lz) < 0:
                 raise ValueError(f"box edges {(lx, ly, lz)}: must be >= 0 m")
             pitch = _as_float("pitch", inertia.get("pitch", 0.0))
@@ -781,7 +772,7 @@ def as_parameter_array(bikes: Any) -> np.ndarray:
                 f"unknown parameter(s) {unknown}; allowed: {', '.join(PARAMETER_NAMES)}",
             )
         base = Bicycle.benchmark().to_dict()
-        cols = np.broadcast_arrays(*[np.asarray(bikes.get(k, base[k]), float) for k in PARAMETER_NAMES])
+        cols = parameter_columns({k: bikes.get(k, base[k]) for k in PARAMETER_NAMES})
         return np.ascontiguousarray(np.stack([c.ravel() for c in cols], axis=1))
     if isinstance(bikes, np.ndarray):
         arr = np.ascontiguousarray(bikes, dtype=float)

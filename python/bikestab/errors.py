@@ -100,7 +100,7 @@ def invalid(
         allowed = tuple(allowed)
     if message is None:
         what = allowed if isinstance(allowed, str) else "allowed " + ", ".join(repr(a) for a in allowed)
-        message = f"{field} = {value!r}: {what}"
+        message = f"{field} = {shorten(value)}: {what}"
     err = InvalidParameterError(message)
     err.field = field
     err.value = value

@@ -57,6 +57,8 @@ def format_bytes(n: float) -> str:
         k += 1
     if k == 0:
         return f"{x:.0f} B"
+    if x >= 1000:  # beyond the largest unit
+        return f"{x:.3g} {_UNITS[k]}"
     text = f"{x:.{0 if x >= 100 else 1 if x >= 10 else 2}f}"
     if "." in text:
         text = text.rstrip("0").rstrip(".")
@@ -94,10 +96,11 @@ def check_allocation(field: str, value: Any, count: float, item_bytes: float, wh
     --------
     >>> check_allocation("num", 10, 10, 8, "levels")
     10
-    >>> check_allocation("num", 10**12, 1e12, 8, "levels")
-    Traceback (most recent call last):
-    ...
-    bikestab._core.InvalidParameterError: num = 1000000000000: would need 7.28 TiB for 1e+12 levels; at most 1 GiB per result
+    >>> try:
+    ...     check_allocation("num", 10**12, 1e12, 8, "levels")
+    ... except ValueError as e:
+    ...     print(e)
+    num = 1000000000000: would need 7.28 TiB for 1e+12 levels; at most 1 GiB per result
     """
     count = float(count)
     need = count * float(item_bytes)

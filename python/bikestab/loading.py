@@ -94,7 +94,9 @@ def real_number(name: str, value: Any) -> float:
 
 def _short(value: Any, limit: int = 60) -> str:
     # as bikestab.errors.shorten (which this leaf cannot import)
-    text = repr(value) if not isinstance(value, int) or value.bit_length() < 200 else f"<int of about {int(value.bit_length() * 0.30103)} digits>"
+    if isinstance(value, int) and value.bit_length() > 200:  # repr of a huge int is slow or refused
+        return f"<int of about {int(value.bit_length() * 0.30103)} digits>"
+    text = repr(value)
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
@@ -195,8 +197,8 @@ def load_yaml(text: str, where: str) -> Any:
         return yaml.load(text, Loader=Loader)  # noqa: S506 (a SafeLoader subclass)
     except RecursionError:
         raise ValueError(f"{where}: malformed YAML: nested too deeply") from None
-    except yaml.YAMLError as e:
-        raise ValueError(f"{where}: malformed YAML: {e}") from None
+    except yaml.YAMLError as e:  # PyYAML's messages span lines: one line, shortened
+        raise ValueError(f"{where}: malformed YAML: {' '.join(str(e).split())[:160]}") from None
 
 
 def parse_toml(text: str, where: str) -> dict[str, Any]:
@@ -292,10 +294,10 @@ def read_text(path: str | Path, what: str) -> str:
     >>> read_text("x" * 5000, "bicycle file")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    ValueError: cannot read bicycle file 'xxxx...': File name too long
+    ValueError: cannot read bicycle file ...xxxx: File name too long
     """
     p = Path(path)
-    name = _short(str(p))
+    name = str(p) if len(str(p)) <= 80 else "..." + str(p)[-77:]  # the end names the file
     try:
         return p.read_text(encoding="utf-8")
     except FileNotFoundError:

@@ -419,7 +419,7 @@ def _speed_arrays(speed: Any) -> tuple[list[float], list[float]]:
     if speed is None:
         raise ValueError("speed is required: a number [m/s] or a (times, speeds) profile")
     if is_real(speed):
-        return [0.0], [float(speed)]
+        return [0.0], [_real("speed", speed)]
     try:
         t, v = speed
         t, v = np.asarray(t, dtype=float).ravel(), np.asarray(v, dtype=float).ravel()
@@ -659,7 +659,9 @@ def response_metrics(
         raise ValueError(f"state {state!r}: allowed {', '.join(m0.state_names)}")
     d = _disturbance(disturbance)
     spec = _spec(m0, t_end, dt_out, d, speed, tyres, None, saturation, "auto", rtol, atol)
-    out = _core.extended_simulate_metrics([m._model for m in models], spec, m0.state_names.index(state), threads_value(threads))
+    out = _core.extended_simulate_metrics(
+        [m._model for m in models], spec, m0.state_names.index(state), threads_value(threads)
+    )
     frame = pd.DataFrame(out, columns=list(METRIC_NAMES))
     frame["peaks"] = frame["peaks"].astype(int)
     return frame

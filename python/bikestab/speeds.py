@@ -44,10 +44,12 @@ def speed_range(start: float, stop: float, step: float) -> np.ndarray:
     >>> speed_range(0, 1, 0.3).round(12).tolist()
     [0.0, 0.3, 0.6, 0.9, 1.0]
     """
+    names = ("start", "stop", "step")
+    start, stop, step = (real_number(f"speed range {n}", x) for n, x in zip(names, (start, stop, step), strict=True))
     for name, value in (("start", start), ("stop", stop), ("step", step)):
-        value = real_number(f"speed range {name}", value)
         if not np.isfinite(value):
-            raise invalid(f"speed range {name}", value, "must be finite", f"speed range {name} = {value}: must be finite")
+            field = f"speed range {name}"
+            raise invalid(field, value, "must be finite", f"{field} = {value}: must be finite")
     if step <= 0:
         raise invalid("speed range step", step, "must be > 0", f"speed range step = {step}: must be > 0")
     if stop < start:
@@ -101,19 +103,23 @@ def parse_speeds(spec: str | float | np.ndarray) -> np.ndarray:
     try:
         nums = [float(p) for p in parts]
     except ValueError:
-        raise invalid("speeds", spec, "'start:stop:step' in m/s",
-                      f"speeds {shorten(spec)}: expected 'start:stop:step' in m/s, e.g. 0:10:0.01") from None  # fmt: skip
+        raise _malformed(spec) from None
     if len(nums) == 1:
         return _finite(np.array(nums), spec)
     if len(nums) == 2:
         return speed_range(nums[0], nums[1], 0.01)
     if len(nums) == 3:
         return speed_range(*nums)
-    raise invalid("speeds", spec, "'start:stop:step' in m/s",
-                  f"speeds {shorten(spec)}: expected 'start:stop:step' in m/s, e.g. 0:10:0.01")
+    raise _malformed(spec)
 
 
 def _finite(v: np.ndarray, spec: object) -> np.ndarray:
     if not np.all(np.isfinite(v)):
-        raise invalid("speeds", spec, "finite numbers in m/s", f"speeds {shorten(spec)}: every speed must be a finite number in m/s")
+        allowed = "every speed must be a finite number in m/s"
+        raise invalid("speeds", spec, allowed, f"speeds {shorten(spec)}: {allowed}")
     return v
+
+
+def _malformed(spec: str) -> ValueError:
+    allowed = "expected 'start:stop:step' in m/s, e.g. 0:10:0.01"
+    return invalid("speeds", spec, allowed, f"speeds {shorten(spec)}: {allowed}")

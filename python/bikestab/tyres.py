@@ -103,7 +103,7 @@ class Tyre:
 
     def __post_init__(self) -> None:
         if self.sigma_gamma is None:
-            object.__setattr__(self, "sigma_gamma", 0.1 * float(self.sigma_alpha))
+            object.__setattr__(self, "sigma_gamma", 0.1 * real_number("sigma_alpha", self.sigma_alpha))
         for f in fields(self):
             object.__setattr__(self, f.name, real_number(f.name, getattr(self, f.name)))
         _core.validate_tyres(self.values.reshape(1, -1))
@@ -218,7 +218,7 @@ class Tyre:
         _check_keys("tyre", changes, TYRE_NAMES)
         if "sigma_alpha" in changes and "sigma_gamma" not in changes:
             if abs(self.sigma_gamma - 0.1 * self.sigma_alpha) <= 1e-15 * self.sigma_alpha:  # type: ignore[operator]
-                changes = {**changes, "sigma_gamma": 0.1 * float(changes["sigma_alpha"])}
+                changes = {**changes, "sigma_gamma": 0.1 * real_number("sigma_alpha", changes["sigma_alpha"])}
         return replace(self, **changes)
 
     def to_dict(self) -> dict[str, float]:

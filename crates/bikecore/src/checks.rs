@@ -48,7 +48,13 @@ pub fn format_bytes(bytes: f64) -> String {
 /// returns `count` as `usize`. The error names `name` = `value` and says how much it
 /// would take: `"dt_out = 1e-09: would need 6.94 EiB for 8e18 samples; at most 1 GiB
 /// per result"`.
-pub fn allocation(name: &str, value: f64, count: f64, item_bytes: f64, what: &str) -> Result<usize> {
+pub fn allocation(
+    name: &str,
+    value: f64,
+    count: f64,
+    item_bytes: f64,
+    what: &str,
+) -> Result<usize> {
     let bytes = count * item_bytes;
     if bytes.is_finite() && bytes <= MAX_ALLOCATION_BYTES {
         return Ok(count as usize);
@@ -88,7 +94,11 @@ pub fn speed(name: &str, v: f64) -> Result<()> {
     if v.abs() <= MAX_SPEED {
         Ok(())
     } else {
-        Err(BikestabError::invalid(name, v, "must satisfy |v| <= 1e6 m/s"))
+        Err(BikestabError::invalid(
+            name,
+            v,
+            "must satisfy |v| <= 1e6 m/s",
+        ))
     }
 }
 
@@ -170,7 +180,7 @@ pub fn speed_range(v_min: f64, v_max: f64) -> Result<()> {
         Err(BikestabError::invalid(
             "v_max",
             v_max,
-            format!("must be > v_min = {v_min}"),
+            format!("must be > v_min = {}", crate::error::short(v_min)),
         ))
     }
 }
@@ -262,7 +272,10 @@ mod tests {
             message(tracking_speeds("v_max", &[0.0, 1e5])),
             "v_max = 100000: mode tracking (sweeps, indexes) supports |v| <= 1e4 m/s"
         );
-        assert_eq!(message(speed("v_max", 1e26)), "v_max = 1e26: must satisfy |v| <= 1e6 m/s");
+        assert_eq!(
+            message(speed("v_max", 1e26)),
+            "v_max = 1e26: must satisfy |v| <= 1e6 m/s"
+        );
     }
 
     #[test]
@@ -274,7 +287,9 @@ mod tests {
         assert_eq!(format_bytes(8e18), "6.94 EiB");
         assert_eq!(allocation("n", 3.0, 1e6, 8.0, "speeds"), Ok(1_000_000));
         assert_eq!(
-            allocation("dt_out", 1e-9, 1e18, 8.0, "speeds").unwrap_err().to_string(),
+            allocation("dt_out", 1e-9, 1e18, 8.0, "speeds")
+                .unwrap_err()
+                .to_string(),
             "dt_out = 1e-9: would need 6.94 EiB for 1.000e18 speeds; at most 1 GiB per result"
         );
         assert!(allocation("n", 1.0, f64::INFINITY, 8.0, "speeds").is_err());

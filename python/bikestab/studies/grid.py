@@ -642,18 +642,17 @@ def grid_from_spec(path: str | Path, checkpoint: str | Path | None = None, threa
     if not isinstance(model, str):
         raise invalid(f"{p}: model", model, MODEL_KINDS)
     speeds = numbers(doc.get("speeds", [0.0, 25.0]), "speeds")
-    return grid(
-        Vehicle.load(bike),
-        params,
-        model=check_kind(model, f"{p}: model"),
-        speeds=tuple(speeds),
-        rtol=float(number(doc.get("rtol", 1e-8), "rtol")),
-        chunk_size=int(number(doc.get("chunk_size", 4096), "chunk_size", integer=True)),
-        checkpoint=checkpoint,
-        threads=threads,
-        as_frame=True,
-        progress=None,
-    )
+    kind = check_kind(model, f"{p}: model")
+    rtol = float(number(doc.get("rtol", 1e-8), "rtol"))
+    chunk_size = int(number(doc.get("chunk_size", 4096), "chunk_size", integer=True))
+    vehicle = Vehicle.load(bike)
+    try:
+        return grid(vehicle, params, model=kind, speeds=tuple(speeds), rtol=rtol, chunk_size=chunk_size,
+                    checkpoint=checkpoint, threads=threads, as_frame=True, progress=None)  # fmt: skip
+    except (ValueError, TypeError) as e:  # name the file
+        if str(p) in str(e):
+            raise
+        raise type(e)(f"{p}: {e}") from None
 
 
 def _assemble(spec: GridSpec, merged: dict[str, np.ndarray], as_frame: bool | None, vehicle: str) -> Any:

@@ -66,6 +66,9 @@ fn indexes_over_a_range_starting_at_a_tiny_speed() {
         let tiny = indexes(&ss, &opts(-1e-200)).unwrap();
         let zero = indexes(&ss, &opts(0.0)).unwrap();
         let (a, b) = (tiny.self_stability_range, zero.self_stability_range);
-        assert!(a.is_finite() && (a - b).abs() <= 1e-9 * (1.0 + b.abs()), "{a} vs {b}");
+        assert!(
+            a.is_finite() && (a - b).abs() <= 1e-9 * (1.0 + b.abs()),
+            "{a} vs {b}"
+        );
     }
 }

@@ -128,7 +128,8 @@ impl<'a> Solver<'a> {
                  track usually has parameters far outside the physical range)"
             )));
         }
-        self.ss.state_matrix_into(self.ss.eigen_speed(v), &mut self.a);
+        self.ss
+            .state_matrix_into(self.ss.eigen_speed(v), &mut self.a);
         self.solves += 1;
         eigenvalues_with(&self.a, self.ss.n, self.kind)
     }
@@ -144,7 +145,8 @@ impl<'a> Solver<'a> {
                 continue;
             }
             if !built {
-                self.ss.state_matrix_into(self.ss.eigen_speed(v), &mut self.a);
+                self.ss
+                    .state_matrix_into(self.ss.eigen_speed(v), &mut self.a);
                 built = true;
             }
             self.vectors += 1;

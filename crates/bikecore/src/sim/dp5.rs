@@ -3,8 +3,8 @@
 //! Norsett & Wanner, *Solving ODEs I*, 2nd ed., Springer 1993, sec. II.4-II.6; their
 //! `dopri5`), restarted at every breakpoint of the signal and the speed profile.
 
-use super::inputs::{apply_impulse, breakpoints, SimSetup};
 use super::check_state;
+use super::inputs::{apply_impulse, breakpoints, SimSetup};
 use super::model::{Response, Rhs};
 use crate::error::{BikestabError, Result};
 

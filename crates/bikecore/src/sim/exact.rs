@@ -6,8 +6,8 @@ use std::collections::HashMap;
 
 use nalgebra::DMatrix;
 
-use super::inputs::{apply_impulse, breakpoints, Piece, SimSetup};
 use super::check_state;
+use super::inputs::{apply_impulse, breakpoints, Piece, SimSetup};
 use super::model::{Response, Rhs};
 use crate::error::Result;
 

@@ -42,7 +42,10 @@ fn an_unstable_response_stops_where_it_leaves_the_linear_range() {
     // the benchmark weave is unstable at 2 m/s: the states grow as e^(sigma t) and pass
     // 1e100 well before they would overflow
     let e = message(simulate(&whipple(), &setup(5000.0, 0.01, 2.0)));
-    assert!(e.starts_with("t_end = 5000: the response leaves the linear range at t = "), "{e}");
+    assert!(
+        e.starts_with("t_end = 5000: the response leaves the linear range at t = "),
+        "{e}"
+    );
     let t: f64 = e
         .split("at t = ")
         .nth(1)
