@@ -93,7 +93,7 @@ def api_cases(n: int, rng: random.Random) -> list[tuple[str, str]]:
         if r < 0.6:
             return rng.choice(SPECIAL)
         if r < 0.8:
-            return repr(rng.choice([-1, 1]) * 10 ** rng.uniform(-320, 320))
+            return repr(rng.choice([-1, 1]) * 10 ** rng.uniform(-320, 308))
         return repr(rng.randint(-(2**70), 2**70))
 
     names = list(ENTRIES)

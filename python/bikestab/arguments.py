@@ -192,7 +192,7 @@ def threads_value(value: Any) -> int | None:
         raise TypeError(f"threads must be None or an integer in [1, {MAX_THREADS}], got {type(value).__name__}: "
                         f"{shorten(value)}")  # fmt: skip
     if not 1 <= value <= MAX_THREADS:
-        allowed = f"must be None (all cores) or an integer in [1, {MAX_THREADS}]"
+        allowed = f"must be >= 1 and <= {MAX_THREADS} (an integer, or None for all cores)"
         raise invalid("threads", value, allowed, f"threads = {shorten(value)}: {allowed}")
     return int(value)
 
@@ -203,7 +203,7 @@ def check_mass_arguments(body: Any, inertia: Any) -> None:
     Parameters
     ----------
     body : Any
-        Must be ``"rear_frame"`` or ``"front_frame"``.
+        Must be a string (the core checks it is ``"rear_frame"`` or ``"front_frame"``).
     inertia : Any
         Must be None, a sequence ``(Ixx, Iyy, Izz, Ixz)`` or a mapping whose ``"box"`` is
         three edges.
@@ -212,8 +212,6 @@ def check_mass_arguments(body: Any, inertia: Any) -> None:
     ------
     TypeError
         ``body`` not a string, ``inertia`` (or its box) of another type.
-    InvalidParameterError
-        ``body`` another string.
 
     Examples
     --------
@@ -225,8 +223,6 @@ def check_mass_arguments(body: Any, inertia: Any) -> None:
     """
     if not isinstance(body, str):
         raise TypeError(f"body must be 'rear_frame' or 'front_frame', got {type(body).__name__}: {shorten(body)}")
-    if body not in ("rear_frame", "front_frame"):
-        raise invalid("body", body, ("rear_frame", "front_frame"))
     sequence = (tuple, list, np.ndarray)
     if inertia is not None and not isinstance(inertia, (Mapping, *sequence)):
         raise TypeError("inertia must be None, (Ixx, Iyy, Izz, Ixz) [kg m^2] or {'box': (lx, ly, lz)}, got "

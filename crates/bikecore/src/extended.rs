@@ -423,5 +423,3 @@ impl Extended {
 
 #[cfg(test)]
 mod tests;
-#[cfg(test)]
-mod tiny_speed_tests;

@@ -1,10 +1,12 @@
 //! Tests of the eigenvalues of the extended and rigid models at tiny speeds
 //! (`1e-300 <= |v| < 1e-30`): every one is finite and equals the `v = 0` limit, which
-//! [`crate::model::StateSpace::eigen_speed`] uses there, to within `ULP^2 ||A||`.
+//! `bikecore::model::StateSpace::eigen_speed` uses there, to within `ULP^2 ||A||`.
 
-use super::*;
-use crate::eig::state_space_eigenvalues_batch;
-use crate::indexes::{indexes, IndexOptions};
+use bikecore::eig::state_space_eigenvalues_batch;
+use bikecore::extended::Extended;
+use bikecore::indexes::{indexes, IndexOptions};
+use bikecore::model::StateSpace;
+use bikecore::params::{Bicycle, Compliance, Tyre};
 use num_complex::Complex64;
 
 fn models() -> Vec<StateSpace> {
