@@ -160,7 +160,10 @@ pub const MAX_TRACKING_SPEED: f64 = 1e4;
 
 /// Every speed of `speeds` [m/s] lies within [`MAX_TRACKING_SPEED`], for mode tracking.
 pub fn tracking_speeds(name: &str, speeds: &[f64]) -> Result<()> {
-    match speeds.iter().find(|v| !(v.abs() <= MAX_TRACKING_SPEED)) {
+    match speeds
+        .iter()
+        .find(|v| v.is_nan() || v.abs() > MAX_TRACKING_SPEED)
+    {
         Some(&v) => Err(BikestabError::invalid(
             name,
             v,

@@ -81,7 +81,7 @@ impl StateSpace {
     /// too large for its absolute floor, and the QR iteration did not converge. Speeds
     /// `|v| >= 1e-30` are returned unchanged (bit-identical results there).
     pub fn eigen_speed(&self, v: f64) -> f64 {
-        if !(v.abs() < TINY_SPEED) || v == 0.0 {
+        if v.is_nan() || v.abs() >= TINY_SPEED || v == 0.0 {
             return v;
         }
         let max = |m: &[f64]| m.iter().fold(0.0_f64, |s, x| s.max(x.abs()));

@@ -85,7 +85,7 @@ pub const MAX_STATE: f64 = 1e100;
 /// The state `x` at time `t` lies within [`MAX_STATE`]; the error names the first state
 /// `k` beyond it, its value and the time, and says which `t_end` is still valid.
 pub(crate) fn check_state(x: &[f64], t: f64, t_end: f64) -> Result<()> {
-    match x.iter().position(|v| !(v.abs() <= MAX_STATE)) {
+    match x.iter().position(|v| v.is_nan() || v.abs() > MAX_STATE) {
         None => Ok(()),
         Some(k) if t == 0.0 => Err(BikestabError::invalid(
             "x0",
