@@ -24,6 +24,7 @@ nav:
       - Uncertainty and sensitivity: uncertainty.md
   - Live explorer: explorer.md
   - Gallery: gallery/index.md
+  - Limits and errors: limits.md
   - Performance: performance.md
   - Design: design.md
   - API reference: api.md

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from bikestab.errors import ParameterFileWarning, invalid
+from bikestab.loading import parse_real
 
 #: Keys of BP's YAML files that describe the file, not the bicycle (ignored silently).
 BP_METADATA = frozenset({"parameterization", "parameters", "rider", "description"})
@@ -54,12 +55,12 @@ def txt_value(text: str) -> tuple[float, float | None]:
         m = _UFLOAT.match(item)
         if m is None:
             raise ValueError(item)
-        values.append(float(m[1] + m[2]) if m[1] is not None else float(m[3]))
+        values.append(parse_real(m[1] + m[2] if m[1] is not None else m[3], "value"))
         if "+/-" in item:
             std = item.split("+/-", 1)[1].strip()
             if m[1] is not None:
                 std = std.split(")")[0] + m[2]
-            stds.append(float(std))
+            stds.append(parse_real(std, "uncertainty"))
     if stds and len(stds) != len(values):
         raise ValueError(text)
     std = float(np.sqrt(np.sum(np.square(stds))) / len(stds)) if stds else None
@@ -192,6 +193,8 @@ def triangle_violations(values: Mapping[str, float], std: Mapping[str, float]) -
     ``Ixz``), so ``u(margin)^2 = sum_p (d margin / d p)^2 u(p)^2`` over the body's inertia
     parameters ``p`` (uncorrelated; a wheel's ``Ixx`` counts for ``Izz`` too).
     """
+    if not all(abs(v) <= 1e6 for v in values.values()):
+        return []  # beyond the parameter bound: the core's range check reports it
     out = []
     for body, (nxx, nyy, nzz, nxz) in _BODY_INERTIA.items():
         xx, yy, zz = values[nxx], values[nyy], values[nzz]

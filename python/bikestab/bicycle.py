@@ -24,8 +24,9 @@ import numpy as np
 
 from bikestab import _bpcompat as _bp
 from bikestab import _core, _html
+from bikestab.arguments import check_mass_arguments, parameter_columns
 from bikestab.errors import InvalidParameterError, ParameterFileWarning, invalid
-from bikestab.loading import parse_toml
+from bikestab.loading import load_yaml, parse_toml, read_text
 from bikestab.loading import real_number as _as_float
 from bikestab.rider import add_rider as _add_rider
 
@@ -346,9 +347,7 @@ class Bicycle:
         ('benchmark', 0.06)
         """
         p = Path(path)
-        if not p.is_file():
-            raise ValueError(f"no such parameter file: {p}")
-        text = p.read_text(encoding="utf-8")
+        text = read_text(p, "parameter file")
         suffix = p.suffix.lower()
         stem = p.stem
         if suffix == ".toml":
@@ -369,12 +368,7 @@ class Bicycle:
 
     @classmethod
     def _from_yaml_text(cls, text: str, where: str, default_name: str, strict: bool | float = False) -> Bicycle:
-        import yaml
-
-        try:
-            doc = yaml.safe_load(text)
-        except yaml.YAMLError as e:
-            raise ValueError(f"{where}: malformed YAML: {e}") from None
+        doc = load_yaml(text, where)
         if not isinstance(doc, dict):
             raise ValueError(f"{where}: expected a mapping of parameter names to values")
         try:
@@ -542,6 +536,7 @@ class Bicycle:
         >>> bool(np.allclose(back.values, bike.values, rtol=1e-13, atol=0))
         True
         """
+        check_mass_arguments(body, inertia)
         if inertia is None:
             tensor = (0.0, 0.0, 0.0, 0.0)
         elif isinstance(inertia, Mapping):
@@ -782,7 +777,7 @@ def as_parameter_array(bikes: Any) -> np.ndarray:
                 f"unknown parameter(s) {unknown}; allowed: {', '.join(PARAMETER_NAMES)}",
             )
         base = Bicycle.benchmark().to_dict()
-        cols = np.broadcast_arrays(*[np.asarray(bikes.get(k, base[k]), float) for k in PARAMETER_NAMES])
+        cols = parameter_columns({k: bikes.get(k, base[k]) for k in PARAMETER_NAMES})
         return np.ascontiguousarray(np.stack([c.ravel() for c in cols], axis=1))
     if isinstance(bikes, np.ndarray):
         arr = np.ascontiguousarray(bikes, dtype=float)
