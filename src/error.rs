@@ -67,7 +67,13 @@ pub fn invalid_error<'py>(
 /// 'a', 'b'`), the allowed names as a tuple.
 pub fn invalid_choice(py: Python<'_>, field: &str, value: &str, allowed: &[&str]) -> PyErr {
     let names: Vec<String> = allowed.iter().map(|a| format!("'{a}'")).collect();
-    let message = format!("{field} = '{value}': allowed {}", names.join(", "));
+    // At most 60 characters of the value, as `bikestab.errors.shorten` shows Python values.
+    let shown = if value.chars().count() <= 58 {
+        format!("'{value}'")
+    } else {
+        format!("'{}...", value.chars().take(54).collect::<String>())
+    };
+    let message = format!("{field} = {shown}: allowed {}", names.join(", "));
     let value = PyString::new(py, value).into_any();
     match PyTuple::new(py, allowed) {
         Ok(a) => invalid_error(py, message, field, value, a.into_any()),

@@ -35,10 +35,8 @@ SPEEDS = st.one_of(
 )
 
 
-#: Messages allowed to be longer than 300 characters (their own explanation is long):
-#: the triangle inequality within measurement error (bicycle.py; its strict/relaxed
-#: loading is being reworked on the BP-users branch).
-LONG_OK = ("within measurement error",)
+#: Messages allowed to be longer than 300 characters (none: every message fits).
+LONG_OK: tuple[str, ...] = ()
 
 
 def check(call: Callable[[], Any], names: Iterable[str], path: str = "") -> Any:

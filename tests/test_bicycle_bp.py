@@ -222,11 +222,11 @@ def test_within_tolerance_loads_with_a_warning_and_strict_raises_as_today():
     assert Extended(bike).eigenvalues([5.0]).shape == (1, 12)
     with pytest.warns(ParameterFileWarning, match="0.884 x"):  # every copy is checked again
         assert bike.replace(c=0.07).triangle_tolerance == bike.triangle_tolerance
-    with pytest.raises(InvalidParameterError, match="violate the triangle inequality: a principal moment") as e:
+    with pytest.raises(InvalidParameterError, match="violate the triangle inequality: .* exceeds the sum of the other two by") as e:
         Bicycle.from_file(yellow, strict=True)
     assert e.value.field == "front_frame (IHxx, IHyy, IHzz, IHxz) inertia"
     # A tighter explicit tolerance (0.5 sigma) refuses it, naming the strict= that would accept it.
-    with pytest.raises(InvalidParameterError, match=r"0.884 x .*tolerance 0.5 x.*pass strict=0.9") as e:
+    with pytest.raises(InvalidParameterError, match=r"0.884 x .*tolerance 0.5 x.*strict=0.9 ") as e:
         Bicycle.from_file(yellow, strict=0.5)
     assert e.value.field == "front frame inertia"
     # The core refuses a row whose tolerance is smaller than the excess.
@@ -243,7 +243,7 @@ def test_within_tolerance_loads_with_a_warning_and_strict_raises_as_today():
 
 def test_browser_is_refused_unless_a_looser_tolerance_is_explicit():
     browser = APP_DATA / "bicycles/Browser/Parameters/BrowserBenchmark.txt"
-    with pytest.raises(InvalidParameterError, match=r"rear frame .* 5.21 x .*tolerance 3 x.*pass strict=5.3") as e:
+    with pytest.raises(InvalidParameterError, match=r"rear frame .* 5.21 x .*tolerance 3 x.*strict=5.3 ") as e:
         Bicycle.from_file(browser)
     assert e.value.field == "rear frame inertia" and e.value.value == pytest.approx(0.03, rel=1e-9)
     with pytest.warns(ParameterFileWarning, match=r"rear frame .* 5.21 x .*tolerance 5.3 x"):

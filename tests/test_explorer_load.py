@@ -85,33 +85,40 @@ def test_a_200_mb_body_is_refused_early(server):
         assert r.read() == b"ok"
 
 
-def test_nested_yaml_uploads_do_not_block_healthz(server):
-    """Five 10 KB deeply nested YAML uploads (seconds of parsing each) run in the worker
-    pool; /healthz answers meanwhile (it waited 6.6 s for them before)."""
+def test_slow_work_does_not_block_healthz(server):
+    """Five deeply nested YAML uploads (seconds of parsing each before the YAML depth limit;
+    refused at once now) and 40 extended-model computations (about 50 ms each) run in the
+    worker pool; /healthz answers meanwhile (it waited 6.6 s behind the uploads before)."""
     text = "w: " + "[" * 5000 + "]" * 5000 + "\n"
-    body = {"bike": {"filename": "deep.yml", "text": text}}
+    deep = {"bike": {"filename": "deep.yml", "text": text}}
     answers: list[dict] = []
+    computed: list[dict] = []
 
     def upload() -> None:
-        answers.append(json.loads(post(server + "/api/compute", body)[2]))
+        answers.append(json.loads(post(server + "/api/compute", deep)[2]))
+
+    def compute(k: int) -> None:
+        computed.append(json.loads(post(server + "/api/compute", {"model": "extended", "params": {"c": 0.06 + 1e-4 * k}})[2]))
 
     threads = [threading.Thread(target=upload) for _ in range(5)]
+    threads += [threading.Thread(target=compute, args=(k,)) for k in range(40)]
     t0 = time.monotonic()
     for t in threads:
         t.start()
-    time.sleep(0.2)
     waits = []
-    while any(t.is_alive() for t in threads) and time.monotonic() - t0 < 60:
+    while any(t.is_alive() for t in threads) and time.monotonic() - t0 < 120:
         t1 = time.monotonic()
         with urllib.request.urlopen(server + "/healthz", timeout=30) as r:
             assert r.read() == b"ok"
         waits.append(time.monotonic() - t1)
-        time.sleep(0.05)
+        time.sleep(0.02)
     for t in threads:
         t.join(60)
     assert len(answers) == 5
     assert all(not a["ok"] and "deep.yml" in a["errors"]["bike"] for a in answers), answers[0]
-    assert waits and max(waits) < 0.5, waits
+    assert len(computed) == 40 and all(a["ok"] for a in computed)
+    assert len(waits) >= 3, f"the work ended before /healthz could be polled 3 times ({waits})"
+    assert max(waits) < 0.5, waits
 
 
 def test_disconnects_leave_no_traceback(server):

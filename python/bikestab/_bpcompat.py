@@ -203,6 +203,8 @@ def triangle_violations(values: Mapping[str, float], std: Mapping[str, float]) -
         if not np.all(np.isfinite(tensor)):
             continue
         moments, vecs = np.linalg.eigh(tensor)
+        if moments[0] <= 0.0:
+            continue  # not positive definite: no tolerance applies, the core refuses it
         slack = 1e-9 * moments.sum()
         for i in range(3):
             others = moments.sum() - moments[i]
@@ -285,9 +287,7 @@ def triangle_tolerance(values: Mapping[str, float], std: Mapping[str, float], st
                 t.body + " inertia",
                 t.margin,
                 f"a triangle violation within {k:g} standard uncertainties",
-                f"{t.describe(k)}: beyond the tolerance, so not accepted as measurement error; "
-                f"pass strict={need:g} (an explicit looser tolerance, in standard uncertainties) to load it "
-                "with a warning, or correct the inertias",
+                f"{t.describe(k)}: beyond measurement error; strict={need:g} loads it with a warning",
             )
     for t in found:
         warnings.warn(

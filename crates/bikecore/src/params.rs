@@ -288,10 +288,12 @@ pub fn check_inertia_within(
                 name,
                 p[i],
                 format!(
-                    "principal moments {:?} violate the triangle inequality{allowed}: \
-                     a principal moment may not exceed the sum of the other two ({others}) \
-                     (excess {:e} kg m^2)",
-                    p,
+                    "principal moments [{:.6e}, {:.6e}, {:.6e}] violate the triangle \
+                     inequality{allowed}: {:.6e} exceeds the sum of the other two by {:.4e} kg m^2",
+                    p[0],
+                    p[1],
+                    p[2],
+                    p[i],
                     p[i] - others
                 ),
             ));
