@@ -98,7 +98,8 @@ def test_slow_work_does_not_block_healthz(server):
         answers.append(json.loads(post(server + "/api/compute", deep)[2]))
 
     def compute(k: int) -> None:
-        computed.append(json.loads(post(server + "/api/compute", {"model": "extended", "params": {"c": 0.06 + 1e-4 * k}})[2]))
+        body = {"model": "extended", "params": {"c": 0.06 + 1e-4 * k}}
+        computed.append(json.loads(post(server + "/api/compute", body)[2]))
 
     threads = [threading.Thread(target=upload) for _ in range(5)]
     threads += [threading.Thread(target=compute, args=(k,)) for k in range(40)]
