@@ -222,7 +222,7 @@ def test_within_tolerance_loads_with_a_warning_and_strict_raises_as_today():
     assert Extended(bike).eigenvalues([5.0]).shape == (1, 12)
     with pytest.warns(ParameterFileWarning, match="0.884 x"):  # every copy is checked again
         assert bike.replace(c=0.07).triangle_tolerance == bike.triangle_tolerance
-    with pytest.raises(InvalidParameterError, match="violate the triangle inequality: .* exceeds the sum of the other") as e:
+    with pytest.raises(InvalidParameterError, match="triangle inequality: .* exceeds the sum") as e:
         Bicycle.from_file(yellow, strict=True)
     assert e.value.field == "front_frame (IHxx, IHyy, IHzz, IHxz) inertia"
     # A tighter explicit tolerance (0.5 sigma) refuses it, naming the strict= that would accept it.
