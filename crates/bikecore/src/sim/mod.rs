@@ -78,7 +78,7 @@ pub const MAX_SAMPLES: usize = 100_000_000;
 /// tyre loads multiply the states by up to ~1e12; an unstable mode overflows to inf and
 /// then NaN) that it is never a result. A response that grows past it (an unstable model
 /// over a long time, a huge input) stops with [`BikestabError::InvalidParameter`] on
-/// `t_end` naming the time it left the range ([`check_state`]), instead of returning
+/// `t_end` naming the time it left the range (`check_state`), instead of returning
 /// inf/NaN.
 pub const MAX_STATE: f64 = 1e100;
 
