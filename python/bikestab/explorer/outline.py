@@ -1,17 +1,20 @@
-"""A side view of a bicycle from its benchmark parameters, as drawing data for the page.
+"""A side view of a bicycle for the page: :func:`bikestab.geometry.geometry_data` (the
+geometry every figure draws) as the plain shapes the page's script draws.
 
-:func:`outline` gives plain shapes (circles, polylines, mass points) in metres, x forward
-from the rear contact and y *up* (the benchmark's z points down); the page scales and
-draws them and knows nothing of the bicycle. Any function returning the same layout can
-replace it.
+:func:`outline` gives circles, polylines and mass points in metres, x forward from the
+rear contact and y *up* (the benchmark's z points down); the page scales and draws them
+and knows nothing of the bicycle.
 """
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 from bikestab.bicycle import Bicycle
+from bikestab.geometry import geometry_data
+
+#: The bodies' centres of mass, in the order the page lists them.
+_BODY_NAMES = {"R": "rear wheel", "B": "rear frame", "H": "front frame", "F": "front wheel"}
 
 
 def outline(bike: Bicycle) -> dict[str, Any]:
@@ -45,32 +48,29 @@ def outline(bike: Bicycle) -> dict[str, Any]:
     >>> [(m["name"], m["y"]) for m in o["masses"]][1]
     ('rear frame', 0.9)
     """
-    w, c, lam, r_r, r_f = (bike[k] for k in ("w", "c", "lam", "rR", "rF"))
-    s, co = math.sin(lam), math.cos(lam)
-    ground = (w + c, 0.0)  # where the steer axis meets the ground
+    g = geometry_data(bike)
 
-    def axis(t: float) -> list[float]:  # the point of the steer axis at distance t from the ground
-        return [ground[0] - t * s, ground[1] + t * co]
+    def points(ps: Any) -> list[list[float]]:
+        return [[float(x), float(y)] for x, y in ps]
 
-    # The axis point nearest to the front hub: the fork's crown side of the offset.
-    t_hub = (w - ground[0]) * -s + (r_f - ground[1]) * co
-    top = max(2.2 * r_f, -bike["zH"] + 0.25, t_hub + 0.3) / max(co, 0.2)
-    head = axis(max(t_hub + 0.35 * r_f, 1.45 * r_f / max(co, 0.2)))
     return {
         "circles": [
-            {"name": "rear wheel", "x": 0.0, "y": r_r, "r": r_r},
-            {"name": "front wheel", "x": w, "y": r_f, "r": r_f},
+            {
+                "name": f"{k} wheel",
+                "x": g["wheels"][k]["centre"][0],
+                "y": g["wheels"][k]["centre"][1],
+                "r": g["wheels"][k]["radius"],
+            }
+            for k in ("rear", "front")
         ],
         "lines": [
-            {"name": "ground", "points": [[-r_r - 0.1, 0.0], [w + r_f + 0.1, 0.0]]},
-            {"name": "steer axis", "points": [axis(0.0), axis(top)]},
-            {"name": "fork", "points": [[w, r_f], axis(t_hub), head]},
-            {"name": "rear frame", "points": [[0.0, r_r], head, [bike["xB"], -bike["zB"]], [0.0, r_r]]},
+            {"name": "ground", "points": points(g["ground"])},
+            {"name": "steer axis", "points": points(g["steer_axis"])},
+            {"name": "fork", "points": points(g["frames"]["fork"])},
+            {"name": "rear frame", "points": points(g["frames"]["rear frame"])},
         ],
         "masses": [
-            {"name": "rear wheel", "x": 0.0, "y": r_r, "m": bike["mR"]},
-            {"name": "rear frame", "x": bike["xB"], "y": -bike["zB"], "m": bike["mB"]},
-            {"name": "front frame", "x": bike["xH"], "y": -bike["zH"], "m": bike["mH"]},
-            {"name": "front wheel", "x": w, "y": r_f, "m": bike["mF"]},
+            {"name": name, "x": g["centres"][b][0], "y": g["centres"][b][1], "m": float(bike[f"m{b}"])}
+            for b, name in _BODY_NAMES.items()
         ],
     }
