@@ -1,5 +1,6 @@
 """``bikestab study ebike [--bike benchmark] [--out DIR]`` and ``bikestab study motorcycle
-[--out DIR]``: the design studies of issue 7 (CSV tables and PNG figures in DIR)."""
+[--out DIR] [--variations [--only NAMES] [--laws LAWS]]``: the design studies of issues 7 and
+17 (CSV tables and PNG figures in DIR)."""
 
 from __future__ import annotations
 
@@ -26,11 +27,37 @@ def _ebike(args: argparse.Namespace) -> int:
     return 0
 
 
+def _variations(args: argparse.Namespace) -> int:
+    from bikestab.studies import calspan_variations as cv
+
+    if args.vehicle != "electra_glide":
+        raise ValueError(f"--variations: the variations edit the Calspan data sheet of electra_glide; "
+                         f"--vehicle {args.vehicle!r} is not allowed with it")  # fmt: skip
+    only = [x.strip() for x in args.only.split(",") if x.strip()] if args.only else None
+    laws = [x.strip() for x in args.laws.split(",") if x.strip()]
+    from bikestab.sim import TYRE_MODES
+
+    for law in laws:
+        if law not in TYRE_MODES:
+            raise ValueError(f"--laws: {law!r} is not a time-domain tyre law; allowed: {', '.join(TYRE_MODES)}")
+    print("electra_glide from the Calspan data sheet, rigid model; every variation converted as the bundled vehicle",
+          file=sys.stderr)  # fmt: skip
+    df = cv.run(args.out, only=only, laws=laws)
+    print(cv.summary(df))
+    print(f"{len(df)} rows in {df.attrs['seconds']:.1f} s; wrote calspan_variations.csv, calspan_variations.png "
+          f"to {args.out}", file=sys.stderr)  # fmt: skip
+    return 0
+
+
 def _motorcycle(args: argparse.Namespace) -> int:
     from bikestab.studies import motorcycle
     from bikestab.vehicle import Vehicle
 
     checks.output_dir(args.out, "--out")
+    if args.variations:
+        return _variations(args)
+    if args.only is not None:
+        raise ValueError("--only needs --variations")
     veh = Vehicle.load(args.vehicle)
     for kind in ("rigid", "extended"):
         print(f"{veh.bike.name}: {kind} model; {veh.describe(kind)}", file=sys.stderr)
@@ -163,4 +190,10 @@ def register(sub: Any) -> None:
     m.add_argument("--vehicle", default="electra_glide", help="bundled vehicle or vehicle file with a [tyre] table")
     m.add_argument("--out", default="study_motorcycle", help="output directory")
     m.add_argument("--quick", action="store_true", help="coarse speed grid")
+    m.add_argument("--variations", action="store_true",
+                   help="the Calspan variation study instead (calspan_variations.csv, .png)")  # fmt: skip
+    m.add_argument("--only", default=None,
+                   help="with --variations: keys, key prefixes or groups, comma-separated")  # fmt: skip
+    m.add_argument("--laws", default="linear,saturating",
+                   help="with --variations: time-domain tyre laws, comma-separated")  # fmt: skip
     m.set_defaults(func=_motorcycle)

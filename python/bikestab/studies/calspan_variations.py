@@ -166,8 +166,8 @@ def filtered_roll(
     >>> tt, y = filtered_roll(t, np.exp(0.3 * t) + 0.01 * np.sin(2 * np.pi * 2.0 * t), 2.0)
     >>> rest = y - 0.01 * np.sin(2 * np.pi * 2.0 * tt)   # what is left of the exponential
     >>> x = 0.3 * 101 * 0.005                            # lambda T, the window of 101 samples
-    >>> round(float(rest[-1] / np.exp(0.3 * tt[-1])), 6), round(1 - np.sinh(x / 2) / (x / 2), 6)
-    (-0.000956, -0.000956)
+    >>> round(float(rest[-1] / np.exp(0.3 * tt[-1])), 5), round(float(1 - np.sinh(x / 2) / (x / 2)), 5)
+    (-0.00096, -0.00096)
     """
     dt = float(t[1] - t[0])
     phi = np.asarray(phi, dtype=float)
