@@ -556,6 +556,7 @@ def plot_variations(df: pd.DataFrame) -> Any:
     ax.legend(fontsize=7, loc="lower right")
     ax.set_title("Electra-Glide, Calspan variations: 80 mph, hands off, 100 lbf 2 Hz saddle pulse", fontsize=9)
     fig.tight_layout()
+    fig.subplots_adjust(left=0.27)  # the longest labels
     return fig
 
 
