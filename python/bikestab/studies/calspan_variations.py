@@ -18,9 +18,10 @@ motorcycle study's :func:`~bikestab.studies.motorcycle.saddle_pulse`). Any other
 nonlinear, without modes: the roll angle minus its centred moving average over one weave
 period, then averaged over one wobble period (:func:`filtered_roll`: linear filters, so they
 keep every mode's exponent; they pass the weave, remove the wobble and keep the
-non-oscillating capsize, which diverges at about +0.5 1/s at 80 mph, at about 0.3 %), cut where ``|phi|`` first exceeds :data:`PHI_LIMIT` (an assumption: beyond it the capsize's
-lean saturates the tyres and the motorcycle falls), and its half-cycle peaks fitted by the
-core's envelope metrics. The same filtered roll gives the second roll peak for every law.
+non-oscillating capsize, which diverges at about +0.5 1/s at 80 mph, at about 0.3 %), cut
+where ``|phi|`` first exceeds :data:`PHI_LIMIT` (an assumption: beyond it the capsize's lean
+saturates the tyres and the motorcycle falls), and its half-cycle peaks fitted by the core's
+envelope metrics. The same filtered roll gives the second roll peak for every law.
 For linear tyres the filtered measurement is also reported (``linear_filtered_*``), which
 checks the nonlinear laws' measurement against the modal one.
 
