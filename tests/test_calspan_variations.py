@@ -264,6 +264,18 @@ def test_time_domain_agrees_with_the_eigenvalue(table: pd.DataFrame) -> None:
     assert table.loc[table["key"] == "cg-longitudinal:5inforward:with-rider", "linear_convergent"].item()
 
 
+def test_the_initial_amplitude(table: pd.DataFrame) -> None:
+    """The second roll peak comes just after the force (0.5 s), is the same for both tyre laws
+    (0.03 rad is small for the tyres) and scales as the inertia says: 20 % more mass with the
+    rider under the same force gives a smaller swing, 20 % less a larger one."""
+    assert table["linear_second_peak_time_s"].between(0.5, 0.7).all()
+    np.testing.assert_allclose(table["saturating_initial_amplitude_rel"], table["linear_initial_amplitude_rel"],
+                               rtol=5e-3)  # fmt: skip
+    amp = table.set_index("key")["linear_initial_amplitude_rel"]
+    assert amp["weight:+20%:with-rider"] < 0.9 < 1.1 < amp["weight:-20%:with-rider"]
+    assert amp["standard:80mph"] == 1.0
+
+
 def test_a_variation_without_effect_is_flagged(table: pd.DataFrame) -> None:
     aero = table[table["group"] == "aero"]
     assert aero["no_effect"].all() and not table.loc[table["group"] != "aero", "no_effect"].any()

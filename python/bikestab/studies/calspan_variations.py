@@ -21,7 +21,8 @@ keep every mode's exponent; they pass the weave, remove the wobble and keep the
 non-oscillating capsize, which diverges at about +0.5 1/s at 80 mph, at about 0.3 %), cut
 where ``|phi|`` first exceeds :data:`PHI_LIMIT` (an assumption: beyond it the capsize's lean
 saturates the tyres and the motorcycle falls), and its half-cycle peaks fitted by the core's
-envelope metrics. The same filtered roll gives the second roll peak for every law.
+envelope metrics. The same filtered roll gives the second roll peak (the first after the
+force, :func:`second_peak`) for every law.
 For linear tyres the filtered measurement is also reported (``linear_filtered_*``), which
 checks the nonlinear laws' measurement against the modal one.
 
@@ -180,11 +181,15 @@ def filtered_roll(
     return np.asarray(t[: len(y)], dtype=float), y
 
 
-def second_peak(t: np.ndarray, y: np.ndarray, f_weave: float) -> tuple[float, float]:
-    """The second half-cycle peak of an oscillating signal counted from its start.
+def second_peak(t: np.ndarray, y: np.ndarray, f_weave: float, t_after: float) -> tuple[float, float]:
+    """The roll's second peak: the first half-cycle peak after the force ends (the first
+    peak of the response comes during the one-cycle force).
 
-    Half cycles are the stretches between zero crossings; those shorter than a quarter of
-    the weave period or below 1e-3 of the largest peak (rounding) are not counted.
+    Taken on the filtered roll (:func:`filtered_roll`), so the capsize's drift does not bias
+    it; the filter's non-causal lead-in before the response's first swing falls before
+    ``t_after`` and is not counted. Half cycles are the stretches between zero crossings;
+    those shorter than a quarter of the weave period or below 1e-3 of the largest peak
+    (rounding) are not counted.
 
     Parameters
     ----------
@@ -192,31 +197,32 @@ def second_peak(t: np.ndarray, y: np.ndarray, f_weave: float) -> tuple[float, fl
         Times [s] and signal [rad], shape ``(n,)``.
     f_weave : float
         Weave frequency [Hz].
+    t_after : float
+        The end of the force [s].
 
     Returns
     -------
     tuple of float
-        ``(time [s], |peak| [rad])``; NaNs if there are fewer than two half cycles.
+        ``(time [s], |peak| [rad])``; NaNs if no half cycle peaks after ``t_after``.
 
     Examples
     --------
     >>> import numpy as np
     >>> t = np.arange(0.0, 3.0, 0.001)
-    >>> tp, a = second_peak(t, np.exp(-t) * np.sin(2 * np.pi * t), 1.0)
+    >>> tp, a = second_peak(t, np.exp(-t) * np.sin(2 * np.pi * t), 1.0, 0.5)
     >>> round(tp, 2), round(a, 3)  # analytic: t = (pi + atan(2 pi)) / (2 pi) = 0.725, 0.478
     (0.72, 0.478)
     """
     cross = np.flatnonzero(np.signbit(y[1:]) != np.signbit(y[:-1])) + 1
     bounds = np.concatenate([[0], cross, [len(y)]])
     top = float(np.abs(y).max()) if len(y) else 0.0
-    peaks = []
     for a, b in zip(bounds[:-1], bounds[1:], strict=True):
         if b - a < 2:
             continue
         k = a + int(np.argmax(np.abs(y[a:b])))
-        if abs(y[k]) > 1e-3 * top and (t[b - 1] - t[a]) > 0.25 / f_weave:
-            peaks.append((float(t[k]), float(abs(y[k]))))
-    return peaks[1] if len(peaks) > 1 else (math.nan, math.nan)
+        if t[k] >= t_after and abs(y[k]) > 1e-3 * top and (t[b - 1] - t[a]) > 0.25 / f_weave:
+            return float(t[k]), float(abs(y[k]))
+    return math.nan, math.nan
 
 
 def pulse(model: Any, v: float, saddle: tuple[float, float], law: str, t_end: float = T_END, **kw: Any) -> Any:
@@ -311,7 +317,7 @@ def pulse_metrics(res: Any, law: str, f_weave: float, f_wobble: float | None = N
                    strict=True))  # fmt: skip
     if not row["peaks"] >= MIN_PEAKS:
         row |= {k: math.nan for k in ("t_half", "t_double", "exponent", "frequency")}
-    tp, ap = second_peak(tt, y, f_weave)
+    tp, ap = second_peak(tt, y, f_weave, t_free)
     out = {"exponent_1_per_s": row["exponent"], "freq_hz": row["frequency"], "t_half_s": row["t_half"],
            "t_double_s": row["t_double"], "peaks": row["peaks"]}  # fmt: skip
     if law == "linear":
