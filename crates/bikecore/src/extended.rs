@@ -172,8 +172,12 @@ impl Extended {
             .cholesky()
             .map(|ch| ch.inverse())
             .ok_or_else(|| {
-                BikestabError::Numerical(
-                    "mechanical mass matrix is not positive definite".to_string(),
+                BikestabError::invalid(
+                    "mass matrix",
+                    mass.determinant(),
+                    "the extended model's mechanical mass matrix must be positive definite \
+                     (Cholesky failed; value shown: its determinant): the inertias give no \
+                     kinetic energy to some motion",
                 )
             })?;
         let g = bike.g;

@@ -143,7 +143,10 @@ named_params! {
         /// Triangle tolerance \[kg m^2\], not a parameter (not in `NAMES`, 0 unless set):
         /// the largest excess `I_i - (I_j + I_k)` of a principal moment over the sum of the
         /// other two that [`Bicycle::validate`] accepts, for measured inertias whose
-        /// violation lies within measurement error. The values are never changed.
+        /// violation lies within measurement error. `f64::INFINITY`: inertias that need not
+        /// be a rigid body's (no triangle inequality, each tensor positive semidefinite;
+        /// every model then checks that its mass matrix is positive definite). The values
+        /// are never changed.
         triangle_tolerance = 0.0,
     }
 }
@@ -251,7 +254,10 @@ pub fn check_inertia(body: &str, xx: f64, yy: f64, zz: f64, xz: f64) -> Result<(
 
 /// [`check_inertia`] accepting a principal moment that exceeds the sum of the other two by
 /// at most `tolerance` \[kg m^2\] (`I_i <= I_j + I_k + tolerance`; measured inertias whose
-/// violation is within measurement error). Positive definiteness is always required.
+/// violation is within measurement error). Positive definiteness is required for a finite
+/// `tolerance`; an infinite one (inertias that need not be a rigid body's) checks no
+/// triangle inequality and requires only positive semidefiniteness (principal moments
+/// `>= 0`, as a kinetic energy `w . I w / 2 >= 0` needs).
 pub fn check_inertia_within(
     body: &str,
     xx: f64,
@@ -261,6 +267,20 @@ pub fn check_inertia_within(
     tolerance: f64,
 ) -> Result<()> {
     let name = format!("{body} inertia");
+    if tolerance == f64::INFINITY {
+        if !(xx >= 0.0 && yy >= 0.0 && zz >= 0.0 && xx * zz - xz * xz >= 0.0) {
+            return Err(BikestabError::invalid(
+                name,
+                xx * zz - xz * xz,
+                format!(
+                    "the tensor (Ixx={xx}, Iyy={yy}, Izz={zz}, Ixz={xz}) must be positive \
+                     semidefinite: Ixx, Iyy, Izz >= 0 and Ixx*Izz - Ixz^2 >= 0 (value shown: \
+                     Ixx*Izz - Ixz^2)"
+                ),
+            ));
+        }
+        return Ok(());
+    }
     if !(xx > 0.0 && yy > 0.0 && zz > 0.0 && xx * zz - xz * xz > 0.0) {
         return Err(BikestabError::invalid(
             name,
@@ -342,16 +362,19 @@ impl Bicycle {
     /// satisfying the triangle inequalities.
     ///
     /// The triangle inequalities allow an excess of [`Bicycle::triangle_tolerance`]
-    /// (finite, in `[0, MAX_BICYCLE_MAGNITUDE]`).
+    /// (in `[0, MAX_BICYCLE_MAGNITUDE]`, or infinite: no triangle inequality, tensors
+    /// positive semidefinite; see [`check_inertia_within`]).
     pub fn validate(&self) -> Result<()> {
         let tol = self.triangle_tolerance;
-        check_range(
-            "triangle_tolerance",
-            tol,
-            0.0,
-            MAX_BICYCLE_MAGNITUDE,
-            "the triangle tolerance (kg m^2)",
-        )?;
+        if tol != f64::INFINITY {
+            check_range(
+                "triangle_tolerance",
+                tol,
+                0.0,
+                MAX_BICYCLE_MAGNITUDE,
+                "the triangle tolerance (kg m^2, or inf: inertias need not be a rigid body's)",
+            )?;
+        }
         for (name, value) in Self::NAMES.iter().zip(self.to_vec()) {
             check_finite(name, value)?;
             if value.abs() > MAX_BICYCLE_MAGNITUDE {
@@ -596,7 +619,7 @@ mod tests {
             ..b
         };
         assert!(strict.validate().is_err());
-        for bad in [-1e-3, f64::NAN, f64::INFINITY] {
+        for bad in [-1e-3, f64::NAN, f64::NEG_INFINITY, 2e6] {
             let e = Bicycle::from_slice_with_tolerance(&v, bad).unwrap_err();
             assert!(e.to_string().contains("triangle_tolerance"), "{e}");
         }
@@ -604,6 +627,27 @@ mod tests {
         let mut v = Bicycle::benchmark().to_vec();
         v[14] = 10.0;
         assert!(Bicycle::from_slice_with_tolerance(&v, 1e3).is_err());
+    }
+
+    #[test]
+    fn an_infinite_tolerance_needs_only_semidefinite_tensors() {
+        // IRyy = 4 IRxx (BicycleParameters' optimiser outputs) and IHyy = 0.
+        let mut v = Bicycle::benchmark().to_vec();
+        v[7] = 4.0 * v[6];
+        v[19] = 0.0;
+        assert!(
+            Bicycle::from_slice_with_tolerance(&v, 1e3).is_err(),
+            "IHyy = 0"
+        );
+        let b = Bicycle::from_slice_with_tolerance(&v, f64::INFINITY).unwrap();
+        assert_eq!(b.to_vec(), v, "the values are never changed");
+        // An indefinite tensor (IHxx IHzz < IHxz^2) is refused whatever the tolerance.
+        v[21] = 0.1;
+        let e = Bicycle::from_slice_with_tolerance(&v, f64::INFINITY).unwrap_err();
+        assert!(e.to_string().contains("positive semidefinite"), "{e}");
+        v[21] = Bicycle::benchmark().IHxz;
+        v[19] = -1e-9;
+        assert!(Bicycle::from_slice_with_tolerance(&v, f64::INFINITY).is_err());
     }
 
     #[test]

@@ -5,7 +5,7 @@
 //!
 //! and its state matrix for `x = [phi, delta, phidot, deltadot]`.
 
-use crate::error::Result;
+use crate::error::{BikestabError, Result};
 use crate::params::Bicycle;
 
 /// A 2x2 matrix, row-major.
@@ -33,7 +33,9 @@ pub const INPUT_NAMES: [&str; 2] = ["Tphi", "Tdelta"];
 
 impl Canonical {
     /// Assemble M, C1, K0, K2 from the benchmark parameters (Meijaard et al. 2007,
-    /// equations (A 1)-(A 27)); validates the bicycle first.
+    /// equations (A 1)-(A 27)); validates the bicycle first, and the mass matrix after
+    /// ([`check_mass_matrix`]: inertias that need not be a rigid body's can make it
+    /// singular).
     pub fn new(b: &Bicycle) -> Result<Self> {
         b.validate()?;
         let (sl, cl) = b.lam.sin_cos();
@@ -95,6 +97,7 @@ impl Canonical {
                 ia_lz / b.w * cl + mu * (s_a + it_zz / b.w * cl),
             ],
         ];
+        check_mass_matrix(&m)?;
         Ok(Self {
             m,
             c1,
@@ -222,6 +225,28 @@ impl CharPoly {
     }
 }
 
+/// Check that the 2x2 mass matrix `M` of `M q'' + ... = f` is positive definite
+/// (`M11 > 0` and `det M > 0`, Sylvester's criterion), as the kinetic energy
+/// `q'.M q' / 2` of rigid bodies makes it; bodies whose inertia tensors are only positive
+/// semidefinite (accepted with an infinite [`Bicycle::triangle_tolerance`]) can make it
+/// singular, and the state matrix would then not exist.
+pub fn check_mass_matrix(m: &Mat2) -> Result<()> {
+    let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+    if m[0][0] > 0.0 && det > 0.0 {
+        return Ok(());
+    }
+    Err(BikestabError::invalid(
+        "mass matrix",
+        det,
+        format!(
+            "the Whipple mass matrix M = [[{:.6e}, {:.6e}], [{:.6e}, {:.6e}]] must be positive \
+             definite (M11 > 0, det M > 0; value shown: det M): the inertias give no kinetic \
+             energy to some roll-steer motion",
+            m[0][0], m[0][1], m[1][0], m[1][1]
+        ),
+    ))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -238,6 +263,38 @@ mod tests {
             let det = am.determinant();
             assert!((p[3] - det).abs() < 1e-10 * (1.0 + det.abs()));
         }
+    }
+
+    #[test]
+    fn a_singular_mass_matrix_is_refused() {
+        // lam = 0, c = 0, the front frame's and wheel's centres on the (vertical) steer
+        // axis, no front inertia about it: M22 = 0 exactly (Meijaard et al. 2007, (A 15)-(A 27)).
+        let mut b = Bicycle {
+            lam: 0.0,
+            c: 0.0,
+            w: 1.0,
+            xH: 1.0,
+            mH: 1.0,
+            mF: 1.0,
+            IHzz: 0.0,
+            IHxz: 0.0,
+            IFxx: 0.0,
+            triangle_tolerance: f64::INFINITY,
+            ..Bicycle::benchmark()
+        };
+        b.validate().unwrap();
+        let e = Canonical::new(&b).unwrap_err().to_string();
+        assert!(
+            e.contains("must be positive definite") && e.contains("det M"),
+            "{e}"
+        );
+        // A small steer inertia about the axis makes it positive definite again.
+        b.IHzz = 1e-3;
+        let c = Canonical::new(&b).unwrap();
+        assert!((c.m[1][1] - 1e-3).abs() < 1e-15, "{:?}", c.m);
+        assert!(check_mass_matrix(&[[1.0, 2.0], [2.0, 1.0]]).is_err());
+        assert!(check_mass_matrix(&[[-1.0, 0.0], [0.0, -1.0]]).is_err());
+        assert!(check_mass_matrix(&Canonical::new(&Bicycle::benchmark()).unwrap().m).is_ok());
     }
 
     #[test]
