@@ -2,7 +2,8 @@
 objects and parameter dicts, BP's eigenvalues, and the uncertainties BP gives.
 
 The files are found in the installed ``bicycleparameters`` (a test dependency), so the
-files of a new BP release are tested too: a file not listed in ``CANNOT_LOAD`` must load.
+files of a new BP release are tested too: every file must load, by default or, for the
+inertias that are not a rigid body's (``NOT_RIGID``), with ``strict=False``.
 """
 
 from __future__ import annotations
@@ -34,13 +35,34 @@ SPEEDS = np.linspace(0.0, 10.0, 101)
 #: uncertainties warns about ufloats with std_dev == 0, which BP makes from "+/-0.0".
 ZERO_STD = "ignore:Using UFloat objects with std_dev==0:UserWarning"
 
-#: The shipped files that do not load, and why (each raises InvalidParameterError).
-CANNOT_LOAD = {
-    "BrowserBenchmark.txt": "rear frame violates I3 <= I1 + I2 by 5.2 standard uncertainties (> k = 3)",
-    "benchmark-browser.yml": "the rear frame of BrowserBenchmark.txt, with no uncertainty given",
-    "benchmark-extendedoptc.yml": "optimiser output: rear wheel IRyy = 4 IRxx (not a rigid body)",
-    "benchmark-realizedopttwo.yml": "optimiser output: rear wheel IRyy = 4.97 IRxx (not a rigid body)",
-    "principal-extendedoptf.yml": "optimiser output: rear wheel IRyy = 4 IRxx (not a rigid body)",
+#: The shipped files whose inertias are not a rigid body's beyond any stated measurement
+#: error: refused by default, they load with ``strict=False``, warning once per body and
+#: inequality (a zero principal moment: "zero"), and BP computes eigenvalues for them too.
+NOT_RIGID = {
+    # rear frame 5.2 standard uncertainties out (> k = 3)
+    "BrowserBenchmark.txt": [("rear frame", "I3 <= I1 + I2")],
+    # the same rear frame, with no uncertainty given
+    "benchmark-browser.yml": [("rear frame", "I3 <= I1 + I2")],
+    # optimiser outputs: wheel polar inertias 4-5 x the diametral ones, a front frame with IHyy = 0
+    "benchmark-extendedoptc.yml": [
+        ("front frame", "zero"),
+        ("rear wheel", "I3 <= I1 + I2"),
+        ("front frame", "I3 <= I1 + I2"),
+        ("front wheel", "I3 <= I1 + I2"),
+    ],
+    "benchmark-realizedopttwo.yml": [("rear wheel", "I3 <= I1 + I2")],
+    "principal-extendedoptf.yml": [
+        ("rear wheel", "I3 <= I1 + I2"),
+        ("front frame", "I3 <= I1 + I2"),
+        ("front wheel", "I3 <= I1 + I2"),
+    ],
+}
+#: The inertia names of each body, as the warnings name them.
+BODY_NAMES = {
+    "rear wheel": ("IRxx", "IRyy", "IRxx", None),
+    "rear frame": ("IBxx", "IByy", "IBzz", "IBxz"),
+    "front frame": ("IHxx", "IHyy", "IHzz", "IHxz"),
+    "front wheel": ("IFxx", "IFyy", "IFxx", None),
 }
 #: The shipped files whose inertias violate a triangle inequality within measurement error:
 #: they load with a warning naming the body, the inequality and its margin in standard
@@ -51,14 +73,46 @@ WITHIN_ERROR = {
 }
 
 
-def _marked(paths):
-    out = []
-    for p in paths:
-        marks = []
-        if p.name in CANNOT_LOAD:
-            marks = [pytest.mark.xfail(reason=CANNOT_LOAD[p.name], raises=InvalidParameterError, strict=True)]
-        out.append(pytest.param(p, id=p.name, marks=marks))
-    return out
+def _params(paths):
+    return [pytest.param(p, id=p.name) for p in paths]
+
+
+def _strictness(filename):
+    """The ``strict=`` a file needs: False for NOT_RIGID (refused by default), else the default."""
+    if filename not in NOT_RIGID:
+        return {}
+    return {"strict": False}
+
+
+def _margin(values, body):
+    """The largest principal moment's excess over the sum of the other two [kg m^2], from
+    the closed-form moments of the tensor [[xx, 0, xz], [0, yy, 0], [xz, 0, zz]]."""
+    nxx, nyy, nzz, nxz = BODY_NAMES[body]
+    xx, yy, zz, xz = (float(values[n]) if n else 0.0 for n in (nxx, nyy, nzz, nxz))
+    rad = np.hypot(0.5 * (xx - zz), xz)
+    p = sorted([0.5 * (xx + zz) + rad, 0.5 * (xx + zz) - rad, yy])
+    return p[2] - p[0] - p[1]
+
+
+def _check_not_rigid(filename, bike, values, messages):
+    """A NOT_RIGID file is refused by default (the error says strict=False loads it); with
+    strict=False it warns once per body and inequality, naming the body's inertias, the
+    inequality and its margin in kg m^2, and carries an infinite tolerance."""
+    found = [m for m in messages if "not a rigid body's inertia" in m]
+    if filename not in NOT_RIGID:
+        assert found == []
+        return
+    want = NOT_RIGID[filename]
+    assert len(found) == len(want), found
+    for (body, inequality), message in zip(want, found, strict=True):
+        names = ", ".join(dict.fromkeys(n for n in BODY_NAMES[body] if n))
+        assert f"{body} ({names})" in message, message
+        assert "strict=False" in message and "unchanged" in message
+        if inequality == "zero":
+            assert "a zero principal moment" in message
+        else:
+            assert f"violate {inequality} by {_margin(values, body):.4g} kg m^2" in message, message
+    assert bike.triangle_tolerance == np.inf and bike.core_row.shape == (1, 27)
 
 
 def _load_recording(path, **kw):
@@ -85,12 +139,25 @@ def test_the_installed_package_ships_the_files():
 
 
 # -- 1. every file ------------------------------------------------------------------------
-@pytest.mark.parametrize("path", _marked(TXT_FILES))
+def _refused_by_default(path):
+    if path.name in NOT_RIGID:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ParameterFileWarning)  # extra names
+            with pytest.raises(
+                InvalidParameterError, match=r"(strict=False|or False) \(CLI: --strict.*loads it with a warn"
+            ):
+                Bicycle.from_file(path)
+
+
+@pytest.mark.parametrize("path", _params(TXT_FILES))
 @pytest.mark.filterwarnings(ZERO_STD)
 def test_every_bp_txt_file_loads_with_bp_values_and_uncertainties(path):
-    bike, messages = _load_recording(path)
+    _refused_by_default(path)
+    bike, messages = _load_recording(path, **_strictness(path.name))
     assert bike.name == path.stem.removesuffix("Benchmark")
     want = load_parameter_text_file(str(path))
+    _check_not_rigid(path.name, bike, {k: v.nominal_value for k, v in want.items()}, messages)
+    messages = [m for m in messages if "not a rigid body's inertia" not in m]
     for name, value in bike.to_dict().items():
         assert value == pytest.approx(want[name].nominal_value, rel=1e-15, abs=0), name
         assert bike.uncertainty[name] == pytest.approx(want[name].std_dev, rel=1e-12, abs=0), name
@@ -107,7 +174,7 @@ def _check_within_error(filename, bike, triangle):
     """A file of WITHIN_ERROR warns once, naming body, inequality and margin in sigmas, and
     its bicycle carries the tolerance 3 u(margin) (the violation recomputed here)."""
     if filename not in WITHIN_ERROR:
-        assert triangle == [] and bike.triangle_tolerance == 0.0
+        assert triangle == [] and bike.triangle_tolerance in (0.0, np.inf)
         return
     body, inequality, sigmas = WITHIN_ERROR[filename]
     (message,) = triangle
@@ -119,18 +186,26 @@ def _check_within_error(filename, bike, triangle):
     assert t.margin < bike.triangle_tolerance
 
 
-@pytest.mark.parametrize("path", _marked(YML_FILES))
-def test_every_bp_yml_file_loads(path):
-    bike, messages = _load_recording(path)
+@pytest.mark.parametrize("path", _params(YML_FILES))
+def test_every_bp_yml_file_loads_and_matches_bp_eigenvalues(path):
+    _refused_by_default(path)
+    bike, messages = _load_recording(path, **_strictness(path.name))
     doc = yaml.safe_load(path.read_text())
     values = doc.get("values", doc)
     if "alphaD" in values:  # principal parameterization: BP's conversion
-        values = Moore2019ParameterSet(values).to_parameterization("Meijaard2007").parameters
+        pset = Moore2019ParameterSet(values).to_parameterization("Meijaard2007")
+    else:
+        pset = Meijaard2007ParameterSet(values, False)
+    values = pset.parameters
     for name, value in bike.to_dict().items():
         assert value == pytest.approx(float(values[name]), rel=1e-15, abs=0), name
     assert bike.uncertainty == {}
+    _check_not_rigid(path.name, bike, values, messages)
+    messages = [m for m in messages if "not a rigid body's inertia" not in m]
     extra = sorted(set(values) - set(bike.to_dict()) - {"v"})
     assert [m for m in messages if all(e in m for e in extra)] if extra else not messages
+    want, _ = Meijaard2007Model(pset).calc_eigen(v=SPEEDS)
+    assert matched_error(np.asarray(Whipple(bike).eigenvalues(SPEEDS)), np.atleast_2d(want)) < 1e-8
 
 
 def test_extra_keys_warn_naming_them():
@@ -243,14 +318,69 @@ def test_within_tolerance_loads_with_a_warning_and_strict_raises_as_today():
 
 def test_browser_is_refused_unless_a_looser_tolerance_is_explicit():
     browser = APP_DATA / "bicycles/Browser/Parameters/BrowserBenchmark.txt"
-    with pytest.raises(InvalidParameterError, match=r"rear frame .* 5.21 x .*tolerance 3 x.*strict=5.3 ") as e:
+    with pytest.raises(
+        InvalidParameterError, match=r"rear frame .* 5.21 x .*tolerance 3 x.*strict=5.3 or False \(CLI"
+    ) as e:
         Bicycle.from_file(browser)
     assert e.value.field == "rear frame inertia" and e.value.value == pytest.approx(0.03, rel=1e-9)
     with pytest.warns(ParameterFileWarning, match=r"rear frame .* 5.21 x .*tolerance 5.3 x"):
         bike = Bicycle.from_file(browser, strict=5.3)
+    with pytest.warns(ParameterFileWarning, match=r"rear frame .* 5.21 x its combined .* not a rigid body's"):
+        loose = Bicycle.from_file(browser, strict=False)
+    assert loose == bike and loose.triangle_tolerance == np.inf
     bp_bike = _bp_bicycle("Browser")
     want, _ = bp_bike.eig(SPEEDS)
     assert matched_error(np.asarray(Whipple(bike).eigenvalues(SPEEDS)), np.asarray(want)) < 1e-8
+    np.testing.assert_array_equal(Whipple(loose).eigenvalues(SPEEDS), Whipple(bike).eigenvalues(SPEEDS))
+
+
+def test_strict_false_loads_any_violation_and_copies_keep_it():
+    d = {**Bicycle.benchmark().to_dict(), "IRyy": 4 * 0.0603}  # an optimiser's rear wheel
+    with pytest.raises(InvalidParameterError, match=r"triangle inequality.*strict=False \(CLI: --strict false\)"):
+        Bicycle(d)
+    with pytest.raises(InvalidParameterError, match="triangle inequality") as e:
+        Bicycle(d, strict=True)
+    assert "strict=False" not in str(e.value)  # strict=True asked for no violation
+    with pytest.warns(ParameterFileWarning, match=r"rear wheel \(IRxx, IRyy\).*violate I3 <= I1 \+ I2 by 0.1206 kg"):
+        bike = Bicycle(d, strict=False)
+    assert bike["IRyy"] == 4 * 0.0603 and bike.triangle_tolerance == np.inf
+    with pytest.warns(ParameterFileWarning, match="rear wheel"):  # a copy is checked with strict=False again
+        assert bike.replace(c=0.07).triangle_tolerance == np.inf
+    # A rigid body's inertias loaded with strict=False: no warning, no tolerance, the same row.
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        plain = Bicycle(Bicycle.benchmark().to_dict(), strict=False)
+    assert plain.core_row.shape == (1, 26) and plain == Bicycle.benchmark()
+    # Whipple's M does not involve IRyy: the same M as the benchmark, other C1 and K2.
+    m_bike, m_bench = Whipple(bike).canonical_matrices(), Whipple(Bicycle.benchmark()).canonical_matrices()
+    np.testing.assert_array_equal(m_bike.M, m_bench.M)
+    assert not np.array_equal(m_bike.C1, m_bench.C1)
+    # An indefinite tensor is refused whatever strict says.
+    with warnings.catch_warnings(), pytest.raises(InvalidParameterError, match="positive semidefinite"):
+        warnings.simplefilter("ignore", ParameterFileWarning)  # the rear wheel's, before the core's error
+        Bicycle({**d, "IHxz": 0.1}, strict=False)
+
+
+def test_a_singular_mass_matrix_is_a_clear_error():
+    """lam = 0, c = 0, the front frame's and wheel's centres on the (vertical) steer axis and
+    no front inertia about it: nothing resists steering, M22 = 0 (Meijaard et al. 2007,
+    (A 15)-(A 27)); strict=False loads the semidefinite tensors, every model refuses them."""
+    d = {**Bicycle.benchmark().to_dict(), "lam": 0.0, "c": 0.0, "w": 1.0, "xH": 1.0, "mH": 1.0, "mF": 1.0}
+    d.update(IHzz=0.0, IHxz=0.0, IFxx=0.0)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        bike = Bicycle(d, strict=False)
+    zero = [str(w.message) for w in caught if "a zero principal moment" in str(w.message)]
+    assert [z.split(":")[1] for z in zero] == [" front frame (IHxx, IHyy, IHzz, IHxz)", " front wheel (IFxx, IFyy)"]
+    for model in (Whipple, Extended):
+        with pytest.raises(InvalidParameterError, match="mass matrix .*must be positive definite") as e:
+            model(bike).eigenvalues([5.0])
+        assert e.value.field == "mass matrix"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ParameterFileWarning)
+        stiff = Bicycle({**d, "IHzz": 1e-3}, strict=False)
+    assert Whipple(stiff).canonical_matrices().M[1, 1] == pytest.approx(1e-3, rel=1e-12)
+    assert np.isfinite(Whipple(stiff).eigenvalues([5.0])).all()
 
 
 # -- 2. BP objects and dicts ----------------------------------------------------------------
@@ -260,23 +390,18 @@ def _bp_bicycle(name):
         return bp.Bicycle(name, pathToData=str(APP_DATA))
 
 
-def _bp_marked(names):
-    out = []
-    for n in names:
-        reason = CANNOT_LOAD.get(f"{n}Benchmark.txt")
-        marks = [pytest.mark.xfail(reason=reason, raises=InvalidParameterError, strict=True)] if reason else []
-        out.append(pytest.param(n, id=n, marks=marks))
-    return out
-
-
-@pytest.mark.parametrize("name", _bp_marked(BP_NAMES))
+@pytest.mark.parametrize("name", BP_NAMES)
 @pytest.mark.filterwarnings(ZERO_STD)
 def test_every_bp_bicycle_object_matches_bp_eigenvalues(name):
     bp_bike = _bp_bicycle(name)
+    kw = _strictness(f"{name}Benchmark.txt")
+    if kw:
+        with pytest.raises(InvalidParameterError, match="or False"):
+            Bicycle.from_bicycleparameters(bp_bike)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", ParameterFileWarning)  # Silver's, Rigid's extra names
-        bike = Bicycle.from_bicycleparameters(bp_bike)
-        from_file = Bicycle.from_file(APP_DATA / f"bicycles/{name}/Parameters/{name}Benchmark.txt")
+        bike = Bicycle.from_bicycleparameters(bp_bike, **kw)
+        from_file = Bicycle.from_file(APP_DATA / f"bicycles/{name}/Parameters/{name}Benchmark.txt", **kw)
     assert bike.name == name
     bench = bp_bike.parameters["Benchmark"]
     assert bike.uncertainty == {k: pytest.approx(bench[k].std_dev, rel=1e-12, abs=0) for k in bike.to_dict()}

@@ -520,3 +520,33 @@ def test_simulate_reports_the_issue_case_truthfully(capsys):
     assert main(["simulate", "benchmark", "--model", "extended", "--speed", "13", "--state", "delta",
                  "--mode", "wobble", "--t-end", "3"]) == 0  # fmt: skip
     assert "delta: wobble mode (asked for), frequency 8.602" in capsys.readouterr().err
+
+
+def test_strict_option_loads_bp_browser(tmp_path, capsys):
+    """BicycleParameters' BrowserBenchmark.txt (rear frame 5.2 standard uncertainties out) is
+    refused with a message naming the option, and --strict false loads it with the warning:
+    the eigenvalues are the API's with strict=False."""
+    import warnings
+
+    import pandas as pd
+
+    bp = pytest.importorskip("bicycleparameters")
+    from bikestab.cli.vocabulary import parse_strict
+    from bikestab.errors import ParameterFileWarning
+
+    path = Path(bp.__file__).parent / "app-data/bicycles/Browser/Parameters/BrowserBenchmark.txt"
+    assert main(["eig", str(path), "--speeds", "0:2:1"]) != 0
+    assert "(CLI: --strict) loads it with a warning" in capsys.readouterr().err
+    out = tmp_path / "browser.csv"
+    with pytest.warns(ParameterFileWarning, match="rear frame .* not a rigid body's"):
+        assert main(["eig", str(path), "--speeds", "0:2:1", "--strict", "false", "--out", str(out)]) == 0
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ParameterFileWarning)
+        want = Whipple(Bicycle.from_file(path, strict=False)).eigenvalues([0.0, 1.0, 2.0])
+    table = pd.read_csv(out)
+    got = np.stack([table[f"re{k}"] + 1j * table[f"im{k}"] for k in range(1, 5)], axis=1)
+    np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12)
+    assert (parse_strict("5.3"), parse_strict("TRUE"), parse_strict(" false ")) == (5.3, True, False)
+    for bad in ("0", "-1", "inf", "nan", "yes"):
+        with pytest.raises(argparse.ArgumentTypeError, match="--strict"):
+            parse_strict(bad)

@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from bikestab.errors import ParameterFileWarning, invalid
+from bikestab.errors import InvalidParameterError, ParameterFileWarning, invalid
 from bikestab.loading import parse_real
 
 #: Keys of BP's YAML files that describe the file, not the bicycle (ignored silently).
@@ -171,19 +171,28 @@ class TriangleViolation:
         return self.margin / self.std if self.std > 0 else math.inf
 
     def within(self, k: float = TRIANGLE_K) -> bool:
-        """Whether the margin is at most ``k`` combined standard uncertainties."""
-        return self.std > 0 and self.margin <= k * self.std
+        """Whether the margin is at most ``k`` combined standard uncertainties (any margin
+        when ``k`` is infinite, the tolerance of ``strict=False``)."""
+        return k == math.inf or (self.std > 0 and self.margin <= k * self.std)
 
     def describe(self, k: float = TRIANGLE_K) -> str:
+        """The body, its principal moments, the inequality and its margin, in one line
+        (``k``: the tolerance in standard uncertainties, infinite for ``strict=False``)."""
+        if self.std > 0:
+            sigmas = f"{self.sigmas:.3g} x its combined standard uncertainty {self.std:.4g} kg m^2"
+        else:
+            sigmas = "no uncertainty stated"
+        tolerance = f" (tolerance {k:g} x)" if k < math.inf else ""
         return (
             f"{self.body} ({', '.join(self.names)}): principal moments "
             f"({', '.join(f'{m:.6g}' for m in self.moments)}) violate {self.inequality} by "
-            f"{self.margin:.4g} kg m^2, {self.sigmas:.3g} x its "
-            f"combined standard uncertainty {self.std:.4g} kg m^2 (tolerance {k:g} x)"
+            f"{self.margin:.4g} kg m^2, {sigmas}{tolerance}"
         )
 
 
-def triangle_violations(values: Mapping[str, float], std: Mapping[str, float]) -> list[TriangleViolation]:
+def triangle_violations(
+    values: Mapping[str, float], std: Mapping[str, float], semidefinite: bool = False
+) -> list[TriangleViolation]:
     """The triangle inequalities the bodies' principal moments violate, as the core checks
     them (``I_i > I_j + I_k + 1e-9 (I_1 + I_2 + I_3)``), each with its margin and the
     first-order standard uncertainty of the margin.
@@ -192,6 +201,8 @@ def triangle_violations(values: Mapping[str, float], std: Mapping[str, float]) -
     ``v`` its unit eigenvector, ``d I_i / d I_ab = v_a v_b`` (twice for the off-diagonal
     ``Ixz``), so ``u(margin)^2 = sum_p (d margin / d p)^2 u(p)^2`` over the body's inertia
     parameters ``p`` (uncorrelated; a wheel's ``Ixx`` counts for ``Izz`` too).
+    Tensors that are not positive definite are skipped (the core refuses them), unless
+    ``semidefinite`` (``strict=False``), which checks those with a zero moment too.
     """
     if not all(abs(v) <= 1e6 for v in values.values()):
         return []  # beyond the parameter bound: the core's range check reports it
@@ -203,7 +214,8 @@ def triangle_violations(values: Mapping[str, float], std: Mapping[str, float]) -
         if not np.all(np.isfinite(tensor)):
             continue
         moments, vecs = np.linalg.eigh(tensor)
-        if moments[0] <= 0.0:
+        zero = abs(moments[0]) <= 1e-15 * moments.sum()  # a zero moment, to rounding
+        if moments[0] < 0.0 and not (semidefinite and zero) or (moments[0] == 0.0 and not semidefinite):
             continue  # not positive definite: no tolerance applies, the core refuses it
         slack = 1e-9 * moments.sum()
         for i in range(3):
@@ -254,21 +266,30 @@ def bp_object_values(obj: Any) -> tuple[Mapping[str, Any], str | None]:
     )
 
 
+#: The end of the message of a triangle violation that a tolerance of ``k`` standard
+#: uncertainties refuses: how to load the file anyway (never changing a value).
+HOW_TO_ACCEPT = "strict=False (CLI: --strict false) loads it with a warning"
+
+
 def triangle_tolerance(values: Mapping[str, float], std: Mapping[str, float], strict: bool | float, name: str) -> float:
     """The triangle tolerance [kg m^2] a bicycle carries into the core's validation.
 
-    ``strict=True``: 0 (the core's check). ``strict=False`` (``k = TRIANGLE_K``) or a
-    number ``k > 0``: every violated inequality must lie within ``k`` combined standard
-    uncertainties of its margin; each one warns (:class:`ParameterFileWarning`, naming the
-    inequality and its margin in standard uncertainties) and the tolerance is the largest
-    ``k u(margin)``; a violation beyond it raises, saying which ``strict=`` would accept
-    it. Violations of inertias without uncertainties are left to the core's error. The
-    values are never changed.
+    ``strict=True``: 0 (the core's check: no violation accepted). A number ``k > 0``
+    (default ``TRIANGLE_K``): every violated inequality must lie within ``k`` combined
+    standard uncertainties of its margin; each one warns (:class:`ParameterFileWarning`,
+    naming the body, the inequality and its margin in kg m^2 and in standard
+    uncertainties) and the tolerance is the largest ``k u(margin)``; a violation beyond it
+    raises, saying which ``strict=`` would accept it (or, without a stated uncertainty,
+    that ``strict=False`` does). Each tensor must be positive definite (the core's check).
+    ``strict=False``: every violation is accepted whatever its margin, and a tensor with a
+    zero principal moment too, each with a warning; the tolerance is then infinite (the
+    core checks no triangle inequality, only that the tensors are positive semidefinite and
+    each model's mass matrix positive definite). The values are never changed.
     """
     if strict is True:
         return 0.0
     if strict is False:
-        k = TRIANGLE_K
+        k = math.inf
     else:
         if isinstance(strict, bool) or not isinstance(strict, (int, float)):
             raise TypeError(f"strict must be a bool or a number of standard uncertainties, got {strict!r}")
@@ -277,17 +298,22 @@ def triangle_tolerance(values: Mapping[str, float], std: Mapping[str, float], st
             raise invalid(
                 "strict", strict, "True, False or a number k > 0", "strict: a tolerance of k > 0 standard uncertainties"
             )
+    if k == math.inf:
+        return _accept_any(values, std, name)
     found = triangle_violations(values, std)
-    if not found or any(t.std == 0 for t in found):
+    if not found:
         return 0.0
     for t in found:
         if not t.within(k):
+            if t.std == 0:  # no uncertainty: leave the message to the core, which names the tensor
+                return 0.0
             need = math.ceil(t.sigmas * 10) / 10
             raise invalid(
                 t.body + " inertia",
                 t.margin,
                 f"a triangle violation within {k:g} standard uncertainties",
-                f"{t.describe(k)}: beyond measurement error; strict={need:g} loads it with a warning",
+                f"{t.describe(k)}: beyond measurement error; strict={need:g} or False (CLI: --strict) "
+                "loads it with a warning",
             )
     for t in found:
         warnings.warn(
@@ -296,3 +322,40 @@ def triangle_tolerance(values: Mapping[str, float], std: Mapping[str, float], st
             stacklevel=4,
         )
     return max(k * t.std for t in found)
+
+
+def _accept_any(values: Mapping[str, float], std: Mapping[str, float], name: str) -> float:
+    """``strict=False``: a warning for each zero principal moment and each violated triangle
+    inequality; the tolerance ``inf`` if there is any, else 0 (a rigid body's inertias)."""
+    found = triangle_violations(values, std, semidefinite=True)
+    zero = []
+    if all(abs(v) <= 1e6 and math.isfinite(v) for v in values.values()):
+        for body, names in _BODY_INERTIA.items():
+            xx, yy, zz = (values[n] for n in names[:3])
+            xz = values[names[3]] if names[3] else 0.0
+            if yy == 0.0 or xx * zz - xz * xz == 0.0:  # as the core tests it
+                zero.append(f"{body} ({', '.join(dict.fromkeys(n for n in names if n))}): a zero principal moment")
+    for what in [*zero, *(t.describe(math.inf) for t in found)]:
+        warnings.warn(
+            f"{name}: {what}: not a rigid body's inertia, loaded unchanged as strict=False asks "
+            "(each model checks that its mass matrix is positive definite)",
+            ParameterFileWarning,
+            stacklevel=5,
+        )
+    return math.inf if zero or found else 0.0
+
+
+def validate(row: np.ndarray, named: Mapping[str, float], stds: Mapping[str, float], strict: bool | float) -> None:
+    """The core's validation of a bicycle's parameter row; a triangle violation of positive
+    definite tensors that ``strict=False`` would accept says so (the core's message names
+    the tensor; the advice is added only where it applies)."""
+    from bikestab import _core
+
+    try:
+        _core.validate_bicycles(row)
+    except InvalidParameterError as e:
+        if strict is True or strict is False or "triangle inequality" not in str(e):
+            raise
+        if not triangle_violations(named, stds):
+            raise
+        raise invalid(e.field, e.value, e.allowed, f"{e}; {HOW_TO_ACCEPT}") from None

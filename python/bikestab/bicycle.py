@@ -60,6 +60,7 @@ _BODY_KEYS = {
         )
     },
 }
+_K = _bp.TRIANGLE_K  # the default strict: triangle violations within 3 standard uncertainties load
 #: Keys tolerated in files and ignored: metadata, and the speed BicycleParameters stores.
 _IGNORED_KEYS = {"name", "v", "units", "description", "source"}
 #: Tables of a vehicle file that describe more than the bicycle (read by
@@ -93,13 +94,16 @@ class Bicycle:
         that is an ``uncertainties`` number (``.nominal_value``, ``.std_dev``) gives its
         own. Kept, not used in any computation: :attr:`uncertainty`, ``to_dict(uncertainty=True)``.
     strict : bool or float, optional
-        If False (default), inertias that violate a triangle inequality by no more than
-        ``k = 3`` combined standard uncertainties of the inequality's margin (first-order
-        propagation of the stated uncertainties of the body's inertias) load as
-        measurement error, unchanged, with a :class:`~bikestab.errors.ParameterFileWarning`
-        naming the inequality and its margin; the bicycle carries that tolerance
-        (:attr:`triangle_tolerance`) into every validation of the core. A number ``k``:
-        the same with ``k`` standard uncertainties. True: no violation is accepted.
+        Inertias that are not a rigid body's (a principal moment above the sum of the other
+        two), never changed: a number ``k > 0`` (default 3) loads a violation within ``k``
+        combined standard uncertainties of its margin (first-order, from the stated
+        uncertainties) as measurement error, with a
+        :class:`~bikestab.errors.ParameterFileWarning` naming the body, the inequality and
+        its margin, and raises on a larger one or one without uncertainties (saying how to
+        load it); ``False`` loads any violation, and a zero principal moment, with that
+        warning (each model then checks that its mass matrix is positive definite);
+        ``True`` loads none. The accepted excess (:attr:`triangle_tolerance`) goes into
+        every validation of the core, and changed copies (:meth:`replace`, ...) keep ``strict``.
 
     Raises
     ------
@@ -117,14 +121,14 @@ class Bicycle:
     0.06
     """
 
-    __slots__ = ("_triangle_tolerance", "_uncertainty", "_values", "name")
+    __slots__ = ("_strict", "_triangle_tolerance", "_uncertainty", "_values", "name")
 
     def __init__(
         self,
         values: Mapping[str, Any],
         name: str = "bicycle",
         uncertainty: Mapping[str, float] | None = None,
-        strict: bool | float = False,
+        strict: bool | float = _K,
     ) -> None:
         values, stds = _bp.split_ufloats(values)
         missing = [k for k in PARAMETER_NAMES if k not in values]
@@ -145,7 +149,8 @@ class Bicycle:
             raise invalid(f"uncertainty[{neg[0]!r}]", stds[neg[0]], "a finite standard uncertainty >= 0")
         named = dict(zip(PARAMETER_NAMES, vals, strict=True))
         self._triangle_tolerance, self._values = _bp.triangle_tolerance(named, stds, strict, name), vals
-        _core.validate_bicycles(self.core_row)
+        _bp.validate(self.core_row, named, stds, strict)
+        self._strict = strict
         vals.flags.writeable = False
         self._uncertainty = {k: stds[k] for k in PARAMETER_NAMES if k in stds}
         self.name = name
@@ -158,7 +163,7 @@ class Bicycle:
         name: str | None = None,
         *,
         uncertainty: Mapping[str, float] | None = None,
-        strict: bool | float = False,
+        strict: bool | float = _K,
         extra: str = "error",
     ) -> Bicycle:
         """Build from flat benchmark names or the nested TOML layout.
@@ -176,8 +181,8 @@ class Bicycle:
             The bicycle's name (default ``params["name"]`` or ``"bicycle"``).
         uncertainty : Mapping[str, float], optional
             Standard uncertainties by name (override those of the values).
-        strict : bool, optional
-            See :class:`Bicycle` (triangle violations within measurement error).
+        strict : bool or float, optional
+            See :class:`Bicycle` (triangle violations: ``k`` standard uncertainties, default 3; False: any).
         extra : {"error", "warn"}, optional
             Unknown flat names: an error (default), or ignored with a
             :class:`~bikestab.errors.ParameterFileWarning` naming them.
@@ -217,7 +222,7 @@ class Bicycle:
         return cls(flat, name=name or str(params.get("name", "bicycle")), uncertainty=stds, strict=strict)
 
     @classmethod
-    def from_bicycleparameters(cls, obj: Any, name: str | None = None, *, strict: bool | float = False) -> Bicycle:
+    def from_bicycleparameters(cls, obj: Any, name: str | None = None, *, strict: bool | float = _K) -> Bicycle:
         """Build from a BicycleParameters object or parameter dict.
 
         Parameters
@@ -230,8 +235,8 @@ class Bicycle:
             ``yB``, ...) are ignored with a :class:`~bikestab.errors.ParameterFileWarning`.
         name : str, optional
             The name (default the BP bicycle's name, else ``"bicycle"``).
-        strict : bool, optional
-            See :class:`Bicycle` (triangle violations within measurement error).
+        strict : bool or float, optional
+            See :class:`Bicycle` (triangle violations: ``k`` standard uncertainties, default 3; False: any).
 
         Returns
         -------
@@ -306,7 +311,7 @@ class Bicycle:
         return cls._from_toml_text(path.read_text(encoding="utf-8"), f"bundled {name}", name)
 
     @classmethod
-    def from_file(cls, path: str | Path, *, strict: bool | float = False) -> Bicycle:
+    def from_file(cls, path: str | Path, *, strict: bool | float = _K) -> Bicycle:
         """Read a parameter file.
 
         Parameters
@@ -316,8 +321,8 @@ class Bicycle:
             and of :meth:`to_toml`, or flat benchmark names), ``.yml``/``.yaml``
             (BicycleParameters' flat parameter sets), ``.txt`` (BicycleParameters'
             ``*Benchmark.txt``: ``name = value+/-uncertainty``). SI units.
-        strict : bool, optional
-            See :class:`Bicycle` (triangle violations within measurement error).
+        strict : bool or float, optional
+            See :class:`Bicycle` (triangle violations: ``k`` standard uncertainties, default 3; False: any).
 
         Returns
         -------
@@ -359,7 +364,7 @@ class Bicycle:
         raise ValueError(f"{p}: unknown parameter file type {suffix!r} (use .toml, .yml or .txt)")
 
     @classmethod
-    def _from_toml_text(cls, text: str, where: str, default_name: str, strict: bool | float = False) -> Bicycle:
+    def _from_toml_text(cls, text: str, where: str, default_name: str, strict: bool | float = _K) -> Bicycle:
         doc = parse_toml(text, where)
         try:
             return cls.from_dict(doc, name=str(doc.get("name", default_name)), strict=strict)
@@ -367,7 +372,7 @@ class Bicycle:
             raise _located(e, where) from None
 
     @classmethod
-    def _from_yaml_text(cls, text: str, where: str, default_name: str, strict: bool | float = False) -> Bicycle:
+    def _from_yaml_text(cls, text: str, where: str, default_name: str, strict: bool | float = _K) -> Bicycle:
         doc = load_yaml(text, where)
         if not isinstance(doc, dict):
             raise ValueError(f"{where}: expected a mapping of parameter names to values")
@@ -379,7 +384,7 @@ class Bicycle:
             raise _located(e, where) from None
 
     @classmethod
-    def _from_benchmark_txt(cls, text: str, where: str, default_name: str, strict: bool | float = False) -> Bicycle:
+    def _from_benchmark_txt(cls, text: str, where: str, default_name: str, strict: bool | float = _K) -> Bicycle:
         values, stds = _bp.parse_benchmark_txt(text, where)
         try:
             flat = _drop_extra({k: v for k, v in values.items() if k not in _IGNORED_KEYS}, where)
@@ -404,7 +409,7 @@ class Bicycle:
 
     @property
     def triangle_tolerance(self) -> float:
-        """The excess over a triangle inequality [kg m^2] accepted as measurement error (0: none)."""
+        """The excess over a triangle inequality [kg m^2] accepted (0: none; inf: any, ``strict=False``)."""
         return self._triangle_tolerance
 
     @property
@@ -482,7 +487,7 @@ class Bicycle:
             raise _unknown(unknown, changes, PARAMETER_NAMES)
         d.update(changes)
         kept = {k: u for k, u in self._uncertainty.items() if k not in changes}
-        return Bicycle(d, name=self.name, uncertainty=kept)
+        return Bicycle(d, name=self.name, uncertainty=kept, strict=self._strict)
 
     def add_mass(
         self,
@@ -628,7 +633,7 @@ class Bicycle:
         """A copy with new values; uncertainties kept for the values that did not change."""
         new = dict(zip(PARAMETER_NAMES, (float(v) for v in values), strict=True))
         kept = {k: u for k, u in self._uncertainty.items() if new[k] == self[k]}
-        return Bicycle(new, name=self.name, uncertainty=kept)
+        return Bicycle(new, name=self.name, uncertainty=kept, strict=self._strict)
 
     def to_toml(self) -> str:
         """The parameter set as text in the nested TOML layout that :meth:`from_file` reads.

@@ -34,6 +34,7 @@ from types import MappingProxyType
 from typing import Any
 
 from bikestab import _html
+from bikestab._bpcompat import TRIANGLE_K
 from bikestab.bicycle import Bicycle, bundled_names
 from bikestab.errors import not_a_bicycle, shorten
 from bikestab.extended import Extended
@@ -152,7 +153,7 @@ class Vehicle:
 
     # -- loading ---------------------------------------------------------------------
     @classmethod
-    def load(cls, spec: str | Path | Vehicle | Bicycle) -> Vehicle:
+    def load(cls, spec: str | Path | Vehicle | Bicycle, *, strict: bool | float = TRIANGLE_K) -> Vehicle:
         """The vehicle every face analyses: a bundled one or one read from a file.
 
         Parameters
@@ -162,6 +163,9 @@ class Vehicle:
             (``.toml`` with the optional tables of the module docstring, ``.yml``/``.yaml``,
             BicycleParameters ``*Benchmark.txt``). A :class:`Vehicle` is returned as is, a
             :class:`Bicycle` gets the nominal parts (:meth:`from_bicycle`).
+        strict : bool or float, optional
+            How a file's inertias that are not a rigid body's load (:class:`Bicycle`:
+            within ``k`` standard uncertainties, default 3; ``False``: any, with a warning).
 
         Returns
         -------
@@ -197,7 +201,7 @@ class Vehicle:
         except (OSError, ValueError):  # a name too long, a NUL byte
             is_file = False
         if is_file:
-            return cls.from_file(spec)
+            return cls.from_file(spec, strict=strict)
         names = ", ".join(bundled_names())
         raise ValueError(f"{shorten(str(spec))} is neither a bundled bicycle or vehicle ({names}) nor a file")
 
@@ -230,7 +234,7 @@ class Vehicle:
         return veh if cls is Vehicle else cls(*veh.__reduce__()[1])
 
     @classmethod
-    def from_file(cls, path: str | Path) -> Vehicle:
+    def from_file(cls, path: str | Path, *, strict: bool | float = TRIANGLE_K) -> Vehicle:
         """Read a vehicle (or plain bicycle) file.
 
         Parameters
@@ -238,6 +242,8 @@ class Vehicle:
         path : str or Path
             TOML with the optional tables of the module docstring, or a YAML /
             ``*Benchmark.txt`` bicycle (which gets the nominal parts).
+        strict : bool or float, optional
+            See :meth:`load`.
 
         Returns
         -------
@@ -262,8 +268,8 @@ class Vehicle:
         p = Path(path)
         if p.suffix.lower() != ".toml":
             read_text(p, "vehicle file")  # the message of a missing or unreadable file
-            return cls.from_bicycle(Bicycle.from_file(p), source=f"from {p}")
-        return cls._from_text(read_text(p, "vehicle file"), str(p), p.stem, f"from {p}")
+            return cls.from_bicycle(Bicycle.from_file(p, strict=strict), source=f"from {p}")
+        return cls._from_text(read_text(p, "vehicle file"), str(p), p.stem, f"from {p}", strict)
 
     @classmethod
     def from_bicycle(cls, bike: Bicycle, source: str = "given") -> Vehicle:
@@ -293,8 +299,10 @@ class Vehicle:
                     "saddle": "none"})  # fmt: skip
 
     @classmethod
-    def _from_text(cls, text: str, where: str, default_name: str, source: str) -> Vehicle:
-        bike = Bicycle._from_toml_text(text, where, default_name)
+    def _from_text(
+        cls, text: str, where: str, default_name: str, source: str, strict: bool | float = TRIANGLE_K
+    ) -> Vehicle:
+        bike = Bicycle._from_toml_text(text, where, default_name, strict)
         doc = parse_toml(text, where)  # already parsed by the bicycle: cannot fail here
         sources = {"bike": source}
         try:

@@ -9,6 +9,7 @@ with ``--out -``).
 BicycleParameters ``*Benchmark.txt``), loaded by :meth:`bikestab.Vehicle.load`; the
 model is built by :meth:`bikestab.Vehicle.model`. ``--model``, ``--tyres``, ``--compliance``,
 ``--rigid-front`` (= ``--model rigid``) and ``--c-delta`` override the vehicle's own parts;
+``--strict true|false|K`` says how a file's inertias that are not a rigid body's load;
 the first line on stderr says which tyres, compliance and damper were used. Speed ranges
 ``start:stop:step`` include stop.
 """
@@ -26,7 +27,7 @@ import numpy as np
 import bikestab.cli.checks as checks
 from bikestab import __version__
 from bikestab.bicycle import bundled_names
-from bikestab.cli.vocabulary import LEVELS, tyre_options
+from bikestab.cli.vocabulary import LEVELS, strict_option, tyre_options
 from bikestab.extended import Extended
 from bikestab.kinds import MODEL_KINDS, check_kind
 from bikestab.sim import DISTURBANCE_NAMES
@@ -42,7 +43,7 @@ def vehicle_from_args(args: argparse.Namespace) -> tuple[Vehicle, str]:
     the vehicle's own part), and the model kind (``--rigid-front``: ``rigid``)."""
     from bikestab.tyres import Compliance, Tyre
 
-    veh = Vehicle.load(args.bike)
+    veh = Vehicle.load(args.bike, strict=getattr(args, "strict", 3.0))
     kind = check_kind(args.model if args.model is not None else veh.kind, "--model")
     if args.rigid_front:
         if kind == "whipple" and args.model is not None:
@@ -257,6 +258,7 @@ def _vehicle_options(p: argparse.ArgumentParser, laws: bool = False) -> None:
     p.add_argument("--rigid-front", action="store_true", help="rigid front frame: the same as --model rigid")
     p.add_argument("--c-delta", type=checks.finite, default=None,
                    help="steering damper [N m s/rad] (default: the vehicle's own)")  # fmt: skip
+    strict_option(p)
 
 
 def _cmd_list(args: argparse.Namespace) -> int:

@@ -8,7 +8,7 @@ import sys
 from typing import Any
 
 import bikestab.cli.checks as checks
-from bikestab.cli.vocabulary import speed_range
+from bikestab.cli.vocabulary import speed_range, strict_option
 from bikestab.kinds import MODEL_KINDS, check_kind
 
 
@@ -17,7 +17,7 @@ def _ebike(args: argparse.Namespace) -> int:
     from bikestab.vehicle import Vehicle
 
     checks.output_dir(args.out, "--out")
-    veh = Vehicle.load(args.bike)
+    veh = Vehicle.load(args.bike, strict=args.strict)
     bike = veh.bike
     print(f"{bike.name}: whipple model; {veh.describe('whipple')}", file=sys.stderr)
     tables = ebike.run(bike, args.out, quick=args.quick)
@@ -52,7 +52,7 @@ def _factorial(args: argparse.Namespace) -> int:
     checks.output_dir(args.out, "--out")
     check_kind(args.model, "--model", factorial.FACTORIAL_KINDS)
     v_min, v_max = speed_range(args.speeds)
-    bikes = [Vehicle.load(b) for b in args.bikes.split(",")]
+    bikes = [Vehicle.load(b, strict=args.strict) for b in args.bikes.split(",")]
     for v in bikes:
         print(f"{v.bike.name}: {args.model} model; {v.describe(args.model)}", file=sys.stderr)
     factors = args.factors or str(resources.files("bikestab") / "data" / "factors" / "doria2017.toml")
@@ -68,6 +68,7 @@ def _factorial(args: argparse.Namespace) -> int:
     written += factorial.write_figures(study, out, bikes, args.model)
     t3 = time.perf_counter()
     command = f"bikestab study factorial --bikes {args.bikes} --speeds {args.speeds} --model {args.model}"
+    command += f" --strict {str(args.strict).lower()}" if args.strict != 3.0 else ""
     if args.factors:
         command += f" --factors {args.factors}"
     written.append(factorial.write_report(study, out, study.meta["seconds_runs"], command, factor_source=source))
@@ -135,6 +136,7 @@ def register(sub: Any) -> None:
     f.add_argument("--model", default="extended", choices=MODEL_KINDS,
                    help="model kind; the tyre and compliance factors need extended or rigid")  # fmt: skip
     f.add_argument("--out", default="study_factorial", help="output directory")
+    strict_option(f)
     f.add_argument("--jobs", type=checks.jobs, default=None,
                    help=f"threads, 1..{checks.MAX_JOBS} (default: all cores)")  # fmt: skip
     f.set_defaults(func=_factorial)
@@ -155,6 +157,7 @@ def register(sub: Any) -> None:
                          "and mass against the self-stable speed range (Whipple model).")  # fmt: skip
     e.add_argument("--bike", default="benchmark", help="bundled name or parameter file")
     e.add_argument("--out", default="study_ebike", help="output directory")
+    strict_option(e)
     e.add_argument("--quick", action="store_true", help="coarse levels (seconds)")
     e.set_defaults(func=_ebike)
     m = kinds.add_parser("motorcycle", help="Electra-Glide weave and wobble (extended model)",

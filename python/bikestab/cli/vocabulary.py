@@ -160,3 +160,50 @@ def speed_range(text: str, option: str = "--speeds") -> tuple[float, float]:
         raise invalid(option, text, ("start:stop",),
                       f"{option} = {text!r}: expected a range start:stop in m/s with start < stop")  # fmt: skip
     return lo, hi
+
+
+def parse_strict(text: str) -> bool | float:
+    """The ``--strict`` option: how a parameter file's inertias that are not a rigid body's
+    load (the ``strict=`` of :meth:`bikestab.Bicycle.from_file`).
+
+    Parameters
+    ----------
+    text : str
+        ``true`` (no triangle violation accepted), ``false`` (any, with a warning), or a
+        number ``k > 0`` of standard uncertainties (the default is 3).
+
+    Returns
+    -------
+    bool or float
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        On anything else (argparse shows the message).
+
+    Examples
+    --------
+    >>> parse_strict("false"), parse_strict("True"), parse_strict("5.3")
+    (False, True, 5.3)
+    """
+    import math
+
+    low = str(text).strip().lower()
+    if low in ("true", "false"):
+        return low == "true"
+    try:
+        k = float(low)
+    except ValueError:
+        k = math.nan
+    if not (0 < k < math.inf):
+        raise argparse.ArgumentTypeError(
+            f"--strict = {text!r}: expected true, false or a number k > 0 of standard uncertainties"
+        )
+    return k
+
+
+def strict_option(p: argparse.ArgumentParser) -> None:
+    """Add ``--strict`` (:func:`parse_strict`) to ``p``, default 3 standard uncertainties."""
+    p.add_argument("--strict", type=parse_strict, default=3.0, metavar="true|false|K",
+                   help="inertias of a parameter file that violate a triangle inequality: K standard "
+                        "uncertainties accepted, false: any (with a warning), true: none (default: 3.0)")  # fmt: skip
