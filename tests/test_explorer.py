@@ -380,3 +380,37 @@ def test_outline_is_the_benchmark_geometry(name):
         (bike["xB"], -bike["zB"], bike["mB"]),
         (bike["xH"], -bike["zH"], bike["mH"]),
     ]
+
+
+def test_outline_ellipses_and_marks_are_geometry_datas():
+    """The side view's inertia ellipses, added mass and hub motor are those of
+    bikestab.geometry.geometry_data (what plots.geometry draws) of the explorer's bicycle,
+    the bicycle built by the API from the same changes; a slider that changes an inertia
+    changes its ellipse and no other."""
+    from bikestab.geometry import BODIES, BODY_COLOURS, geometry_data
+
+    r = C.compute(form(battery_m="4", battery_x="0.6", battery_z="-0.5", hub_rear_m="3", IBxz="2.0"))
+    bike = Bicycle.benchmark().replace(IBxz=2.0).add_mass("rear_frame", m=4.0, x=0.6, z=-0.5)
+    bike = bike.add_hub_motor("rear", m=3.0)
+    g = geometry_data(bike, [{"name": "battery", "m": 4.0, "x": 0.6, "z": -0.5}], [{"wheel": "rear", "m": 3.0}])
+    got = r["outline"]["ellipses"]
+    assert [e["name"] for e in got] == list(BODIES.values())
+    for e, (body, want) in zip(got, g["ellipses"].items(), strict=True):
+        assert (e["x"], e["y"]) == want["centre"]
+        assert [e[k] for k in ("width", "height", "angle")] == [want[k] for k in ("width", "height", "angle")]
+        assert e["m"] == want["mass"]
+        assert e["colour"] == BODY_COLOURS[body]
+    # The equimomental ellipse of the front wheel (Izz = Ixx, no Ixz): the moments about the
+    # in-plane axes are Iyy + Ixx - Ixx = Iyy, so full axes 2 sqrt(5 Iyy / (2 m)), a circle.
+    front = got[3]
+    assert front["width"] == pytest.approx(2 * math.sqrt(2.5 * 0.28 / 3.0), rel=1e-12) == front["height"]
+    marks = r["outline"]["marks"]
+    assert [(m["name"], m["kind"], m["x"], m["y"], m["m"]) for m in marks] == [
+        ("battery", "mass", 0.6, 0.5, 4.0),
+        ("rear hub motor", "motor", 0.0, 0.3, 3.0),
+    ]
+    # A slider of the rear frame's inertia moves only the rear frame's ellipse.
+    other = C.compute(form(battery_m="4", battery_x="0.6", battery_z="-0.5", hub_rear_m="3", IBxz="1.0"))
+    changed = [a["name"] for a, b in zip(got, other["outline"]["ellipses"], strict=True) if a != b]
+    assert changed == ["rear frame"]
+    assert C.compute(form())["outline"]["marks"] == []

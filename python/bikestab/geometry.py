@@ -153,6 +153,8 @@ def geometry_data(
 
 #: Colours of the bodies (Okabe-Ito, as :mod:`bikestab.style`; the bodies are not modes).
 BODY_COLOURS = {"R": "#0072B2", "B": "#D55E00", "H": "#CC79A7", "F": "#56B4E9", "total": "#000000"}
+#: Colours of the added masses and hub motors' marks (Okabe-Ito).
+MARK_COLOURS = {"mass": "#009E73", "motor": "#F0E442"}
 
 
 def geometry(
@@ -224,9 +226,9 @@ def geometry(
         ax.plot(*e["centre"], "o", color=colour, ms=7, mfc="white", mew=2, label=f"{BODIES[body]} {e['mass']:.3g} kg")
     ax.plot(*g["centres"]["total"], "X", color="k", ms=9, label="whole bicycle")
     for a in g["masses"]:
-        ax.plot(*a["centre"], "s", color="#009E73", ms=8, label=f"{a['name']} {a['m']:.3g} kg")
+        ax.plot(*a["centre"], "s", color=MARK_COLOURS["mass"], ms=8, label=f"{a['name']} {a['m']:.3g} kg")
     for a in g["motors"]:
-        ax.plot(*a["centre"], "D", color="#F0E442", mec="k", ms=8, label=f"{a['name']} {a['m']:.3g} kg")
+        ax.plot(*a["centre"], "D", color=MARK_COLOURS["motor"], mec="k", ms=8, label=f"{a['name']} {a['m']:.3g} kg")
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("height [m]")

@@ -340,6 +340,8 @@ class Setup:
         Number of plotted speeds (:data:`N_SPEEDS`).
     vehicle : Vehicle or None
         That bicycle with the tyres, compliance and damper used.
+    masses, motors : tuple of dict
+        The battery and hub motors added, as :func:`bikestab.geometry.geometry_data` marks them.
 
     Examples
     --------
@@ -355,6 +357,8 @@ class Setup:
     v_max: float
     n_speeds: int
     vehicle: Vehicle | None = None
+    masses: tuple[dict[str, Any], ...] = ()
+    motors: tuple[dict[str, Any], ...] = ()
 
 
 def _parts(veh: Vehicle, state: Mapping[str, Any], group: Any, num: Any, errors: dict[str, str],
@@ -486,16 +490,19 @@ def parse(state: Mapping[str, Any]) -> Setup:
     for key, value in [("battery_m", bm)] + [(HUB_FIELDS[w][0], v[0]) for w, v in hub_values.items()]:
         if value is not None and value < 0:
             errors[key] = f"{key} = {value:g}: must be >= 0 kg (the explorer adds masses)"
+    marks: dict[str, list[dict[str, Any]]] = {"masses": [], "motors": []}
     if not errors:
         try:
             if bm:
                 bike = bike.add_mass("rear_frame", m=bm, x=bx, z=bz)  # type: ignore[arg-type]
+                marks["masses"].append({"name": "battery", "m": bm, "x": bx, "z": bz})
         except (ValueError, TypeError) as e:
             errors["battery"] = str(e)
         for wheel, (m, ixx, iyy) in hub_values.items():
             if m or ixx or iyy:
                 try:
                     bike = bike.add_hub_motor(wheel, m=m, Ixx=ixx, Iyy=iyy)  # type: ignore[arg-type]
+                    marks["motors"].append({"wheel": wheel, "m": m})
                 except (ValueError, TypeError) as e:
                     errors[f"hub_{wheel}"] = str(e)
     # Speeds.
@@ -528,7 +535,8 @@ def parse(state: Mapping[str, Any]) -> Setup:
             errors[_field_of(e, ("c_delta",), "model")] = str(e)
     if errors or model is None:
         raise InputError(errors or {"form": "incomplete input"})
-    return Setup(bike, model_name, model, float(v_min), float(v_max), N_SPEEDS, veh)  # type: ignore[arg-type]
+    return Setup(bike, model_name, model, float(v_min), float(v_max), N_SPEEDS, veh,  # type: ignore[arg-type]
+                 tuple(marks["masses"]), tuple(marks["motors"]))  # fmt: skip
 
 
 # -- analysis ---------------------------------------------------------------------------
@@ -692,7 +700,7 @@ def compute(state: Mapping[str, Any]) -> dict[str, Any]:
         "indexes": res["indexes"],
         "params": bike_controls(setup.bike),
         "effective": setup.bike.to_dict(),
-        "outline": outline(setup.bike),
+        "outline": outline(setup.bike, setup.masses, setup.motors),
     }
 
 

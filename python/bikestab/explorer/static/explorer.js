@@ -169,18 +169,27 @@ function draw(r) {
   }, cfg);
 }
 
-// The side view (r.outline: circles, polylines and mass points in m, y up) as SVG.
+// The side view (r.outline: circles, polylines, mass points, inertia ellipses and added
+// masses in m, y up; bikestab.geometry.geometry_data reshaped) as SVG.
 function drawOutline(o) {
   const svg = $("drawing"), xs = [], ys = [];
   for (const c of o.circles) { xs.push(c.x - c.r, c.x + c.r); ys.push(c.y + c.r); }
   for (const l of o.lines) for (const [x, y] of l.points) { xs.push(x); ys.push(y); }
   for (const m of o.masses) { xs.push(m.x); ys.push(m.y); }
+  for (const e of o.ellipses) { const a = Math.max(e.width, e.height) / 2; xs.push(e.x - a, e.x + a); ys.push(e.y + a); }
+  for (const m of o.marks) { xs.push(m.x); ys.push(m.y); }
   const x0 = Math.min(...xs) - 0.05, x1 = Math.max(...xs) + 0.05, y1 = Math.max(...ys) + 0.12;
   svg.setAttribute("viewBox", `${x0} ${-y1} ${x1 - x0} ${y1 + 0.05}`);
   const sw = 0.012 * (x1 - x0) / 1.6, mmax = Math.max(...o.masses.map((m) => m.m));
   const style = { ground: `stroke="#999" stroke-width="${sw}"`,
                   "steer axis": `stroke="#555" stroke-width="${sw * 0.7}" stroke-dasharray="${4 * sw} ${2 * sw}"` };
   let html = "";
+  for (const e of o.ellipses) {
+    html += `<ellipse class="inertia" data-body="${e.name}" cx="${e.x}" cy="${-e.y}" rx="${e.width / 2}" ry="${e.height / 2}" ` +
+      `transform="rotate(${-e.angle} ${e.x} ${-e.y})" fill="${e.colour}" fill-opacity="0.12" stroke="${e.colour}" ` +
+      `stroke-width="${sw * 0.8}"><title>${e.name}: equimomental inertia ellipse, ${shown(e.width)} m x ` +
+      `${shown(e.height)} m at ${shown(e.angle)} deg (${shown(e.m)} kg)</title></ellipse>`;
+  }
   for (const c of o.circles) html += `<circle cx="${c.x}" cy="${-c.y}" r="${c.r}" fill="none" stroke="#333" stroke-width="${sw * 1.5}"><title>${c.name}</title></circle>`;
   for (const l of o.lines) {
     const pts = l.points.map(([x, y]) => `${x},${-y}`).join(" ");
@@ -189,6 +198,13 @@ function drawOutline(o) {
   for (const m of o.masses) {
     const rad = 0.09 * Math.sqrt(m.m / mmax) * (x1 - x0) / 1.6 + sw;
     html += `<circle cx="${m.x}" cy="${-m.y}" r="${rad}" fill="#555" fill-opacity="0.55"><title>${m.name}: ${shown(m.m)} kg at x = ${shown(m.x)} m, height ${shown(m.y)} m</title></circle>`;
+  }
+  for (const m of o.marks) {  // as plots.geometry: an added mass a square, a hub motor a diamond
+    const h = 2.5 * sw, cx = m.x, cy = -m.y;
+    const pts = m.kind === "mass" ? [[cx - h, cy - h], [cx + h, cy - h], [cx + h, cy + h], [cx - h, cy + h]]
+      : [[cx, cy - 1.3 * h], [cx + 1.3 * h, cy], [cx, cy + 1.3 * h], [cx - 1.3 * h, cy]];
+    html += `<polygon class="mark" data-kind="${m.kind}" points="${pts.map((p) => p.join(",")).join(" ")}" fill="${m.colour}" ` +
+      `stroke="#000" stroke-width="${sw * 0.5}"><title>${m.name}: ${shown(m.m)} kg at x = ${shown(m.x)} m, height ${shown(m.y)} m</title></polygon>`;
   }
   svg.innerHTML = html;
 }
