@@ -12,6 +12,7 @@ theme:
 nav:
   - Home: index.md
   - Getting started: getting-started.md
+  - Coming from BicycleParameters: bicycleparameters.md
   - Models:
       - Model reference: models.md
       - The extended model: extended_model.md

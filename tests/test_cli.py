@@ -287,6 +287,26 @@ def test_docs_build_says_first_that_it_needs_the_docs_extra(monkeypatch, capsys)
                    "(not importable: bikestab_no_such_module.sub)\n")  # fmt: skip
 
 
+def test_gallery_entries_name_the_command_that_regenerates_each(tmp_path):
+    """The gallery page gives, under each figure, the command that makes it again; the
+    issue-16 figures (rider, geometry, comparison, Bode) are examples of the repository."""
+    import shutil
+
+    from bikestab.cli import docs
+
+    for name in ("rider_on_rigid", "bicycle_geometry", "compare_bicycles", "bode_steer_torque"):
+        assert (REPO / "examples" / f"{name}.py").is_file(), name
+    (tmp_path / "mkdocs.yml").write_text("site_name: x\n")
+    (tmp_path / "examples").mkdir()
+    shutil.copy(REPO / "examples" / "bode_steer_torque.py", tmp_path / "examples")
+    [(name, title, _)] = docs.run_examples(tmp_path)
+    page = (tmp_path / "docs" / "gallery" / "index.md").read_text()
+    assert (name, title) == ("bode_steer_torque", "Bode plot: steer torque to roll and steer angle")
+    assert f"![{title}](bode_steer_torque.png)\n\nRegenerate: `python examples/bode_steer_torque.py " in page
+    assert "docs/gallery/bode_steer_torque.png`" in page
+    assert (tmp_path / "docs" / "gallery" / "bode_steer_torque.png").stat().st_size > 10_000
+
+
 def test_docs_build_needs_a_checkout(tmp_path, capsys):
     assert main(["docs", "build", "--root", str(tmp_path)]) == 2
     err = capsys.readouterr().err

@@ -85,6 +85,7 @@ def run_examples(root: str | Path = ".") -> list[tuple[str, str, str]]:
     ]
     for name, title, body, source, stdout in entries:
         lines += [f"## {title}", "", body, "", f"![{title}]({name}.png)", ""]
+        lines += [f"Regenerate: `python examples/{name}.py docs/gallery/{name}.png`", ""]
         if stdout:
             lines += ["Output:", "", "```text", stdout, "```", ""]
         lines += [f'??? example "`examples/{name}.py`"', "", "    ```python"]
