@@ -144,7 +144,7 @@ def _refused_by_default(path):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", ParameterFileWarning)  # extra names
             with pytest.raises(
-                InvalidParameterError, match=r"(strict=False|or False) \(CLI: --strict.*loads it with a warn"
+                InvalidParameterError, match=r"(strict=False|or False) \(CLI: --strict.*loads it"
             ):
                 Bicycle.from_file(path)
 
@@ -301,7 +301,7 @@ def test_within_tolerance_loads_with_a_warning_and_strict_raises_as_today():
         Bicycle.from_file(yellow, strict=True)
     assert e.value.field == "front_frame (IHxx, IHyy, IHzz, IHxz) inertia"
     # A tighter explicit tolerance (0.5 sigma) refuses it, naming the strict= that would accept it.
-    with pytest.raises(InvalidParameterError, match=r"0.884 x .*tolerance 0.5 x.*strict=0.9 ") as e:
+    with pytest.raises(InvalidParameterError, match=r"0.884 x .*k = 0.5.*strict=0.9 ") as e:
         Bicycle.from_file(yellow, strict=0.5)
     assert e.value.field == "front frame inertia"
     # The core refuses a row whose tolerance is smaller than the excess.
@@ -319,11 +319,11 @@ def test_within_tolerance_loads_with_a_warning_and_strict_raises_as_today():
 def test_browser_is_refused_unless_a_looser_tolerance_is_explicit():
     browser = APP_DATA / "bicycles/Browser/Parameters/BrowserBenchmark.txt"
     with pytest.raises(
-        InvalidParameterError, match=r"rear frame .* 5.21 x .*tolerance 3 x.*strict=5.3 or False \(CLI"
+        InvalidParameterError, match=r"rear frame .* 5.21 x .*k = 3.*strict=5.3 or False \(CLI"
     ) as e:
         Bicycle.from_file(browser)
     assert e.value.field == "rear frame inertia" and e.value.value == pytest.approx(0.03, rel=1e-9)
-    with pytest.warns(ParameterFileWarning, match=r"rear frame .* 5.21 x .*tolerance 5.3 x"):
+    with pytest.warns(ParameterFileWarning, match=r"rear frame .* 5.21 x .*k = 5.3"):
         bike = Bicycle.from_file(browser, strict=5.3)
     with pytest.warns(ParameterFileWarning, match=r"rear frame .* 5.21 x its combined .* not a rigid body's"):
         loose = Bicycle.from_file(browser, strict=False)

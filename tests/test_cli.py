@@ -556,7 +556,7 @@ def test_strict_option_loads_bp_browser(tmp_path, capsys):
 
     path = Path(bp.__file__).parent / "app-data/bicycles/Browser/Parameters/BrowserBenchmark.txt"
     assert main(["eig", str(path), "--speeds", "0:2:1"]) != 0
-    assert "(CLI: --strict) loads it with a warning" in capsys.readouterr().err
+    assert "(CLI: --strict) loads it" in capsys.readouterr().err
     out = tmp_path / "browser.csv"
     with pytest.warns(ParameterFileWarning, match="rear frame .* not a rigid body's"):
         assert main(["eig", str(path), "--speeds", "0:2:1", "--strict", "false", "--out", str(out)]) == 0

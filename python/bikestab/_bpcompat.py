@@ -182,7 +182,7 @@ class TriangleViolation:
             sigmas = f"{self.sigmas:.3g} x its combined standard uncertainty {self.std:.4g} kg m^2"
         else:
             sigmas = "no uncertainty stated"
-        tolerance = f" (tolerance {k:g} x)" if k < math.inf else ""
+        tolerance = f" (k = {k:g})" if k < math.inf else ""
         return (
             f"{self.body} ({', '.join(self.names)}): principal moments "
             f"({', '.join(f'{m:.6g}' for m in self.moments)}) violate {self.inequality} by "
@@ -268,7 +268,7 @@ def bp_object_values(obj: Any) -> tuple[Mapping[str, Any], str | None]:
 
 #: The end of the message of a triangle violation that a tolerance of ``k`` standard
 #: uncertainties refuses: how to load the file anyway (never changing a value).
-HOW_TO_ACCEPT = "strict=False (CLI: --strict false) loads it with a warning"
+HOW_TO_ACCEPT = "strict=False (CLI: --strict false) loads it"
 
 
 def triangle_tolerance(values: Mapping[str, float], std: Mapping[str, float], strict: bool | float, name: str) -> float:
@@ -312,8 +312,7 @@ def triangle_tolerance(values: Mapping[str, float], std: Mapping[str, float], st
                 t.body + " inertia",
                 t.margin,
                 f"a triangle violation within {k:g} standard uncertainties",
-                f"{t.describe(k)}: beyond measurement error; strict={need:g} or False (CLI: --strict) "
-                "loads it with a warning",
+                f"{t.describe(k)}: beyond measurement error; strict={need:g} or False (CLI: --strict) loads it",
             )
     for t in found:
         warnings.warn(
