@@ -17,7 +17,8 @@ use pyo3::types::PyDict;
 
 /// Bicycles from a `(n, 26)` float array in the order of `Bicycle::NAMES`, validated; a
 /// `(n, 27)` array carries each set's `Bicycle::triangle_tolerance` \[kg m^2\] in its last
-/// column (measured inertias accepted within measurement error; 26 columns: 0).
+/// column (measured inertias accepted within measurement error; `inf`: inertias that need
+/// not be a rigid body's; 26 columns: 0).
 pub fn bicycles(params: &PyReadonlyArray2<'_, f64>) -> bikecore::Result<Vec<Bicycle>> {
     bicycles_of(params.as_array())
 }

@@ -2,7 +2,8 @@
 
 Parameter arrays have shape ``(n, 26)`` in the order of :func:`bicycle_names`, or
 ``(n, 27)`` with each set's triangle tolerance [kg m^2] last (``Bicycle::triangle_tolerance``:
-the excess over a triangle inequality accepted as measurement error). Invalid
+the excess over a triangle inequality accepted as measurement error; ``inf``: inertias that
+need not be a rigid body's, only positive semidefinite). Invalid
 values and option strings raise :class:`InvalidParameterError` (a ``ValueError``) naming
 the field, its value and what is allowed; bad shapes raise ``ValueError``; solver
 failures and internal errors raise ``RuntimeError``. ``threads=None`` uses all cores
