@@ -287,6 +287,26 @@ def test_docs_build_says_first_that_it_needs_the_docs_extra(monkeypatch, capsys)
                    "(not importable: bikestab_no_such_module.sub)\n")  # fmt: skip
 
 
+def test_gallery_entries_name_the_command_that_regenerates_each(tmp_path):
+    """The gallery page gives, under each figure, the command that makes it again; the
+    issue-16 figures (rider, geometry, comparison, Bode) are examples of the repository."""
+    import shutil
+
+    from bikestab.cli import docs
+
+    for name in ("rider_on_rigid", "bicycle_geometry", "compare_bicycles", "bode_steer_torque"):
+        assert (REPO / "examples" / f"{name}.py").is_file(), name
+    (tmp_path / "mkdocs.yml").write_text("site_name: x\n")
+    (tmp_path / "examples").mkdir()
+    shutil.copy(REPO / "examples" / "bode_steer_torque.py", tmp_path / "examples")
+    [(name, title, _)] = docs.run_examples(tmp_path)
+    page = (tmp_path / "docs" / "gallery" / "index.md").read_text()
+    assert (name, title) == ("bode_steer_torque", "Bode plot: steer torque to roll and steer angle")
+    assert f"![{title}](bode_steer_torque.png)\n\nRegenerate: `python examples/bode_steer_torque.py " in page
+    assert "docs/gallery/bode_steer_torque.png`" in page
+    assert (tmp_path / "docs" / "gallery" / "bode_steer_torque.png").stat().st_size > 10_000
+
+
 def test_docs_build_needs_a_checkout(tmp_path, capsys):
     assert main(["docs", "build", "--root", str(tmp_path)]) == 2
     err = capsys.readouterr().err
@@ -520,3 +540,33 @@ def test_simulate_reports_the_issue_case_truthfully(capsys):
     assert main(["simulate", "benchmark", "--model", "extended", "--speed", "13", "--state", "delta",
                  "--mode", "wobble", "--t-end", "3"]) == 0  # fmt: skip
     assert "delta: wobble mode (asked for), frequency 8.602" in capsys.readouterr().err
+
+
+def test_strict_option_loads_bp_browser(tmp_path, capsys):
+    """BicycleParameters' BrowserBenchmark.txt (rear frame 5.2 standard uncertainties out) is
+    refused with a message naming the option, and --strict false loads it with the warning:
+    the eigenvalues are the API's with strict=False."""
+    import warnings
+
+    import pandas as pd
+
+    bp = pytest.importorskip("bicycleparameters")
+    from bikestab.cli.vocabulary import parse_strict
+    from bikestab.errors import ParameterFileWarning
+
+    path = Path(bp.__file__).parent / "app-data/bicycles/Browser/Parameters/BrowserBenchmark.txt"
+    assert main(["eig", str(path), "--speeds", "0:2:1"]) != 0
+    assert "(CLI: --strict) loads it" in capsys.readouterr().err
+    out = tmp_path / "browser.csv"
+    with pytest.warns(ParameterFileWarning, match="rear frame .* not a rigid body's"):
+        assert main(["eig", str(path), "--speeds", "0:2:1", "--strict", "false", "--out", str(out)]) == 0
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ParameterFileWarning)
+        want = Whipple(Bicycle.from_file(path, strict=False)).eigenvalues([0.0, 1.0, 2.0])
+    table = pd.read_csv(out)
+    got = np.stack([table[f"re{k}"] + 1j * table[f"im{k}"] for k in range(1, 5)], axis=1)
+    np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12)
+    assert (parse_strict("5.3"), parse_strict("TRUE"), parse_strict(" false ")) == (5.3, True, False)
+    for bad in ("0", "-1", "inf", "nan", "yes"):
+        with pytest.raises(argparse.ArgumentTypeError, match="--strict"):
+            parse_strict(bad)
