@@ -32,6 +32,11 @@
 //! `x = [phi, delta, beta, v_y, r, phidot, deltadot, betadot, alpha_r, alpha_f, gamma_r,
 //! gamma_f]` (without `beta`, `betadot` for a rigid front frame). The polynomial
 //! coefficients are computed once per parameter set, so a new speed costs one assembly.
+//!
+//! Either tyre may instead be a no-lag (quasi-static) tyre ([`Lag::None`], built by
+//! [`Extended::with_lags`]; the closure is in the `nolag` submodule): its slip and camber
+//! states are eliminated, `alpha = -s / v` and `gamma = G q`, and the state matrix gains a
+//! term `A_{-1} / v` (defined for `v >=` [`NO_LAG_MIN_SPEED`]).
 
 use nalgebra::DMatrix;
 
@@ -39,6 +44,9 @@ use crate::error::{BikestabError, Result};
 use crate::extended_generated::{mechanics, Mechanics};
 use crate::model::StateSpace;
 use crate::params::{Bicycle, Compliance, Tyre};
+
+mod nolag;
+pub use nolag::{Lag, NO_LAG_MIN_SPEED};
 
 /// SHA-256 of `tools/derive_extended.py`, the derivation that generated the mechanics.
 pub use crate::extended_generated::SCRIPT_SHA256 as DERIVATION_SHA256;
@@ -73,6 +81,12 @@ pub struct Extended {
     a0: Vec<f64>,
     a1: Vec<f64>,
     a2: Vec<f64>,
+    /// `A_{-1}` of a model with a no-lag tyre (None: both tyres relaxed).
+    a_inv: Option<Vec<f64>>,
+    /// State names in state order.
+    names: Vec<&'static str>,
+    /// `[rear, front]` lag of each tyre.
+    lags: [Lag; 2],
     mass: DMatrix<f64>,
     gravity: DMatrix<f64>,
     /// `M^-1` on the speeds, for generalized-force inputs.
@@ -101,6 +115,16 @@ pub struct LoadSplit {
     pub lx: Vec<f64>,
     /// Static vertical loads `[Fz_r, Fz_f]` \[N\] that normalise the tyre law.
     pub fz: [f64; 2],
+    /// The `1/v` part `L_{-1}` of the load law `f = (L_{-1} / v + Lx) x` (8 x n), present
+    /// when a tyre has no lag (its slip angle is `-s / v`); None otherwise.
+    pub lx_inv: Option<Vec<f64>>,
+    /// `[rear, front]` rows (length n) of the slip angle, `alpha_t = (slip_inv_t / v +
+    /// slip_t) x`: the unit row of the state `alpha_t` for a relaxed tyre (the transient
+    /// slip `a'`), `-[S1, Q1]` for a no-lag tyre. Used by the cubic tyre law.
+    pub slip: [Vec<f64>; 2],
+    /// The `1/v` parts of the slip rows (`-[S0, Q0]` for a no-lag tyre, zero for a
+    /// relaxed one); None when both tyres are relaxed.
+    pub slip_inv: Option<[Vec<f64>; 2]>,
 }
 
 impl LoadSplit {
@@ -143,6 +167,71 @@ impl Extended {
         let h_beta = compliance.map_or(0.0, |k| k.h_beta);
         let mech = mechanics(bike, h_beta);
         Self::assemble(bike, &mech, front, rear, compliance, c_delta)
+    }
+
+    /// As [`Extended::new`], with the lag of each tyre chosen: `lags = [rear, front]`.
+    ///
+    /// Both [`Lag::Relaxation`]: exactly [`Extended::new`] (the same closure, the same
+    /// bits). A [`Lag::None`] tyre has no slip and camber states (its relaxation lengths
+    /// are not used and not validated) and the model a `1/v` term (see the `nolag`
+    /// module): with a rigid front and both tyres no-lag the states are `phi, delta, v_y,
+    /// r, phidot, deltadot`.
+    pub fn with_lags(
+        bike: &Bicycle,
+        front: &Tyre,
+        rear: &Tyre,
+        compliance: Option<&Compliance>,
+        c_delta: f64,
+        lags: [Lag; 2],
+    ) -> Result<Self> {
+        if lags == [Lag::Relaxation; 2] {
+            return Self::new(bike, front, rear, compliance, c_delta);
+        }
+        bike.validate()?;
+        // A no-lag tyre's relaxation lengths are not part of it: validated as 1 m.
+        let checked = |t: &Tyre, lag: Lag| match lag {
+            Lag::Relaxation => *t,
+            Lag::None => Tyre {
+                sigma_alpha: 1.0,
+                sigma_gamma: 1.0,
+                ..*t
+            },
+        };
+        checked(front, lags[1])
+            .validate()
+            .map_err(|e| e.prefixed("front tyre"))?;
+        checked(rear, lags[0])
+            .validate()
+            .map_err(|e| e.prefixed("rear tyre"))?;
+        if let Some(k) = compliance {
+            k.validate()?;
+        }
+        if !(c_delta.is_finite() && c_delta >= 0.0) {
+            return Err(BikestabError::invalid(
+                "c_delta",
+                c_delta,
+                "steering damping must be a finite number >= 0",
+            ));
+        }
+        let h_beta = compliance.map_or(0.0, |k| k.h_beta);
+        let mech = mechanics(bike, h_beta);
+        nolag::assemble(bike, &mech, front, rear, lags, compliance, c_delta)
+    }
+
+    /// `[rear, front]` lag of the tyres.
+    pub fn lags(&self) -> [Lag; 2] {
+        self.lags
+    }
+
+    /// `A_{-1}` (row-major) when a tyre has no lag, None otherwise.
+    pub fn inverse_term(&self) -> Option<&[f64]> {
+        self.a_inv.as_deref()
+    }
+
+    /// The smallest speed [m/s] of the model: [`NO_LAG_MIN_SPEED`] with a no-lag tyre,
+    /// None (any finite speed) with two relaxed tyres.
+    pub fn speed_floor(&self) -> Option<f64> {
+        self.a_inv.as_ref().map(|_| NO_LAG_MIN_SPEED)
     }
 
     fn assemble(
@@ -265,12 +354,26 @@ impl Extended {
             mass,
             gravity,
             minv,
+            a_inv: None,
+            names: if rigid {
+                STATE_NAMES_RIGID.to_vec()
+            } else {
+                STATE_NAMES.to_vec()
+            },
+            lags: [Lag::Relaxation; 2],
             split: LoadSplit {
                 n,
                 a0_mechanics: row_major(&a0m),
                 bl: row_major(&bl),
                 lx: row_major(&lx),
                 fz: [fz_r, fz_f],
+                lx_inv: None,
+                slip: std::array::from_fn(|t| {
+                    let mut row = vec![0.0; n];
+                    row[ia + t] = 1.0;
+                    row
+                }),
+                slip_inv: None,
             },
         };
         if out
@@ -288,7 +391,7 @@ impl Extended {
         }
     }
 
-    /// Number of states: 12, or 10 with a rigid front frame.
+    /// Number of states: 12, or 10 with a rigid front frame (two fewer per no-lag tyre).
     pub fn n_states(&self) -> usize {
         self.n
     }
@@ -298,16 +401,14 @@ impl Extended {
         self.rigid
     }
 
-    /// State names in state order ([`STATE_NAMES`] or [`STATE_NAMES_RIGID`]).
-    pub fn state_names(&self) -> &'static [&'static str] {
-        if self.rigid {
-            &STATE_NAMES_RIGID
-        } else {
-            &STATE_NAMES
-        }
+    /// State names in state order ([`STATE_NAMES`] or [`STATE_NAMES_RIGID`], without the
+    /// `alpha_t`, `gamma_t` of a no-lag tyre).
+    pub fn state_names(&self) -> &[&'static str] {
+        &self.names
     }
 
-    /// Write `A(v) = A0 + v A1 + v^2 A2` row-major into `out` without allocating.
+    /// Write `A(v) = A0 + v A1 + v^2 A2` (`+ A_{-1} / v` with a no-lag tyre) row-major
+    /// into `out` without allocating.
     ///
     /// `out` should hold `n_states()^2` values; only that many are written (a shorter
     /// slice receives the leading entries). Use [`Extended::try_state_matrix_into`] to
@@ -318,6 +419,11 @@ impl Extended {
             .zip(self.a0.iter().zip(&self.a1).zip(&self.a2))
         {
             *o = a0 + v * (a1 + v * a2);
+        }
+        if let Some(am1) = &self.a_inv {
+            for (o, x) in out.iter_mut().zip(am1) {
+                *o += x / v;
+            }
         }
     }
 
@@ -417,6 +523,10 @@ impl Extended {
             input_names: vec!["Tphi", "Tdelta"],
             a: [self.a0.clone(), self.a1.clone(), self.a2.clone()],
             b,
+            inverse: self.a_inv.as_ref().map(|a| crate::model::InverseSpeed {
+                a: a.clone(),
+                v_min: NO_LAG_MIN_SPEED,
+            }),
         }
     }
 }

@@ -1,8 +1,12 @@
 //! The common linear state-space form of every model:
 //!
-//! `x' = A(v) x + B u`, `A(v) = A0 + v A1 + v^2 A2`,
+//! `x' = A(v) x + B u`, `A(v) = A0 + v A1 + v^2 A2` (+ `A_{-1} / v` when the model has an
+//! [`InverseSpeed`] term),
 //!
-//! with the state and input names of the model. Both the Whipple model (where
+//! with the state and input names of the model. The optional `A_{-1} / v` term comes from
+//! no-lag (quasi-static) tyres, whose slip angle is `alpha = -s / v`
+//! ([`crate::extended::Lag::None`]); such a model is defined for `v >= v_min > 0` only
+//! ([`StateSpace::check_speeds`]). Both the Whipple model (where
 //! `A0 = [[0, I], [-g M^-1 K0, 0]]`, `A1 = [[0, 0], [0, -M^-1 C1]]`,
 //! `A2 = [[0, 0], [-M^-1 K2, 0]]`) and the extended model have this form, so every
 //! downstream layer (eigenvalues, mode tracking, indexes, time responses) works on a
@@ -15,7 +19,20 @@ use crate::whipple::{Canonical, INPUT_NAMES, STATE_NAMES};
 /// limit ([`StateSpace::eigen_speed`]): `1e-30`.
 pub const TINY_SPEED: f64 = 1e-30;
 
-/// A linear model whose state matrix is a quadratic polynomial in the forward speed.
+/// The `A_{-1} / v` term of a state matrix and the smallest speed where it is valid.
+///
+/// `A(v) = A_{-1} / v + A0 + v A1 + v^2 A2` for `v >= v_min`; the model is singular at
+/// `v = 0` (for no-lag tyres the tyre forces become the no-slip constraint there).
+#[derive(Debug, Clone, PartialEq)]
+pub struct InverseSpeed {
+    /// `A_{-1}`, row-major n x n.
+    pub a: Vec<f64>,
+    /// Smallest speed [m/s] the model accepts (> 0); every face refuses speeds below it.
+    pub v_min: f64,
+}
+
+/// A linear model whose state matrix is a quadratic polynomial in the forward speed,
+/// optionally plus a term in `1 / v` ([`InverseSpeed`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct StateSpace {
     /// Number of states n.
@@ -28,6 +45,9 @@ pub struct StateSpace {
     pub a: [Vec<f64>; 3],
     /// Input matrix B, row-major n x m (m = number of inputs).
     pub b: Vec<f64>,
+    /// The `A_{-1} / v` term (None for every model without no-lag tyres: then `A(v)` is
+    /// the quadratic polynomial alone, evaluated by the same expression as before).
+    pub inverse: Option<InverseSpeed>,
 }
 
 impl StateSpace {
@@ -52,7 +72,63 @@ impl StateSpace {
             input_names,
             a,
             b,
+            inverse: None,
         })
+    }
+
+    /// The same model with an `A_{-1} / v` term valid for `v >= v_min`.
+    ///
+    /// # Errors
+    /// [`BikestabError::Shape`] unless `a_inv` is n x n; [`BikestabError::InvalidParameter`]
+    /// unless `v_min` is finite and > 0.
+    pub fn with_inverse(mut self, a_inv: Vec<f64>, v_min: f64) -> Result<Self> {
+        if a_inv.len() != self.n * self.n {
+            return Err(BikestabError::Shape(format!(
+                "the 1/v term of a state space with {} states needs {} entries, got {}",
+                self.n,
+                self.n * self.n,
+                a_inv.len()
+            )));
+        }
+        if !(v_min.is_finite() && v_min > 0.0) {
+            return Err(BikestabError::invalid(
+                "v_min",
+                v_min,
+                "the smallest speed of a model with a 1/v term must be finite and > 0",
+            ));
+        }
+        self.inverse = Some(InverseSpeed { a: a_inv, v_min });
+        Ok(self)
+    }
+
+    /// The smallest speed [m/s] this model accepts: `Some(v_min)` with a `1/v` term,
+    /// `None` (every finite speed, negative ones included) without.
+    pub fn speed_floor(&self) -> Option<f64> {
+        self.inverse.as_ref().map(|t| t.v_min)
+    }
+
+    /// Every speed of `speeds` lies in the model's domain: `v >= v_min` for a model with
+    /// a `1/v` term (negative speeds are refused: the slip angle `-s/v` of a no-lag tyre
+    /// is defined for forward rolling), anything otherwise. The error names `name`, the
+    /// first speed outside and the allowed range, so that every face refuses it before
+    /// any computation.
+    pub fn check_speeds(&self, name: &str, speeds: &[f64]) -> Result<()> {
+        let Some(v_min) = self.speed_floor() else {
+            return Ok(());
+        };
+        match speeds.iter().find(|&&v| !(v >= v_min)) {
+            None => Ok(()),
+            Some(&v) => Err(BikestabError::invalid(
+                name,
+                v,
+                format!(
+                    "this model has no-lag tyres (slip angle -s/v, singular at v = 0): speeds \
+                     must be >= v_min = {} m/s (forward rolling; negative speeds and the \
+                     no-slip limit v -> 0 are not part of it)",
+                    crate::error::short(v_min)
+                ),
+            )),
+        }
     }
 
     /// Number of inputs m.
@@ -60,12 +136,18 @@ impl StateSpace {
         self.input_names.len()
     }
 
-    /// `A(v) = A0 + v A1 + v^2 A2` into `out` (row-major, n x n), without allocating.
+    /// `A(v) = A0 + v A1 + v^2 A2` (`+ A_{-1} / v` with an [`InverseSpeed`] term) into
+    /// `out` (row-major, n x n), without allocating.
     #[inline]
     pub fn state_matrix_into(&self, v: f64, out: &mut [f64]) {
         let [a0, a1, a2] = &self.a;
         for (k, o) in out.iter_mut().enumerate().take(self.n * self.n) {
             *o = a0[k] + v * (a1[k] + v * a2[k]);
+        }
+        if let Some(t) = &self.inverse {
+            for (o, am1) in out.iter_mut().zip(&t.a) {
+                *o += am1 / v;
+            }
         }
     }
 
@@ -81,7 +163,7 @@ impl StateSpace {
     /// too large for its absolute floor, and the QR iteration did not converge. Speeds
     /// `|v| >= 1e-30` are returned unchanged (bit-identical results there).
     pub fn eigen_speed(&self, v: f64) -> f64 {
-        if v.is_nan() || v.abs() >= TINY_SPEED || v == 0.0 {
+        if v.is_nan() || v.abs() >= TINY_SPEED || v == 0.0 || self.inverse.is_some() {
             return v;
         }
         let max = |m: &[f64]| m.iter().fold(0.0_f64, |s, x| s.max(x.abs()));
@@ -101,13 +183,20 @@ impl StateSpace {
         out
     }
 
-    /// `dA/dv = A1 + 2 v A2` (row-major), for eigenvalue derivatives and predictors.
+    /// `dA/dv = A1 + 2 v A2` (`- A_{-1} / v^2` with an [`InverseSpeed`] term; row-major),
+    /// for eigenvalue derivatives and predictors.
     pub fn state_matrix_derivative(&self, v: f64) -> Vec<f64> {
-        self.a[1]
+        let mut d: Vec<f64> = self.a[1]
             .iter()
             .zip(&self.a[2])
             .map(|(a1, a2)| a1 + 2.0 * v * a2)
-            .collect()
+            .collect();
+        if let Some(t) = &self.inverse {
+            for (o, am1) in d.iter_mut().zip(&t.a) {
+                *o -= am1 / (v * v);
+            }
+        }
+        d
     }
 
     /// Index of a state by name.
@@ -140,6 +229,7 @@ impl Canonical {
             input_names: INPUT_NAMES.to_vec(),
             a: [a0, a1, a2],
             b,
+            inverse: None,
         }
     }
 

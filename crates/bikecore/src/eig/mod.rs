@@ -124,6 +124,9 @@ pub fn state_space_eigenvalues_batch(
         )));
     }
     crate::checks::finite_speeds("speeds", speeds)?;
+    for m in models {
+        m.check_speeds("speeds", speeds)?;
+    }
     if ns == 0 || n == 0 {
         return Ok(());
     }

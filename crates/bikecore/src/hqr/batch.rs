@@ -49,9 +49,20 @@ pub const BALANCE_SPEED: f64 = 10.0;
 /// [`BikestabError::Shape`](crate::BikestabError::Shape) when `n > 12` or `out` has the wrong length;
 /// [`BikestabError::Numerical`](crate::BikestabError::Numerical) as [`eigenvalues_fixed`](super::eigenvalues_fixed) (non-finite entries, no
 /// convergence).
+///
+/// A model with an `A_{-1} / v` term ([`InverseSpeed`](crate::model::InverseSpeed), no-lag
+/// tyres) is solved speed by speed by the cold [`eigenvalues_sweep`](super::eigenvalues_sweep)
+/// instead (balancing per speed, no lockstep groups); its speeds must lie in its domain.
 pub fn eigenvalues_batch(ss: &StateSpace, speeds: &[f64], out: &mut [Complex64]) -> Result<()> {
     let n = ss.n;
     check_sweep_shape("eigenvalues_batch", n, speeds.len(), out.len())?;
+    if ss.inverse.is_some() {
+        // A model with a 1/v term (no-lag tyres) takes the cold single-matrix path of
+        // `eigenvalues_sweep` (assembly, balancing, Hessenberg, QR per speed): each row
+        // is still a function of (model, speed) alone. The lockstep kernel below keeps
+        // the quadratic polynomial only, so every other model is solved as before.
+        return super::eigenvalues_sweep(ss, speeds, false, out);
+    }
     let mapped: Vec<f64>;
     let speeds = if speeds.iter().any(|v| v.abs() < crate::model::TINY_SPEED) {
         mapped = speeds.iter().map(|&v| ss.eigen_speed(v)).collect();

@@ -195,8 +195,9 @@ fn check_sweep_shape(what: &str, n: usize, n_speeds: usize, out_len: usize) -> R
     Ok(())
 }
 
-/// Eigenvalues of `A(v) = A0 + v A1 + v^2 A2` for every speed of `speeds`, in order,
-/// written into `out` (`speeds.len() x n`, row-major, each row sorted by
+/// Eigenvalues of `A(v) = A0 + v A1 + v^2 A2` (`+ A_{-1} / v` with an
+/// [`InverseSpeed`](crate::model::InverseSpeed) term) for every speed of `speeds`, in
+/// order, written into `out` (`speeds.len() x n`, row-major, each row sorted by
 /// [`crate::roots::sort_roots`]); `n = ss.n <= 12`.
 ///
 /// Each matrix is assembled on the stack and solved by the fixed-size kernel
@@ -209,7 +210,8 @@ fn check_sweep_shape(what: &str, n: usize, n_speeds: usize, out_len: usize) -> R
 ///
 /// # Errors
 /// [`BikestabError::Shape`] when `n > 12` or `out` has the wrong length;
-/// [`BikestabError::Numerical`] as [`eigenvalues_fixed`].
+/// [`BikestabError::InvalidParameter`] for a speed outside the model's domain
+/// ([`StateSpace::check_speeds`]); [`BikestabError::Numerical`] as [`eigenvalues_fixed`].
 pub fn eigenvalues_sweep(
     ss: &StateSpace,
     speeds: &[f64],
@@ -218,6 +220,7 @@ pub fn eigenvalues_sweep(
 ) -> Result<()> {
     let n = ss.n;
     check_sweep_shape("eigenvalues_sweep", n, speeds.len(), out.len())?;
+    ss.check_speeds("speeds", speeds)?;
     let mapped: Vec<f64>;
     let speeds = if speeds.iter().any(|v| v.abs() < crate::model::TINY_SPEED) {
         mapped = speeds.iter().map(|&v| ss.eigen_speed(v)).collect();
@@ -258,6 +261,13 @@ fn sweep_fixed<const N: usize>(
         for i in 0..N {
             for j in 0..N {
                 a[i][j] = a0[i][j] + v * (a1[i][j] + v * a2[i][j]);
+            }
+        }
+        if let Some(t) = &ss.inverse {
+            for (row, src) in a.iter_mut().zip(t.a.chunks_exact(N)) {
+                for (x, am1) in row.iter_mut().zip(src) {
+                    *x += am1 / v;
+                }
             }
         }
         let shifts: &[Complex64] = match (&prev, warm_start) {

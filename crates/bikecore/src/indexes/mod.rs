@@ -147,14 +147,19 @@ impl Phases {
 ///
 /// # Errors
 /// [`crate::BikestabError::InvalidParameter`] for a speed range that is not finite with
-/// `v_min < v_max` or `rtol` outside `(0, 1)`; the errors of [`Analysis::new`] and of the
-/// tracking.
+/// `v_min < v_max` or `rtol` outside `(0, 1)`, and for `v_min` below the smallest speed of
+/// a model with no-lag tyres ([`StateSpace::check_speeds`]: the range is refused, not
+/// clipped, and the message names the smallest allowed `v_min`); the errors of
+/// [`Analysis::new`] and of the tracking.
 pub fn indexes(ss: &StateSpace, opts: &IndexOptions) -> Result<Indexes> {
     let (lo, hi) = (opts.v_min, opts.v_max);
     checks::speed_range(lo, hi)?;
     checks::tracking_speeds("v_min", &[lo])?;
     checks::tracking_speeds("v_max", &[hi])?;
     checks::tolerance("rtol", opts.rtol)?;
+    // A model with no-lag tyres is refused below its v_min (the default range starts at
+    // standstill, where it is singular): the message says to start at v_min.
+    ss.check_speeds("v_min", &[lo])?;
     let mut a = Analysis::new(ss, &[lo, hi], &opts.modes)?;
     let mut phases = Phases::default();
     phases.end("skeleton", &a);

@@ -42,8 +42,8 @@ pub struct Analysis<'a> {
 const RECENT: usize = 8;
 
 impl<'a> Analysis<'a> {
-    /// Track `ss` over the skeleton made of the smallest and largest of `speeds`, 0, the
-    /// label speeds and the base grid (multiples of `base_step` between the smallest and
+    /// Track `ss` over the skeleton made of the smallest and largest of `speeds`, 0 (for
+    /// a model with a 1/v term, its smallest speed `v_min` instead), the label speeds and the base grid (multiples of `base_step` between the smallest and
     /// largest of them), group the curves into modes and label them. The other speeds of
     /// `speeds` are not nodes: evaluate them with [`Analysis::eval`].
     pub fn new(ss: &'a StateSpace, speeds: &[f64], opts: &ModeOptions) -> Result<Self> {
@@ -51,6 +51,8 @@ impl<'a> Analysis<'a> {
         checks::finite_speeds("speeds", speeds)?;
         checks::tracking_speeds("speeds", speeds)?;
         checks::finite_speeds("label_speeds", &opts.label_speeds)?;
+        ss.check_speeds("speeds", speeds)?;
+        ss.check_speeds("label_speeds", &opts.label_speeds)?;
         if speeds.is_empty() {
             return Err(BikestabError::Shape("no speeds given".into()));
         }
@@ -59,18 +61,24 @@ impl<'a> Analysis<'a> {
         // caller's speeds, so that it depends on the model and the range only through the
         // number of base steps, and the march is the same on the common part of any two
         // ranges (it runs forward from the lowest node).
+        // A model with a 1/v term (no-lag tyres) starts its skeleton at its smallest speed
+        // v_min instead of standstill, with the base grid's multiples above it.
         let h = opts.base_step;
+        let floor = ss.speed_floor();
         let lo = speeds
             .iter()
             .chain(&opts.label_speeds)
             .copied()
-            .fold(0.0, f64::min);
+            .fold(floor.unwrap_or(0.0), f64::min);
         let hi = speeds
             .iter()
             .chain(&opts.label_speeds)
             .copied()
             .fold(0.0, f64::max);
-        let (k0, k1) = ((lo / h).floor(), (hi / h).ceil());
+        let (k0, k1) = match floor {
+            None => ((lo / h).floor(), (hi / h).ceil()),
+            Some(_) => ((lo / h).ceil(), (hi / h).ceil()),
+        };
         if k1 - k0 > 1e7 {
             return Err(BikestabError::invalid(
                 "speeds",
@@ -80,6 +88,9 @@ impl<'a> Analysis<'a> {
         }
         let mut forced: Vec<f64> = opts.label_speeds.clone();
         forced.extend((k0 as i64..=k1 as i64).map(|k| k as f64 * h));
+        if let Some(v_min) = floor {
+            forced.push(v_min);
+        }
         forced.sort_by(f64::total_cmp);
         forced.dedup();
         let mut solver = Solver::with(ss, opts.solver);

@@ -109,6 +109,7 @@ pub fn frequency_response(
         )));
     }
     checks::speed("v", v)?;
+    ss.check_speeds("v", &[v])?;
     let a = ss.state_matrix(v);
     let norm = a.iter().fold(1.0_f64, |s, x| s.max(x.abs()));
     let mut out = Vec::with_capacity(freqs.len());

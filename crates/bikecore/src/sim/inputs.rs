@@ -408,8 +408,10 @@ impl SimSetup {
         }
         self.signal.validate()?;
         self.speed.validate()?;
-        if let Tyres::Saturating(s) = &self.tyres {
-            s.validate()?;
+        match &self.tyres {
+            Tyres::Saturating(s) => s.validate()?,
+            Tyres::Cubic(c) => c.validate()?,
+            Tyres::Linear => {}
         }
         if let Some(x0) = &self.x0 {
             if x0.len() != n {

@@ -34,6 +34,16 @@
 //! `A(v) x + b u + sum_k Bl[:, k] (Fz Y(l_k / Fz) - l_k)`, `l = Lx x`, so it equals the
 //! linear one exactly when the correction vanishes.
 //!
+//! **No-lag tyres** ([`crate::extended::Lag::None`]): the state matrix has a term
+//! `A_{-1} / v` and the load law a part `L_{-1} / v` (the slip angle is algebraic,
+//! `alpha = -s / v`); the right-hand side and the saturating and cubic laws evaluate them
+//! at the current speed, and speeds below the model's smallest speed are refused.
+//!
+//! **Cubic tyres** ([`Tyres::Cubic`], extended model only): the lateral force of each
+//! tyre gains the Calspan cubic slip term, `Fy = Fz (C_alpha alpha + C3 alpha^3 +
+//! C_gamma gamma)` ([`Cubic`]), added as `sum_t Bl[:, Fy_t] Fz_t C3_t alpha_t^3` with
+//! `alpha_t` the slip angle the force uses ([`LoadSplit::slip`](crate::extended::LoadSplit::slip)).
+//!
 //! **Metrics** ([`envelope_metrics`]): roll half time `T_1/2`, doubling time `T_2`, the
 //! fitted exponent, frequency and damping ratio from the peaks of the free response.
 
@@ -54,7 +64,7 @@ mod tyres;
 pub use inputs::{disturbance_end, Input, Method, Signal, SimSetup, Speed};
 pub use metrics::{envelope_metrics, EnvelopeMetrics};
 pub use model::{Response, SimModel};
-pub use tyres::{MagicFormula, Saturation, Tyres};
+pub use tyres::{Cubic, MagicFormula, Saturation, Tyres};
 
 use crate::checks;
 use crate::error::{BikestabError, Result};
@@ -118,6 +128,10 @@ pub(crate) fn check_state(x: &[f64], t: f64, t_end: f64) -> Result<()> {
 pub fn simulate(model: &SimModel, setup: &SimSetup) -> Result<Response> {
     let n = model.ss.n;
     let ns = setup.validate(n)?;
+    match &setup.speed {
+        Speed::Constant(v) => model.ss.check_speeds("speed", &[*v])?,
+        Speed::Table { v, .. } => model.ss.check_speeds("speed", v)?,
+    }
     let linear_const = matches!(setup.tyres, Tyres::Linear) && setup.speed.constant().is_some();
     let exact = match setup.method {
         Method::Auto => linear_const,
@@ -156,7 +170,7 @@ pub fn simulate(model: &SimModel, setup: &SimSetup) -> Result<Response> {
     }
     for k in 0..ns {
         let xk = out.x[k * n..(k + 1) * n].to_vec();
-        rhs.tyre_loads(&xk, &mut out.tyre_loads);
+        rhs.tyre_loads(out.speed[k], &xk, &mut out.tyre_loads);
     }
     Ok(out)
 }

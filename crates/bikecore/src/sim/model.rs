@@ -3,7 +3,7 @@
 //! `A(v) x + b u + saturation correction` and the sampled [`Response`].
 
 use super::inputs::{Input, SimSetup};
-use super::tyres::{MagicFormula, Saturation, Tyres};
+use super::tyres::{Cubic, MagicFormula, Saturation, Tyres};
 use crate::error::{BikestabError, Result};
 use crate::extended::{Extended, LoadSplit};
 use crate::model::StateSpace;
@@ -122,16 +122,54 @@ pub(super) struct Rhs<'a> {
     pub(super) model: &'a SimModel,
     pub(super) b: Vec<f64>,
     sat: Option<SatRows>,
+    cubic: Option<CubicRows>,
     pub(super) a: Vec<f64>,
     v_now: f64,
 }
 
-/// The four saturated load rows: `Lx` rows, `Bl` columns, loads, laws.
+/// The four saturated load rows: `Lx` rows (and their `1/v` parts with a no-lag tyre),
+/// `Bl` columns, loads, laws.
 struct SatRows {
     lrow: [Vec<f64>; 4],
+    lrow_inv: Option<[Vec<f64>; 4]>,
     bcol: [Vec<f64>; 4],
     fz: [f64; 4],
     law: [MagicFormula; 4],
+}
+
+/// The cubic slip term `Fz C3 alpha^3` of each tyre's lateral force: the slip rows
+/// (`alpha_t = (slip_inv / v + slip) x`), the `Bl` columns of `Fy_r, Fy_f`, `Fz C3`.
+struct CubicRows {
+    slip: [Vec<f64>; 2],
+    slip_inv: Option<[Vec<f64>; 2]>,
+    bcol: [Vec<f64>; 2],
+    coef: [f64; 2],
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(a, b)| a * b).sum()
+}
+
+impl CubicRows {
+    fn new(split: &LoadSplit, law: &Cubic) -> Self {
+        let (n, nl) = (split.n, LoadSplit::N_LOADS);
+        Self {
+            slip: split.slip.clone(),
+            slip_inv: split.slip_inv.clone(),
+            bcol: std::array::from_fn(|k| (0..n).map(|i| split.bl[i * nl + k]).collect()),
+            coef: [split.fz[0] * law.c3[0], split.fz[1] * law.c3[1]],
+        }
+    }
+
+    /// The cubic part `Fz C3 alpha^3` of tyre `t`'s lateral force at speed `v`, state `x`.
+    #[inline]
+    fn force(&self, t: usize, v: f64, x: &[f64]) -> f64 {
+        let mut alpha = dot(&self.slip[t], x);
+        if let Some(inv) = &self.slip_inv {
+            alpha += dot(&inv[t], x) / v;
+        }
+        self.coef[t] * alpha * alpha * alpha
+    }
 }
 
 impl SatRows {
@@ -140,33 +178,46 @@ impl SatRows {
         let nl = LoadSplit::N_LOADS;
         // rows 0, 1: Fy_r, Fy_f; 2, 3: Mz_r, Mz_f
         let lrow = std::array::from_fn(|k| split.lx[k * n..(k + 1) * n].to_vec());
+        let lrow_inv = split
+            .lx_inv
+            .as_ref()
+            .map(|l| std::array::from_fn(|k| l[k * n..(k + 1) * n].to_vec()));
         let bcol = std::array::from_fn(|k| (0..n).map(|i| split.bl[i * nl + k]).collect());
         let fz = [split.fz[0], split.fz[1], split.fz[0], split.fz[1]];
         let law = [sat.force[0], sat.force[1], sat.moment[0], sat.moment[1]];
         Self {
             lrow,
+            lrow_inv,
             bcol,
             fz,
             law,
         }
     }
 
-    /// `(linear, saturated)` load k at state x.
+    /// `(linear, saturated)` load k at speed v, state x.
     #[inline]
-    fn load(&self, k: usize, x: &[f64]) -> (f64, f64) {
-        let l: f64 = self.lrow[k].iter().zip(x).map(|(a, b)| a * b).sum();
+    fn load(&self, k: usize, v: f64, x: &[f64]) -> (f64, f64) {
+        let mut l: f64 = self.lrow[k].iter().zip(x).map(|(a, b)| a * b).sum();
+        if let Some(inv) = &self.lrow_inv {
+            l += dot(&inv[k], x) / v;
+        }
         (l, self.fz[k] * self.law[k].y(l / self.fz[k]))
     }
 }
 
 impl<'a> Rhs<'a> {
     pub(super) fn new(model: &'a SimModel, setup: &SimSetup) -> Result<Self> {
-        let sat = match (&setup.tyres, &model.loads) {
-            (Tyres::Linear, _) => None,
-            (Tyres::Saturating(s), Some(split)) => Some(SatRows::new(split, s)),
-            (Tyres::Saturating(_), None) => {
+        let (sat, cubic) = match (&setup.tyres, &model.loads) {
+            (Tyres::Linear, _) => (None, None),
+            (Tyres::Saturating(s), Some(split)) => (Some(SatRows::new(split, s)), None),
+            (Tyres::Cubic(c), Some(split)) => (None, Some(CubicRows::new(split, c))),
+            (Tyres::Saturating(_) | Tyres::Cubic(_), None) => {
                 return Err(BikestabError::UnknownParameter {
-                    name: "saturating".to_string(),
+                    name: match setup.tyres {
+                        Tyres::Cubic(_) => "cubic",
+                        _ => "saturating",
+                    }
+                    .to_string(),
                     allowed: "tyres = linear (the Whipple model has no tyres)".to_string(),
                 })
             }
@@ -179,6 +230,7 @@ impl<'a> Rhs<'a> {
             model,
             b: model.input_column(&setup.input),
             sat,
+            cubic,
             a,
             v_now: v0,
         })
@@ -201,7 +253,7 @@ impl<'a> Rhs<'a> {
         }
         if let Some(sat) = &self.sat {
             for k in 0..4 {
-                let (l, y) = sat.load(k, x);
+                let (l, y) = sat.load(k, v, x);
                 let d = y - l;
                 if d != 0.0 {
                     for (o, b) in dx.iter_mut().zip(&sat.bcol[k]) {
@@ -210,20 +262,33 @@ impl<'a> Rhs<'a> {
                 }
             }
         }
+        if let Some(cubic) = &self.cubic {
+            for t in 0..2 {
+                let d = cubic.force(t, v, x);
+                for (o, b) in dx.iter_mut().zip(&cubic.bcol[t]) {
+                    *o += b * d;
+                }
+            }
+        }
     }
 
-    pub(super) fn tyre_loads(&self, x: &[f64], out: &mut Vec<f64>) {
+    /// The tyre loads `Fy_r, Fy_f, Mz_r, Mz_f` at speed `v`, state `x`, appended to `out`.
+    pub(super) fn tyre_loads(&self, v: f64, x: &[f64], out: &mut Vec<f64>) {
         if let Some(split) = &self.model.loads {
             let n = split.n;
             for k in 0..4 {
-                let l: f64 = split.lx[k * n..(k + 1) * n]
+                let mut l: f64 = split.lx[k * n..(k + 1) * n]
                     .iter()
                     .zip(x)
                     .map(|(a, b)| a * b)
                     .sum();
-                out.push(match &self.sat {
-                    Some(s) => s.fz[k] * s.law[k].y(l / s.fz[k]),
-                    None => l,
+                if let Some(inv) = &split.lx_inv {
+                    l += dot(&inv[k * n..(k + 1) * n], x) / v;
+                }
+                out.push(match (&self.sat, &self.cubic) {
+                    (Some(s), _) => s.fz[k] * s.law[k].y(l / s.fz[k]),
+                    (None, Some(c)) if k < 2 => l + c.force(k, v, x),
+                    _ => l,
                 });
             }
         }

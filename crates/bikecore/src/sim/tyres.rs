@@ -81,6 +81,43 @@ impl Default for Saturation {
     }
 }
 
+/// The cubic cornering law of the Calspan motorcycle simulation:
+/// `Fy / Fz = C_alpha alpha + C3 alpha^3 + C_gamma gamma` (aligning and other moments
+/// stay linear).
+///
+/// Source: Weir & Zellner, *Lateral-directional motorcycle dynamics and rider control*,
+/// SAE 780304 (1978), and the Calspan report it summarises (Rice, Davis & Kunkel,
+/// Calspan ZN-5883-V-1, 1976): the tyre side force per unit load has a "cornering
+/// coefficient", a "camber coefficient" and a cubic slip term; for the Electra-Glide the
+/// data sheet gives `C3 = -0.00041` per deg^3 with `C_alpha = 0.101` per deg
+/// (`python/bikestab/data/calspan/electra_glide.toml`), i.e. `-0.00041 (180/pi)^3 =
+/// -77.1` per rad^3. `alpha` is the slip angle the model's force uses: the transient slip
+/// `a'` of a relaxed tyre, `-s / v` of a no-lag one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cubic {
+    /// `C3` per tyre `[rear, front]` [1/rad^3] (negative: the force grows less than
+    /// linearly with the slip).
+    pub c3: [f64; 2],
+}
+
+impl Cubic {
+    /// `C3` finite with `|C3| <= 1e12` on both tyres; errors name `rear/front tyre C3`.
+    pub fn validate(&self) -> Result<()> {
+        for (t, w) in ["rear", "front"].iter().enumerate() {
+            let name = format!("{w} tyre C_alpha3");
+            checks::finite(&name, self.c3[t])?;
+            if self.c3[t].abs() > 1e12 {
+                return Err(crate::error::BikestabError::invalid(
+                    &name,
+                    self.c3[t],
+                    "the cubic cornering coefficient must satisfy |C3| <= 1e12 per rad^3",
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Tyre law of a response.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Tyres {
@@ -88,4 +125,6 @@ pub enum Tyres {
     Linear,
     /// Saturating lateral force and aligning moment (extended model only).
     Saturating(Saturation),
+    /// The Calspan cubic cornering law ([`Cubic`], extended model only).
+    Cubic(Cubic),
 }
