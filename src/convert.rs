@@ -68,6 +68,32 @@ pub fn extended_model(
     Extended::new(bike, &front, &rear, comp.as_ref(), c_delta)
 }
 
+/// As [`extended_model`], with the lag of each tyre (`[rear, front]`); a no-lag tyre's
+/// relaxation lengths are not used (any finite or NaN value is accepted there).
+pub fn extended_model_with_lags(
+    bike: &Bicycle,
+    front: &[f64],
+    rear: &[f64],
+    compliance: Option<&[f64]>,
+    c_delta: f64,
+    lags: [bikecore::extended::Lag; 2],
+) -> bikecore::Result<Extended> {
+    let tyre = |v: &[f64], lag, which: &str| {
+        let mut v = v.to_vec();
+        if lag == bikecore::extended::Lag::None && v.len() == Tyre::NAMES.len() {
+            // sigma_alpha, sigma_gamma: not part of a no-lag tyre
+            let n = v.len();
+            v[n - 2] = 1.0;
+            v[n - 1] = 1.0;
+        }
+        Tyre::from_slice(&v).map_err(|e| e.prefixed(which))
+    };
+    let front = tyre(front, lags[1], "front tyre")?;
+    let rear = tyre(rear, lags[0], "rear tyre")?;
+    let comp = compliance.map(Compliance::from_slice).transpose()?;
+    Extended::with_lags(bike, &front, &rear, comp.as_ref(), c_delta, lags)
+}
+
 /// The single element of a batch that must hold exactly one (`what` names it in the error).
 fn exactly_one<T>(mut v: Vec<T>, what: &str) -> bikecore::Result<T> {
     match v.len() {

@@ -3,7 +3,9 @@
 //! and the batched eigenvalues of stacked parameter sets ([`ParameterSets`]).
 
 use crate::boundary::{attached, detached};
-use crate::convert::{extended_model, ParameterSets};
+use crate::convert::{extended_model_with_lags, ParameterSets};
+use crate::options::Wrap;
+use bikecore::extended::Lag;
 use crate::modes::PyStateSpace;
 use bikecore::eig::state_space_eigenvalues_batch;
 use bikecore::model::StateSpace;
@@ -54,7 +56,8 @@ fn eigenvalues_of<'py>(
 ///
 /// Built from the bicycle's 26 values (order `bicycle_names()`), the front and rear
 /// tyre's 7 (`parameter_names()["tyre"]`), the compliance's 3 or None (rigid front) and
-/// the steering damper `c_delta` [N m s/rad].
+/// the steering damper `c_delta` [N m s/rad], and the lag of each tyre (`"relaxation"` or
+/// `"none"`; a no-lag tyre's relaxation lengths are not used).
 #[pyclass(name = "ExtendedModel", module = "bikestab._core", frozen)]
 pub struct PyExtendedModel {
     pub(crate) inner: Extended,
@@ -63,20 +66,25 @@ pub struct PyExtendedModel {
 #[pymethods]
 impl PyExtendedModel {
     #[new]
-    #[pyo3(signature = (bike, front, rear, compliance, c_delta))]
+    #[pyo3(signature = (bike, front, rear, compliance, c_delta, front_lag=Wrap(Lag::Relaxation), rear_lag=Wrap(Lag::Relaxation)))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         bike: PyReadonlyArray1<'_, f64>,
         front: PyReadonlyArray1<'_, f64>,
         rear: PyReadonlyArray1<'_, f64>,
         compliance: Option<PyReadonlyArray1<'_, f64>>,
         c_delta: f64,
+        front_lag: Wrap<Lag>,
+        rear_lag: Wrap<Lag>,
     ) -> PyResult<Self> {
         let vec = |a: &PyReadonlyArray1<'_, f64>| a.as_array().to_vec();
         let (bike, front, rear) = (vec(&bike), vec(&front), vec(&rear));
         let compliance = compliance.as_ref().map(vec);
         attached(|| {
             let b = crate::convert::bicycle_row(&bike)?;
-            let inner = extended_model(&b, &front, &rear, compliance.as_deref(), c_delta)?;
+            let lags = [rear_lag.0, front_lag.0];
+            let inner =
+                extended_model_with_lags(&b, &front, &rear, compliance.as_deref(), c_delta, lags)?;
             Ok(Self { inner })
         })
     }
@@ -99,6 +107,19 @@ impl PyExtendedModel {
         self.inner.state_names().to_vec()
     }
 
+    /// `(rear, front)` lag of the tyres: `"relaxation"` or `"none"`.
+    #[getter]
+    fn lags(&self) -> (&'static str, &'static str) {
+        let [r, f] = self.inner.lags();
+        (r.name(), f.name())
+    }
+
+    /// The smallest speed [m/s] the model accepts (0.1 with a no-lag tyre), or None.
+    #[getter]
+    fn v_min(&self) -> Option<f64> {
+        self.inner.speed_floor()
+    }
+
     /// State matrices `A(v)` at each speed: shape (n_speeds, n, n).
     fn state_matrices<'py>(
         &self,
@@ -110,6 +131,15 @@ impl PyExtendedModel {
         let n = model.n_states();
         let out = attached(|| {
             bikecore::checks::finite_speeds("speeds", &v)?;
+            if let Some(v_min) = model.speed_floor() {
+                if let Some(&bad) = v.iter().find(|&&s| s < v_min) {
+                    return Err(BikestabError::invalid(
+                        "speeds",
+                        bad,
+                        format!("this model has no-lag tyres: speeds must be >= v_min = {v_min} m/s"),
+                    ));
+                }
+            }
             let ns = v.len() as f64;
             bikecore::checks::allocation(
                 "number of speeds",

@@ -122,16 +122,30 @@ pub enum TyreLaw {
     Linear,
     /// `saturating`: Magic-Formula saturation of the lateral force and yaw moment.
     Saturating,
+    /// `cubic`: the Calspan cubic cornering law `Fy/Fz = C_alpha a + C3 a^3 + C_gamma g`.
+    Cubic,
 }
 
 impl Choice for TyreLaw {
     const FIELD: &'static str = "tyres";
-    const ALL: &'static [Self] = &[TyreLaw::Linear, TyreLaw::Saturating];
+    const ALL: &'static [Self] = &[TyreLaw::Linear, TyreLaw::Saturating, TyreLaw::Cubic];
     fn name(self) -> &'static str {
         match self {
             TyreLaw::Linear => "linear",
             TyreLaw::Saturating => "saturating",
+            TyreLaw::Cubic => "cubic",
         }
+    }
+}
+
+impl Choice for bikecore::extended::Lag {
+    const FIELD: &'static str = "lag";
+    const ALL: &'static [Self] = &[
+        bikecore::extended::Lag::Relaxation,
+        bikecore::extended::Lag::None,
+    ];
+    fn name(self) -> &'static str {
+        bikecore::extended::Lag::name(self)
     }
 }
 

@@ -6,14 +6,15 @@
 //! `input` ("Tphi" | "Tdelta" | "lateral"), `x, z` (force point); `signal` ("none" |
 //! "sine" | "impulse" | "pulse" | "table"), `amplitude, frequency, start, cycles,
 //! duration` (float), `table_t, table_u` (lists); `speed_t, speed_v` (lists; one value:
-//! constant); `tyres` ("linear" | "saturating"), `saturation` (`[D_F, C_F, D_M, C_M]`);
+//! constant); `tyres` ("linear" | "saturating" | "cubic"), `saturation` (`[D_F, C_F, D_M,
+//! C_M]`), `cubic` (`[C3_rear, C3_front]` [1/rad^3], optional: zero);
 //! `x0` (list or None); `method` ("auto" | "exact" | "adaptive"); `rtol, atol`.
 
 use crate::boundary::{attached, detached};
 use crate::options::{InputKind, SignalKind, TyreLaw, Wrap};
 use bikecore::sim::{
     simulate, Input, MagicFormula, Method, Response, Saturation, Signal, SimModel, SimSetup, Speed,
-    Tyres,
+    Cubic, Tyres,
 };
 use bikecore::BikestabError;
 use numpy::ndarray::Array2;
@@ -50,6 +51,10 @@ pub(crate) fn setup_from(spec: &Bound<'_, PyDict>) -> PyResult<bikecore::Result<
     let (table_t, table_u): (Vec<f64>, Vec<f64>) = (get(spec, "table_t")?, get(spec, "table_u")?);
     let (speed_t, speed_v): (Vec<f64>, Vec<f64>) = (get(spec, "speed_t")?, get(spec, "speed_v")?);
     let sat: [f64; 4] = get(spec, "saturation")?;
+    let c3: [f64; 2] = match spec.get_item("cubic")? {
+        Some(v) => v.extract()?,
+        None => [0.0; 2],
+    };
     let x0: Option<Vec<f64>> = get(spec, "x0")?;
     let (t_end, dt_out, rtol, atol): (f64, f64, f64, f64) = (
         get(spec, "t_end")?,
@@ -113,6 +118,7 @@ pub(crate) fn setup_from(spec: &Bound<'_, PyDict>) -> PyResult<bikecore::Result<
                     moment: [m; 2],
                 })
             }
+            TyreLaw::Cubic => Tyres::Cubic(Cubic { c3 }),
         };
         Ok(SimSetup {
             t_end,

@@ -35,6 +35,7 @@ PROVENANCE = {
     "C_Mx": "A9: half the 5.10 in section width (Doria & Roa 2017 rule for bicycle tyres)",
     "sigma_alpha": "A11: ASSUMED 0.75 ft; Sharp (1971) value NOT confirmed",
     "sigma_gamma": "A11: 0.1 sigma_alpha (bikestab default)",
+    "C_alpha3": "A8: Calspan data -0.00041 /deg^3 (time responses with tyres='cubic' only)",
     "k_beta": "A12: ASSUMED; no confirmed source",
     "c_beta": "A12: ASSUMED; no confirmed source",
     "h_beta": "A12: ASSUMED (near the lower fork crown)",

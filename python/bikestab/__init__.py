@@ -9,7 +9,7 @@ from bikestab.bicycle import PARAMETER_NAMES, Bicycle, bundled_names
 from bikestab.errors import InvalidParameterError
 from bikestab.extended import Extended
 from bikestab.modes import FrequencyResponse, Indexes, ModalAnalysis, ModeShape, Sweep
-from bikestab.sim import Disturbance, Response, Saturation, response_metrics, simulate
+from bikestab.sim import Cubic, Disturbance, Response, Saturation, response_metrics, simulate
 from bikestab.speeds import parse_speeds, speed_range
 from bikestab.tyres import Compliance, Tyre
 from bikestab.vehicle import Vehicle, vehicle
@@ -23,6 +23,7 @@ __all__ = [
     "Disturbance",
     "Response",
     "Saturation",
+    "Cubic",
     "CriticalSpeeds",
     "Extended",
     "FrequencyResponse",

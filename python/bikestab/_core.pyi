@@ -138,11 +138,20 @@ class ExtendedModel:
         rear: _F,
         compliance: _F | None,
         c_delta: float,
+        front_lag: str = "relaxation",
+        rear_lag: str = "relaxation",
     ) -> ExtendedModel:
-        """From the bicycle's 26 values, each tyre's 7, the compliance's 3 (or None) and ``c_delta``."""
+        """From the bicycle's 26 values, each tyre's 7, the compliance's 3 (or None), ``c_delta``
+        and each tyre's lag (``"relaxation"`` or ``"none"``)."""
     @property
     def n_states(self) -> int:
-        """Number of states: 12, or 10 with a rigid front."""
+        """Number of states: 12, or 10 with a rigid front (two fewer per no-lag tyre)."""
+    @property
+    def lags(self) -> tuple[str, str]:
+        """``(rear, front)`` lag of the tyres."""
+    @property
+    def v_min(self) -> float | None:
+        """Smallest accepted speed [m/s] (0.1 with a no-lag tyre), or None."""
     @property
     def rigid_front(self) -> bool:
         """Whether the front frame is rigid (no twist joint)."""

@@ -66,7 +66,10 @@ A7  Rear frame B = (motorcycle + rider) - R - H - F, by the parallel-axis theore
     Front frame H = front assembly - F.
 A8  Tyres (both, as the data): C_alpha = 0.101 /deg, C_gamma = 0.0115 /deg (lateral force
     per vertical load, the normalisation of bikestab's Tyre) -> per rad by 180/pi. The cubic
-    cornering coefficient (-0.00041 /deg^3) is dropped: the model is linear.
+    cornering coefficient -0.00041 /deg^3 -> C_alpha3 = -0.00041 (180/pi)^3 /rad^3, read as
+    the coefficient of alpha^3 in Fy/Fz (the sheet's name; the report's equation was not
+    available); the linear model (eigenvalues) does not use it, time responses with
+    tyres="cubic" do.
 A9  Overturning moment: C_Mx = crown radius = half the tyre section width (5.10 in / 2 =
     0.0648 m), the estimate Doria & Roa (2017, Vehicle System Dynamics, doi:10.1080/
     00423114.2017.1403032, Tables 2-3) use for bicycle tyres (the contact point moves by
@@ -357,6 +360,7 @@ def convert(d: dict, product_sign: float = -1.0) -> dict:
         "C_Mx": d["tyre_section_width_in"] * IN / 2,
         "sigma_alpha": SIGMA_ALPHA,
         "sigma_gamma": 0.1 * SIGMA_ALPHA,
+        "C_alpha3": d["cornering_cubic_coefficient_per_deg3"] / DEG**3,
     }
     return {
         "bike": bike,

@@ -10,7 +10,10 @@ documented there) and closed in Rust as ``x' = A(v) x + B u`` with
 
 ``phi, delta, beta, v_y, r, phidot, deltadot, betadot, alpha_r, alpha_f, gamma_r, gamma_f``
 
-(without ``beta`` and ``betadot`` when ``rigid_front=True``).
+(without ``beta`` and ``betadot`` when ``rigid_front=True``, and without the ``alpha``,
+``gamma`` of a tyre with ``lag="none"``: its forces follow the slip ``-s/v`` instantly,
+which adds ``A_{-1} / v`` to ``A(v)``; such a model accepts speeds ``>= v_min = 0.1`` m/s
+only, and every call refuses lower or negative speeds with a ValueError).
 """
 
 from __future__ import annotations
@@ -116,13 +119,20 @@ class Extended(ModalAnalysis):
             rear.values,
             None if compliance is None else compliance.values,
             self.c_delta,
+            front.lag,
+            rear.lag,
         )
         self.state_names: tuple[str, ...] = tuple(self._model.state_names)
 
     @property
     def n_states(self) -> int:
-        """Number of states: 12, or 10 with a rigid front frame (int)."""
+        """Number of states: 12, or 10 with a rigid front frame, two fewer per no-lag tyre (int)."""
         return len(self.state_names)
+
+    @property
+    def v_min(self) -> float | None:
+        """Smallest speed [m/s] the model accepts: 0.1 with a no-lag tyre, else None (any speed)."""
+        return self._model.v_min
 
     def state_matrix(self, v: float | Any) -> np.ndarray:
         """The state matrix ``A(v) = A0 + v A1 + v^2 A2``.

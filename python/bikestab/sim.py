@@ -1,4 +1,4 @@
-"""Time-domain responses: disturbances, speed profiles, linear and saturating tyres.
+"""Time-domain responses: disturbances, speed profiles, linear, saturating and cubic tyres.
 
 The numerics are in the Rust core (``bikecore::sim``): ``x' = A(v) x + b u(t)`` is
 integrated exactly by the matrix exponential of the augmented system when the speed is
@@ -12,7 +12,10 @@ lateral force and aligning moment by ``Fz Y(s)`` with
 g'``), so ``Y'(0) = 1`` and small motions equal the linear model. Defaults
 (:class:`Saturation`): force ``D = 1.0``, ``C = 1.3``; moment ``D = 0.017`` m,
 ``C = 2.4`` (Pacejka, *Tire and Vehicle Dynamics*, 3rd ed. 2012, sec. 4.3.2, shape
-factors; the moment peak chosen to fall at 0.10 rad slip on the nominal tyre).
+factors; the moment peak chosen to fall at 0.10 rad slip on the nominal tyre). Cubic
+tyres (``tyres="cubic"``, :class:`Cubic`) add the Calspan cubic cornering term
+``C_alpha3 alpha^3`` to ``Fy / Fz`` (:mod:`bikestab.sim_tyres`). No-lag tyres
+(``Tyre(lag="none")``) are simulated with their algebraic slip ``alpha = -s / v``.
 
 :func:`simulate` (also ``model.simulate``) returns a :class:`Response`: ``.frame`` is a
 pandas DataFrame indexed by time ``t`` [s] with one column per state, the tyre loads
@@ -35,7 +38,7 @@ frequency content over time (scipy, imported lazily: only that method needs it).
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass
 from typing import Any
 
 import numpy as np
@@ -48,62 +51,13 @@ from bikestab.disturbance import LBF_100 as LBF_100
 from bikestab.errors import invalid
 from bikestab.loading import is_real
 from bikestab.loading import real_number as _real
+from bikestab.sim_tyres import Cubic as Cubic
+from bikestab.sim_tyres import Saturation as Saturation
+from bikestab.sim_tyres import cubic_values
 
-TYRE_MODES: tuple[str, ...] = ("linear", "saturating")
+TYRE_MODES: tuple[str, ...] = ("linear", "saturating", "cubic")
 METRIC_NAMES: tuple[str, ...] = tuple(_core.sim_metric_names())
 TYRE_LOAD_NAMES: tuple[str, ...] = ("Fy_r", "Fy_f", "Mz_r", "Mz_f")
-
-
-@dataclass(frozen=True)
-class Saturation:
-    """Magic-Formula saturation ``Y(s) = D sin(C atan(s / (C D)))`` of both tyres.
-
-    ``Y'(0) = 1``, so small motions equal the linear model (Pacejka, *Tire and Vehicle
-    Dynamics*, 3rd ed. 2012, sec. 4.3.2). Defaults come from the Rust core (see the module
-    docstring).
-
-    Parameters
-    ----------
-    force_D : float, optional
-        Peak of the normalised lateral force ``Fy / Fz``: a friction coefficient [-], > 0
-        (default 1.0).
-    force_C : float, optional
-        Shape factor of the force [-], > 0 (default 1.3).
-    moment_D : float, optional
-        Peak of the normalised aligning moment ``Mz / Fz`` [m], > 0 (default 0.017).
-    moment_C : float, optional
-        Shape factor of the moment [-], > 0 (default 2.4).
-
-    Examples
-    --------
-    >>> Saturation()
-    Saturation(force_D=1.0, force_C=1.3, moment_D=0.017, moment_C=2.4)
-    """
-
-    force_D: float = field(default_factory=lambda: _core.sim_saturation_defaults()[0])
-    force_C: float = field(default_factory=lambda: _core.sim_saturation_defaults()[1])
-    moment_D: float = field(default_factory=lambda: _core.sim_saturation_defaults()[2])
-    moment_C: float = field(default_factory=lambda: _core.sim_saturation_defaults()[3])
-
-    def values(self) -> list[float]:
-        """The four factors in field order.
-
-        Returns
-        -------
-        list of float
-            ``[force_D, force_C, moment_D [m], moment_C]``.
-
-        Raises
-        ------
-        TypeError
-            On a factor that is not a real number.
-
-        Examples
-        --------
-        >>> Saturation(force_D=0.8).values()
-        [0.8, 1.3, 0.017, 2.4]
-        """
-        return [_real(k, v) for k, v in asdict(self).items()]
 
 
 @dataclass(frozen=True)
@@ -529,11 +483,12 @@ def _spec(
     method: str,
     rtol: float,
     atol: float,
+    cubic: Cubic | None = None,
 ) -> dict[str, Any]:
     if tyres not in TYRE_MODES:
         raise ValueError(f"tyres = {tyres!r}: allowed {', '.join(repr(m) for m in TYRE_MODES)}")
-    if tyres == "saturating" and not hasattr(model, "front_tyre"):
-        raise ValueError("tyres = 'saturating' needs the Extended model (the Whipple model has no tyres)")
+    if tyres != "linear" and not hasattr(model, "front_tyre"):
+        raise ValueError(f"tyres = {tyres!r} needs the Extended model (the Whipple model has no tyres)")
     point = disturbance.point
     if point is None:
         point = (model.bike["xB"], model.bike["zB"])
@@ -565,6 +520,7 @@ def _spec(
         "speed_v": sv,
         "tyres": tyres,
         "saturation": (saturation or Saturation()).values(),
+        "cubic": cubic_values(model, cubic) if tyres == "cubic" else [0.0, 0.0],
         "x0": x0,
         "method": method,
         "rtol": _real("rtol", rtol),
@@ -595,6 +551,7 @@ def simulate(
     method: str = "auto",
     rtol: float = 1e-8,
     atol: float = 1e-10,
+    cubic: Cubic | None = None,
 ) -> Response:
     """Time response of a model over ``[0, t_end]`` sampled every ``dt_out``.
 
@@ -617,8 +574,9 @@ def simulate(
     disturbance : Disturbance, str or None, optional
         A :class:`Disturbance`, a name in :data:`DISTURBANCE_NAMES` (default
         ``"steer-impulse"``), or None for a free response from ``x0``.
-    tyres : {"linear", "saturating"}, optional
-        Tyre model; ``"saturating"`` needs the Extended model.
+    tyres : {"linear", "saturating", "cubic"}, optional
+        Tyre model; ``"saturating"`` and ``"cubic"`` (the Calspan cubic cornering term,
+        :class:`Cubic`) need the Extended model.
     x0 : array_like or Mapping[str, float] or None, optional
         Initial state, shape (n_states,) or ``{state name: value}`` (others 0) [rad, m/s,
         rad/s]; None: at rest.
@@ -628,6 +586,8 @@ def simulate(
         ``"auto"``: exact when possible.
     rtol, atol : float, optional
         Relative and absolute tolerances of the adaptive path (default 1e-8, 1e-10).
+    cubic : Cubic or None, optional
+        ``C_alpha3`` of ``"cubic"`` tyres (None: each tyre's own :attr:`Tyre.C_alpha3`).
 
     Returns
     -------
@@ -653,7 +613,7 @@ def simulate(
     ((10001, 16), False, 0.948)
     """
     d = _disturbance(disturbance)
-    spec = _spec(model, t_end, dt_out, d, speed, tyres, x0, saturation, method, rtol, atol)
+    spec = _spec(model, t_end, dt_out, d, speed, tyres, x0, saturation, method, rtol, atol, cubic)
     if hasattr(model, "front_tyre"):
         out = model._model.simulate(spec)
     else:
@@ -715,6 +675,7 @@ def response_metrics(
     rtol: float = 1e-8,
     atol: float = 1e-10,
     threads: int | None = None,
+    cubic: Cubic | None = None,
 ) -> pd.DataFrame:
     """Envelope metrics of one state for many Extended models, computed in parallel in Rust.
 
@@ -734,7 +695,7 @@ def response_metrics(
         Constant speed [m/s] or ``(times, speeds)`` profile. Keyword only, required.
     disturbance : Disturbance, str or None, optional
         As in :func:`simulate` (default ``"steer-impulse"``).
-    tyres : {"linear", "saturating"}, optional
+    tyres : {"linear", "saturating", "cubic"}, optional
         Tyre model.
     state : str, optional
         The state whose envelope is measured (default ``"phi"``).
@@ -744,6 +705,8 @@ def response_metrics(
         Tolerances of the adaptive path.
     threads : int or None, optional
         Worker threads (None: all cores).
+    cubic : Cubic or None, optional
+        ``C_alpha3`` of ``"cubic"`` tyres (None: the first model's tyres').
 
     Returns
     -------
@@ -778,7 +741,7 @@ def response_metrics(
     if state not in m0.state_names:
         raise ValueError(f"state {state!r}: allowed {', '.join(m0.state_names)}")
     d = _disturbance(disturbance)
-    spec = _spec(m0, t_end, dt_out, d, speed, tyres, None, saturation, "auto", rtol, atol)
+    spec = _spec(m0, t_end, dt_out, d, speed, tyres, None, saturation, "auto", rtol, atol, cubic)
     out = _core.extended_simulate_metrics(
         [m._model for m in models], spec, m0.state_names.index(state), threads_value(threads)
     )

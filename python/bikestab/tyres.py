@@ -9,7 +9,11 @@ doi:10.1080/00423114.2017.1403032, Table 4; bikestab DESIGN.md "Extended"):
   wheel towards its direction of travel, twisting moment towards the lean side),
 - overturning moment ``Mx = -Fz C_Mx g`` (g, the actual camber: it rights the wheel),
 - relaxation ``(sigma_alpha / v) d(a')/dt + a' = a``, likewise for camber with
-  ``sigma_gamma`` (default ``0.1 sigma_alpha``).
+  ``sigma_gamma`` (default ``0.1 sigma_alpha``); or, with ``lag="none"``, no lag: the
+  forces follow the slip ``a = -s / v`` and camber ``g`` instantly (the tyre has no
+  states, its model a ``1/v`` term and a smallest speed :data:`NO_LAG_MIN_SPEED`),
+- for time responses only, the Calspan cubic cornering term ``C_alpha3 a^3`` of
+  ``Fy / Fz`` (``simulate(..., tyres="cubic")``; 0 by default).
 
 Compliance: a twist joint between front frame and front wheel, axis in the plane of
 symmetry perpendicular to the steer axis through the point ``h_beta`` above the front
@@ -31,6 +35,12 @@ from bikestab.loading import parse_toml, real_number
 
 _NAMES = _core.parameter_names()
 TYRE_NAMES: tuple[str, ...] = tuple(_NAMES["tyre"])
+#: The lag choices of a tyre: first-order relaxation, or none (quasi-static).
+LAGS: tuple[str, ...] = ("relaxation", "none")
+#: Smallest speed [m/s] of a model with a no-lag tyre (the core's ``NO_LAG_MIN_SPEED``).
+NO_LAG_MIN_SPEED = 0.1
+#: Tyre fields beside the core's :data:`TYRE_NAMES`.
+EXTRA_NAMES: tuple[str, ...] = ("lag", "C_alpha3")
 COMPLIANCE_NAMES: tuple[str, ...] = tuple(_NAMES["compliance"])
 #: The levels of the factor table (Doria & Roa 2017, Table 4).
 LEVELS: tuple[str, ...] = ("nominal", "low", "high")
@@ -60,7 +70,8 @@ class Tyre:
 
     ``Fy = Fz (C_alpha a' + C_gamma g')``, ``Mz = Fz (-C_Malpha a' + C_Mgamma g')``,
     ``Mx = -Fz C_Mx g`` and ``(sigma_alpha / v) da'/dt + a' = a`` (Doria & Roa 2017,
-    doi:10.1080/00423114.2017.1403032, Table 4).
+    doi:10.1080/00423114.2017.1403032, Table 4); with ``lag="none"`` the forces use the
+    slip ``a = -s / v`` and camber ``g`` themselves (no relaxation states).
 
     Parameters
     ----------
@@ -74,10 +85,19 @@ class Tyre:
         Twisting moment stiffness per load [m/rad], >= 0.
     C_Mx : float
         Overturning moment coefficient per load [m/rad], >= 0.
-    sigma_alpha : float
-        Slip relaxation length [m], > 0.
+    sigma_alpha : float or None
+        Slip relaxation length [m], > 0; required with ``lag="relaxation"``, unused
+        (and may be None) with ``lag="none"``.
     sigma_gamma : float or None, optional
         Camber relaxation length [m], > 0; None: ``0.1 sigma_alpha``.
+    lag : {"relaxation", "none"}, optional
+        First-order relaxation of slip and camber (default), or none: a quasi-static
+        tyre whose states are eliminated (models with it accept speeds >=
+        :data:`NO_LAG_MIN_SPEED` only).
+    C_alpha3 : float, optional
+        Cubic cornering coefficient per load [1/rad^3] of ``Fy / Fz = C_alpha a +
+        C_alpha3 a^3 + C_gamma g``, used by time responses with ``tyres="cubic"`` only
+        (default 0; the Calspan Electra-Glide: ``-0.00041 (180/pi)^3``).
 
     Raises
     ------
@@ -91,6 +111,9 @@ class Tyre:
     >>> t = Tyre.nominal()
     >>> t.C_alpha, t.sigma_gamma
     (12.753, 0.0075)
+    >>> q = Tyre.nominal().no_lag()
+    >>> q.lag, q.sigma_alpha
+    ('none', None)
     """
 
     C_alpha: float
@@ -98,15 +121,28 @@ class Tyre:
     C_Malpha: float
     C_Mgamma: float
     C_Mx: float
-    sigma_alpha: float
+    sigma_alpha: float | None = None
     sigma_gamma: float | None = None
+    lag: str = "relaxation"
+    C_alpha3: float = 0.0
 
     def __post_init__(self) -> None:
-        if self.sigma_gamma is None:
+        if not isinstance(self.lag, str) or self.lag not in LAGS:
+            raise invalid("lag", self.lag, LAGS, f"lag = {self.lag!r}: allowed 'relaxation' or 'none'")
+        if self.sigma_alpha is None and self.lag == "relaxation":
+            raise invalid("sigma_alpha", None, "required", "sigma_alpha: required for a tyre with lag='relaxation'")
+        if self.sigma_gamma is None and self.sigma_alpha is not None:
             object.__setattr__(self, "sigma_gamma", 0.1 * real_number("sigma_alpha", self.sigma_alpha))
         for f in fields(self):
-            object.__setattr__(self, f.name, real_number(f.name, getattr(self, f.name)))
-        _core.validate_tyres(self.values.reshape(1, -1))
+            value = getattr(self, f.name)
+            if f.name != "lag" and not (value is None and f.name.startswith("sigma")):
+                object.__setattr__(self, f.name, real_number(f.name, value))
+        if not abs(self.C_alpha3) <= 1e12:
+            raise invalid("C_alpha3", self.C_alpha3, "|C_alpha3| <= 1e12", "C_alpha3 must satisfy |C_alpha3| <= 1e12")
+        values = self.values
+        if self.lag == "none":  # relaxation lengths are not part of a no-lag tyre
+            values[-2:] = 1.0
+        _core.validate_tyres(values.reshape(1, -1))
 
     @classmethod
     def nominal(cls) -> Tyre:
@@ -177,16 +213,36 @@ class Tyre:
         >>> Tyre.from_dict(d) == Tyre.nominal()
         True
         """
-        _check_keys("tyre", {k: v for k, v in d.items() if k not in COMPLIANCE_NAMES}, TYRE_NAMES)
-        missing = [k for k in TYRE_NAMES if k not in d and k != "sigma_gamma"]
+        allowed = TYRE_NAMES + EXTRA_NAMES
+        _check_keys("tyre", {k: v for k, v in d.items() if k not in COMPLIANCE_NAMES}, allowed)
+        optional = ("sigma_gamma",) if d.get("lag", "relaxation") == "relaxation" else ("sigma_alpha", "sigma_gamma")
+        missing = [k for k in TYRE_NAMES if k not in d and k not in optional]
         if missing:
             raise invalid(missing[0], None, "required", f"missing tyre parameter(s): {', '.join(missing)}")
-        return cls(**{k: d[k] for k in TYRE_NAMES if k in d})
+        return cls(**{k: d[k] for k in allowed if k in d})
 
     @property
     def values(self) -> np.ndarray:
-        """Values in the order of :data:`TYRE_NAMES`: ndarray of float, shape (7,) [1/rad, m/rad, m]."""
-        return np.array([getattr(self, k) for k in TYRE_NAMES], dtype=float)
+        """Values in the order of :data:`TYRE_NAMES`: ndarray of float, shape (7,) [1/rad, m/rad, m].
+
+        A relaxation length a no-lag tyre does not have reads NaN.
+        """
+        return np.array([np.nan if getattr(self, k) is None else getattr(self, k) for k in TYRE_NAMES], dtype=float)
+
+    def no_lag(self) -> Tyre:
+        """The same coefficients as a no-lag (quasi-static) tyre.
+
+        Returns
+        -------
+        Tyre
+            ``lag="none"``, relaxation lengths dropped (None).
+
+        Examples
+        --------
+        >>> Tyre.nominal().no_lag().to_dict()["lag"]
+        'none'
+        """
+        return replace(self, lag="none", sigma_alpha=None, sigma_gamma=None)
 
     def replace(self, **changes: float) -> Tyre:
         """A copy with some coefficients changed (validated).
@@ -215,26 +271,33 @@ class Tyre:
         >>> t.sigma_alpha, round(t.sigma_gamma, 12)
         (0.1, 0.01)
         """
-        _check_keys("tyre", changes, TYRE_NAMES)
-        if "sigma_alpha" in changes and "sigma_gamma" not in changes:
+        _check_keys("tyre", changes, TYRE_NAMES + EXTRA_NAMES)
+        if "sigma_alpha" in changes and "sigma_gamma" not in changes and self.sigma_alpha is not None:
             if abs(self.sigma_gamma - 0.1 * self.sigma_alpha) <= 1e-15 * self.sigma_alpha:  # type: ignore[operator]
                 changes = {**changes, "sigma_gamma": 0.1 * real_number("sigma_alpha", changes["sigma_alpha"])}
         return replace(self, **changes)
 
-    def to_dict(self) -> dict[str, float]:
+    def to_dict(self) -> dict[str, Any]:
         """The coefficients as a plain dictionary.
 
         Returns
         -------
-        dict[str, float]
-            Names of :data:`TYRE_NAMES` to values.
+        dict[str, float or str]
+            Names of :data:`TYRE_NAMES` to values (a no-lag tyre's missing relaxation
+            lengths left out), plus ``lag`` when it is ``"none"`` and ``C_alpha3`` when
+            it is not 0, so that a relaxed linear tyre's dictionary is what it was.
 
         Examples
         --------
         >>> Tyre.nominal().to_dict()["C_gamma"]
         1.149
         """
-        return asdict(self)
+        d = {k: v for k, v in asdict(self).items() if v is not None}
+        if self.lag == "relaxation":
+            del d["lag"]
+        if self.C_alpha3 == 0.0:
+            del d["C_alpha3"]
+        return d
 
 
 @dataclass(frozen=True)

@@ -11,6 +11,7 @@ A vehicle file is a bicycle TOML file (the layout :meth:`Bicycle.from_file` read
 optional extra tables::
 
     [tyre]        C_alpha, C_gamma, C_Malpha, C_Mgamma, C_Mx, sigma_alpha[, sigma_gamma]
+                  [, lag = "relaxation" | "none"][, C_alpha3]   # no sigma with lag = "none"
     [front_tyre]  the same, front only (instead of [tyre]); [rear_tyre] likewise
     [compliance]  k_beta, c_beta, h_beta
     [steering]    c_delta            # steering damper [N m s/rad]
@@ -572,8 +573,9 @@ class Vehicle:
         (True, True)
         """
 
-        def table(name: str, values: Mapping[str, float]) -> str:
-            return f"[{name}]\n" + "".join(f"{k} = {float(v)!r}\n" for k, v in values.items())
+        def table(name: str, values: Mapping[str, Any]) -> str:
+            text = {k: f'"{v}"' if isinstance(v, str) else repr(float(v)) for k, v in values.items()}
+            return f"[{name}]\n" + "".join(f"{k} = {v}\n" for k, v in text.items())
 
         parts = [self.bike.to_toml()]
         if self.front_tyre == self.rear_tyre:

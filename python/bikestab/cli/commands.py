@@ -54,6 +54,10 @@ def vehicle_from_args(args: argparse.Namespace) -> tuple[Vehicle, str]:
                          "eigenvalues are those of the linear tyres")  # fmt: skip
     if level is not None:
         veh = veh.with_tyre(Tyre.level(level), source=f"Doria & Roa 2017 {level} (--tyres)")
+    lag = getattr(args, "tyre_lag", None)
+    if lag is not None:
+        veh = veh.with_tyre(veh.front_tyre.replace(lag=lag), veh.rear_tyre.replace(lag=lag),
+                            source=f"{veh.sources.get('tyres', 'given')}, lag {lag} (--tyre-lag)")  # fmt: skip
     if args.compliance is not None:
         veh = veh.with_compliance(Compliance.level(args.compliance),
                                   source=f"Doria & Roa 2017 {args.compliance} (--compliance)")  # fmt: skip

@@ -1,6 +1,7 @@
 """The options every ``bikestab`` command spells the same way: ``--tyres`` (a Doria & Roa
-level and, for ``simulate``, the force law), its deprecated alias ``--tyre``, and speed
-ranges that are only a range (``start:stop``: a step is rejected, never ignored).
+level and, for ``simulate``, the force law), its deprecated alias ``--tyre``, ``--tyre-lag``
+(``relaxation`` or ``none``: the no-lag tyre), and speed ranges that are only a range
+(``start:stop``: a step is rejected, never ignored).
 
 >>> parse_tyres("low,saturating")
 ('low', 'saturating')
@@ -18,8 +19,11 @@ from bikestab.errors import invalid
 
 #: Tyre and compliance levels of the Doria & Roa (2017) table the options accept.
 LEVELS = ("nominal", "low", "high")
-#: Tyre force laws (``simulate`` only; eigenvalues are of the linear model).
-LAWS = ("linear", "saturating")
+#: Tyre force laws (``simulate`` only; eigenvalues are of the linear model): ``cubic`` is
+#: the Calspan cubic cornering law with each tyre's ``C_alpha3``.
+LAWS = ("linear", "saturating", "cubic")
+#: Tyre lags of ``--tyre-lag``: first-order relaxation, or none (quasi-static tyres).
+TYRE_LAGS = ("relaxation", "none")
 
 
 def parse_tyres(text: str) -> tuple[str | None, str | None]:
@@ -107,12 +111,17 @@ def tyre_options(p: argparse.ArgumentParser, laws: bool) -> None:
     ('low', None)
     """
     what = "LEVEL[,LAW]" if laws else "LEVEL"
-    law = f"; LAW: {' or '.join(LAWS)} (Magic-Formula saturation of the extended model's tyres)" if laws else ""
+    law = (f"; LAW: {' or '.join(LAWS)} (Magic-Formula saturation of the extended model's tyres, or the "
+           "Calspan cubic cornering term C_alpha3 of the vehicle's tyres)") if laws else ""
     p.add_argument("--tyres", type=_tyres_argument, default=None, metavar=what,
                    help=f"LEVEL: both tyres at this Doria & Roa (2017) level, {', '.join(LEVELS)}{law} "
                    "(default: the vehicle's own tyres, linear)")  # fmt: skip
     p.add_argument("--tyre", dest="tyres", action=DeprecatedAlias, new="--tyres", type=_tyres_argument, metavar="LEVEL",
                    help="deprecated spelling of --tyres (default: none)")  # fmt: skip
+    p.add_argument("--tyre-lag", choices=TYRE_LAGS, default=None,
+                   help="lag of both tyres: relaxation (first-order, the relaxation lengths) or none (no-lag, "
+                   "quasi-static tyres: the slip states are eliminated and speeds below 0.1 m/s are refused; "
+                   "default: the vehicle's own)")  # fmt: skip
 
 
 def speed_range(text: str, option: str = "--speeds") -> tuple[float, float]:

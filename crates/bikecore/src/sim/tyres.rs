@@ -85,14 +85,14 @@ impl Default for Saturation {
 /// `Fy / Fz = C_alpha alpha + C3 alpha^3 + C_gamma gamma` (aligning and other moments
 /// stay linear).
 ///
-/// Source: Weir & Zellner, *Lateral-directional motorcycle dynamics and rider control*,
-/// SAE 780304 (1978), and the Calspan report it summarises (Rice, Davis & Kunkel,
-/// Calspan ZN-5883-V-1, 1976): the tyre side force per unit load has a "cornering
-/// coefficient", a "camber coefficient" and a cubic slip term; for the Electra-Glide the
-/// data sheet gives `C3 = -0.00041` per deg^3 with `C_alpha = 0.101` per deg
-/// (`python/bikestab/data/calspan/electra_glide.toml`), i.e. `-0.00041 (180/pi)^3 =
-/// -77.1` per rad^3. `alpha` is the slip angle the model's force uses: the transient slip
-/// `a'` of a relaxed tyre, `-s / v` of a no-lag one.
+/// Source: the Calspan data sheet of the Electra-Glide (Roland 1973, "Simulation study of
+/// motorcycle stability at high speed", Figure 3; `python/bikestab/data/calspan/
+/// electra_glide.toml`): a "cornering coefficient" 0.101 per deg and a cubic cornering
+/// coefficient -0.00041 per deg^3 of the lateral force per unit vertical load, i.e.
+/// `C3 = -0.00041 (180/pi)^3 = -77.12` per rad^3 (that this is the coefficient of
+/// `alpha^3` in `Fy/Fz` is how the data sheet's name reads; the report's equation was not
+/// available). `alpha` is the slip angle the model's force uses: the transient slip `a'`
+/// of a relaxed tyre, `-s / v` of a no-lag one.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Cubic {
     /// `C3` per tyre `[rear, front]` [1/rad^3] (negative: the force grows less than
