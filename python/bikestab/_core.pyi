@@ -138,8 +138,8 @@ class ExtendedModel:
         rear: _F,
         compliance: _F | None,
         c_delta: float,
-        front_lag: str = "relaxation",
-        rear_lag: str = "relaxation",
+        front_lag: str = ...,
+        rear_lag: str = ...,
     ) -> ExtendedModel:
         """From the bicycle's 26 values, each tyre's 7, the compliance's 3 (or None), ``c_delta``
         and each tyre's lag (``"relaxation"`` or ``"none"``)."""
