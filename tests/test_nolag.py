@@ -115,8 +115,11 @@ def test_speeds_below_the_minimum_are_refused():
             m.state_matrix(v)
         with pytest.raises(ValueError, match="speed"):
             simulate(m, 1.0, 0.01, speed=v)
+    with pytest.raises(ValueError, match="speed"):
+        simulate(m, 1.0, 0.01, speed=([0.0, 1.0], [10.0, 0.05]))  # a profile through v < v_min
     with pytest.raises(ValueError, match="v_min"):
         m.sweep([0.0, 10.0])
+    assert "lag: front none, rear none" in veh.with_tyre(veh.tyre.no_lag()).describe("rigid")
     with pytest.raises(ValueError, match=r"v_min.*no-lag"):
         m.indexes()  # the default range starts at standstill: refused, not clipped
     ix = m.indexes(NO_LAG_MIN_SPEED, 45.0)

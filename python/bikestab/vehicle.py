@@ -547,7 +547,9 @@ class Vehicle:
             return f"bike: {s['bike']}; Whipple model (no tyres, compliance or damper)"
         rigid = kind == "rigid" or self.compliance is None
         comp = "none (rigid front)" if rigid else s["compliance"]
-        return f"tyres: {s['tyres']}; compliance: {comp}; c_delta: {self.c_delta:.5g} N m s/rad ({s['c_delta']})"
+        lags = (self.front_tyre.lag, self.rear_tyre.lag)
+        lag = "" if lags == ("relaxation", "relaxation") else f" (lag: front {lags[0]}, rear {lags[1]})"
+        return f"tyres: {s['tyres']}{lag}; compliance: {comp}; c_delta: {self.c_delta:.5g} N m s/rad ({s['c_delta']})"
 
     def to_toml(self) -> str:
         """This vehicle as a vehicle file that :meth:`from_file` reads back.
