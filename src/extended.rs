@@ -4,10 +4,10 @@
 
 use crate::boundary::{attached, detached};
 use crate::convert::{extended_model_with_lags, ParameterSets};
-use crate::options::Wrap;
-use bikecore::extended::Lag;
 use crate::modes::PyStateSpace;
+use crate::options::Wrap;
 use bikecore::eig::state_space_eigenvalues_batch;
+use bikecore::extended::Lag;
 use bikecore::model::StateSpace;
 use bikecore::{BikestabError, Extended};
 use num_complex::Complex64;
@@ -136,7 +136,9 @@ impl PyExtendedModel {
                     return Err(BikestabError::invalid(
                         "speeds",
                         bad,
-                        format!("this model has no-lag tyres: speeds must be >= v_min = {v_min} m/s"),
+                        format!(
+                            "this model has no-lag tyres: speeds must be >= v_min = {v_min} m/s"
+                        ),
                     ));
                 }
             }

@@ -127,7 +127,29 @@ impl PyStateSpace {
         self.inner.input_names.clone()
     }
 
-    /// `(A0, A1, A2, B)`.
+    /// `A_{-1}` of a model with a `1/v` term (no-lag tyres: `A(v) = A_{-1}/v + A0 + v A1 +
+    /// v^2 A2`, speeds `>= v_min`), else None.
+    fn inverse_matrix<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArray2<f64>>>> {
+        let n = self.inner.n;
+        match &self.inner.inverse {
+            None => Ok(None),
+            Some(t) => {
+                let a = attached(|| {
+                    Array2::from_shape_vec((n, n), t.a.clone())
+                        .map_err(|e| BikestabError::Shape(e.to_string()))
+                })?;
+                Ok(Some(a.into_pyarray(py)))
+            }
+        }
+    }
+
+    /// The smallest speed [m/s] the model accepts (with a `1/v` term), else None.
+    #[getter]
+    fn v_min(&self) -> Option<f64> {
+        self.inner.speed_floor()
+    }
+
+    /// `(A0, A1, A2, B)` (a model with a `1/v` term has `inverse_matrix()` besides).
     #[allow(clippy::type_complexity)]
     fn matrices<'py>(
         &self,

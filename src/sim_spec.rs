@@ -13,8 +13,8 @@
 use crate::boundary::{attached, detached};
 use crate::options::{InputKind, SignalKind, TyreLaw, Wrap};
 use bikecore::sim::{
-    simulate, Input, MagicFormula, Method, Response, Saturation, Signal, SimModel, SimSetup, Speed,
-    Cubic, Tyres,
+    simulate, Cubic, Input, MagicFormula, Method, Response, Saturation, Signal, SimModel, SimSetup,
+    Speed, Tyres,
 };
 use bikecore::BikestabError;
 use numpy::ndarray::Array2;

@@ -215,3 +215,16 @@ def test_static_crossings_do_not_depend_on_the_lag():
     b = veh.with_tyre(veh.tyre.no_lag()).model("rigid").sweep(speeds).critical_speeds["weave"]
     assert len(a) == len(b) == 1 and a[0][1] == b[0][1] == "stabilises"
     assert abs(a[0][0] - b[0][0]) < 1e-9
+
+
+def test_core_state_space_carries_the_inverse_term():
+    veh = Vehicle.load("electra_glide")
+    m = veh.with_tyre(veh.tyre.no_lag()).model("rigid")
+    ss = m._core_state_space()
+    a0, a1, a2, _ = ss.matrices()
+    am1 = ss.inverse_matrix()
+    assert ss.v_min == NO_LAG_MIN_SPEED and veh.model("rigid")._core_state_space().inverse_matrix() is None
+    for v in (0.5, 20.0):
+        want = m.state_matrix(v)
+        got = am1 / v + a0 + v * (a1 + v * a2)
+        assert np.allclose(got, want, rtol=1e-13, atol=1e-13 * np.abs(want).max())

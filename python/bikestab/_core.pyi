@@ -200,6 +200,11 @@ class StateSpace:
         """Input names in input order."""
     def matrices(self) -> tuple[_F, _F, _F, _F]:
         """``(A0, A1, A2, B)``."""
+    def inverse_matrix(self) -> _F | None:
+        """``A_{-1}`` of a model with a ``1/v`` term (no-lag tyres), else None."""
+    @property
+    def v_min(self) -> float | None:
+        """Smallest accepted speed [m/s] with a ``1/v`` term, else None."""
     def sweep(self, speeds: _F) -> dict[str, Any]:
         """Tracked eigenvalues (n_speeds, n), modes, curve_mode, critical, n_solves."""
     def indexes(self, v_min: float = 0.0, v_max: float = 25.0, rtol: float = 1e-8) -> dict[str, Any]:

@@ -116,7 +116,7 @@ impl StateSpace {
         let Some(v_min) = self.speed_floor() else {
             return Ok(());
         };
-        match speeds.iter().find(|&&v| !(v >= v_min)) {
+        match speeds.iter().find(|&&v| v.is_nan() || v < v_min) {
             None => Ok(()),
             Some(&v) => Err(BikestabError::invalid(
                 name,

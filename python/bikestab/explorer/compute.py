@@ -22,7 +22,7 @@ import functools
 import math
 import tempfile
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -188,8 +188,9 @@ def vehicle_controls(veh: Vehicle) -> dict[str, Any]:
     >>> round(c["tyre"]["C_alpha"], 3), c["tyre"]["sigma_gamma"], round(c["c_delta"], 4)
     (5.787, None, 3.8194)
     """
-    tyre: dict[str, Any] = veh.front_tyre.to_dict()
-    if Tyre(**{**tyre, "sigma_gamma": None}) == veh.front_tyre:
+    # the controls: TYRE_NAMES only (lag and C_alpha3 have none; compute keeps the vehicle's)
+    tyre: dict[str, Any] = {k: v for k, v in veh.front_tyre.to_dict().items() if k in TYRE_NAMES}
+    if replace(veh.front_tyre, sigma_gamma=None) == veh.front_tyre:
         tyre["sigma_gamma"] = None  # blank = 0.1 sigma_alpha
     out: dict[str, Any] = {
         "params": bike_controls(veh.bike),
@@ -376,7 +377,9 @@ def _parts(veh: Vehicle, state: Mapping[str, Any], group: Any, num: Any, errors:
     c_delta = value({"c_delta": veh.c_delta, **state}, "c_delta", blank=veh.c_delta)
     if not any(k in found for k in TYRE_NAMES):
         try:
-            tyre = Tyre(**tyre_vals)  # type: ignore[arg-type]
+            # the lag and the cubic coefficient have no control: the vehicle's own
+            own_tyre = veh.front_tyre
+            tyre = Tyre(**tyre_vals, lag=own_tyre.lag, C_alpha3=own_tyre.C_alpha3)  # type: ignore[arg-type]
             if tyre != veh.front_tyre or veh.rear_tyre != veh.front_tyre:
                 veh = veh.with_tyre(tyre, source="explorer controls")
         except (ValueError, TypeError) as e:
