@@ -139,11 +139,20 @@ class ExtendedModel:
         rear: _F,
         compliance: _F | None,
         c_delta: float,
+        front_lag: str = ...,
+        rear_lag: str = ...,
     ) -> ExtendedModel:
-        """From the bicycle's 26 values, each tyre's 7, the compliance's 3 (or None) and ``c_delta``."""
+        """From the bicycle's 26 values, each tyre's 7, the compliance's 3 (or None), ``c_delta``
+        and each tyre's lag (``"relaxation"`` or ``"none"``)."""
     @property
     def n_states(self) -> int:
-        """Number of states: 12, or 10 with a rigid front."""
+        """Number of states: 12, or 10 with a rigid front (two fewer per no-lag tyre)."""
+    @property
+    def lags(self) -> tuple[str, str]:
+        """``(rear, front)`` lag of the tyres."""
+    @property
+    def v_min(self) -> float | None:
+        """Smallest accepted speed [m/s] (0.1 with a no-lag tyre), or None."""
     @property
     def rigid_front(self) -> bool:
         """Whether the front frame is rigid (no twist joint)."""
@@ -192,6 +201,11 @@ class StateSpace:
         """Input names in input order."""
     def matrices(self) -> tuple[_F, _F, _F, _F]:
         """``(A0, A1, A2, B)``."""
+    def inverse_matrix(self) -> _F | None:
+        """``A_{-1}`` of a model with a ``1/v`` term (no-lag tyres), else None."""
+    @property
+    def v_min(self) -> float | None:
+        """Smallest accepted speed [m/s] with a ``1/v`` term, else None."""
     def sweep(self, speeds: _F) -> dict[str, Any]:
         """Tracked eigenvalues (n_speeds, n), modes, curve_mode, critical, n_solves."""
     def indexes(self, v_min: float = 0.0, v_max: float = 25.0, rtol: float = 1e-8) -> dict[str, Any]:

@@ -11,6 +11,7 @@ A vehicle file is a bicycle TOML file (the layout :meth:`Bicycle.from_file` read
 optional extra tables::
 
     [tyre]        C_alpha, C_gamma, C_Malpha, C_Mgamma, C_Mx, sigma_alpha[, sigma_gamma]
+                  [, lag = "relaxation" | "none"][, C_alpha3]   # no sigma with lag = "none"
     [front_tyre]  the same, front only (instead of [tyre]); [rear_tyre] likewise
     [compliance]  k_beta, c_beta, h_beta
     [steering]    c_delta            # steering damper [N m s/rad]
@@ -554,7 +555,9 @@ class Vehicle:
             return f"bike: {s['bike']}; Whipple model (no tyres, compliance or damper)"
         rigid = kind == "rigid" or self.compliance is None
         comp = "none (rigid front)" if rigid else s["compliance"]
-        return f"tyres: {s['tyres']}; compliance: {comp}; c_delta: {self.c_delta:.5g} N m s/rad ({s['c_delta']})"
+        lags = (self.front_tyre.lag, self.rear_tyre.lag)
+        lag = "" if lags == ("relaxation", "relaxation") else f" (lag: front {lags[0]}, rear {lags[1]})"
+        return f"tyres: {s['tyres']}{lag}; compliance: {comp}; c_delta: {self.c_delta:.5g} N m s/rad ({s['c_delta']})"
 
     def to_toml(self) -> str:
         """This vehicle as a vehicle file that :meth:`from_file` reads back.
@@ -580,8 +583,9 @@ class Vehicle:
         (True, True)
         """
 
-        def table(name: str, values: Mapping[str, float]) -> str:
-            return f"[{name}]\n" + "".join(f"{k} = {float(v)!r}\n" for k, v in values.items())
+        def table(name: str, values: Mapping[str, Any]) -> str:
+            text = {k: f'"{v}"' if isinstance(v, str) else repr(float(v)) for k, v in values.items()}
+            return f"[{name}]\n" + "".join(f"{k} = {v}\n" for k, v in text.items())
 
         parts = [self.bike.to_toml()]
         if self.front_tyre == self.rear_tyre:
