@@ -5,6 +5,7 @@
 //! arguments, and becomes bicycles, extended models or the state spaces of a
 //! [`ModelKind`] here.
 
+use crate::options::Wrap;
 use bikecore::model::StateSpace;
 use bikecore::study::ModelKind;
 use bikecore::whipple::Canonical;
@@ -54,23 +55,10 @@ pub fn mat<const R: usize, const C: usize>(m: &[[f64; C]; R]) -> Array2<f64> {
 }
 
 /// The extended model of a validated bicycle, front and rear tyre values (order
-/// `Tyre::NAMES`), compliance values (order `Compliance::NAMES`, None: rigid front) and a
-/// steering damper; tyre errors are prefixed `front tyre` / `rear tyre`.
-pub fn extended_model(
-    bike: &Bicycle,
-    front: &[f64],
-    rear: &[f64],
-    compliance: Option<&[f64]>,
-    c_delta: f64,
-) -> bikecore::Result<Extended> {
-    let front = Tyre::from_slice(front).map_err(|e| e.prefixed("front tyre"))?;
-    let rear = Tyre::from_slice(rear).map_err(|e| e.prefixed("rear tyre"))?;
-    let comp = compliance.map(Compliance::from_slice).transpose()?;
-    Extended::new(bike, &front, &rear, comp.as_ref(), c_delta)
-}
-
-/// As [`extended_model`], with the lag of each tyre (`[rear, front]`); a no-lag tyre's
-/// relaxation lengths are not used (any finite or NaN value is accepted there).
+/// `Tyre::NAMES`), compliance values (order `Compliance::NAMES`, None: rigid front), a
+/// steering damper and the lag of each tyre (`[rear, front]`); tyre errors are prefixed
+/// `front tyre` / `rear tyre`. A no-lag tyre's relaxation lengths are not used (any finite
+/// or NaN value is accepted there).
 pub fn extended_model_with_lags(
     bike: &Bicycle,
     front: &[f64],
@@ -111,18 +99,23 @@ pub fn one_bicycle(params: &PyReadonlyArray2<'_, f64>) -> bikecore::Result<Bicyc
 }
 
 /// The keys of a [`ParameterSets`] dict.
-pub const PARAMETER_SET_KEYS: [&str; 5] = ["bikes", "front", "rear", "compliance", "c_delta"];
+pub const PARAMETER_SET_KEYS: [&str; 6] =
+    ["bikes", "front", "rear", "compliance", "c_delta", "lags"];
 
 /// Stacked parameter sets, row `i` of every array being set `i`: a dict with `bikes`
 /// `(n, 26)` and, for the models with tyres, `front` and `rear` `(n, 7)`, `compliance`
 /// `(n, 3)` or None (rigid front) and `c_delta` `(n,)` (the dict of
-/// `bikestab.studies.parameter_arrays`). Absent keys count as None.
+/// `bikestab.studies.parameter_arrays`), and `lags`, the `(front, rear)` lag of the tyres
+/// of every set (`"relaxation"` or `"none"`; None: both relaxation). Absent keys count as
+/// None.
 pub struct ParameterSets<'py> {
     bikes: PyReadonlyArray2<'py, f64>,
     front: Option<PyReadonlyArray2<'py, f64>>,
     rear: Option<PyReadonlyArray2<'py, f64>>,
     compliance: Option<PyReadonlyArray2<'py, f64>>,
     c_delta: Option<PyReadonlyArray1<'py, f64>>,
+    /// `[rear, front]`, the order of [`extended_model_with_lags`].
+    lags: [bikecore::extended::Lag; 2],
 }
 
 fn item<'py, T: for<'a> FromPyObject<'a, 'py, Error = PyErr>>(
@@ -164,6 +157,12 @@ impl<'a, 'py> FromPyObject<'a, 'py> for ParameterSets<'py> {
             rear: item(&d, "rear")?,
             compliance: item(&d, "compliance")?,
             c_delta: item(&d, "c_delta")?,
+            lags: match item::<(Wrap<bikecore::extended::Lag>, Wrap<bikecore::extended::Lag>)>(
+                &d, "lags",
+            )? {
+                Some((front, rear)) => [rear.0, front.0],
+                None => [bikecore::extended::Lag::Relaxation; 2],
+            },
         })
     }
 }
@@ -208,12 +207,13 @@ impl ParameterSets<'_> {
         (0..n)
             .map(|i| {
                 let comp = k.as_ref().map(|k| k.row(i).to_vec());
-                extended_model(
+                extended_model_with_lags(
                     &b[i],
                     &f.row(i).to_vec(),
                     &r.row(i).to_vec(),
                     comp.as_deref(),
                     c[i],
+                    self.lags,
                 )
             })
             .collect()

@@ -325,6 +325,6 @@ def test_cli_writes_the_table_and_figure(tmp_path: Path, capsys: pytest.CaptureF
     out = capsys.readouterr().out
     assert "steering damping" in out and "T2" in out
     assert main(["study", "motorcycle", "--variations", "--only", "nosuch", "--out", str(tmp_path)]) == 2
-    assert main(["study", "motorcycle", "--variations", "--laws", "cubic", "--out", str(tmp_path)]) == 2
+    assert main(["study", "motorcycle", "--variations", "--laws", "nosuch", "--out", str(tmp_path)]) == 2
     assert main(["study", "motorcycle", "--only", "trail", "--out", str(tmp_path)]) == 2
     assert "nosuch" in capsys.readouterr().err

@@ -64,8 +64,9 @@ def parameter_arrays(
     dict of str to numpy.ndarray or None
         ``bikes`` ``(n, 26)``, ``front`` and ``rear`` ``(n, 7)``, ``compliance``
         ``(n, 3)`` (``None`` unless ``model == "extended"``) and ``c_delta`` ``(n,)``,
-        columns in the order of the name lists, the keyword arguments of
-        :func:`evaluate_points`.
+        columns in the order of the name lists, and ``lags``, the ``(front, rear)`` tyre
+        lag of every set (``"relaxation"`` or ``"none"``, from the tyres' ``lag``): the
+        keyword arguments of :func:`evaluate_points`.
 
     Raises
     ------
@@ -89,17 +90,19 @@ def parameter_arrays(
     """
     check_kind(model, "model")
 
-    def table(names: Sequence[str], base: Mapping[str, float]) -> np.ndarray:
+    def table(names: Sequence[str], base: Mapping[str, float], absent: tuple[str, ...] = ()) -> np.ndarray:
         out = np.empty((n, len(names)))
         for j, name in enumerate(names):
-            out[:, j] = overrides[name] if name in overrides else base[name]
+            out[:, j] = overrides[name] if name in overrides else base.get(name, np.nan) if name in absent \
+                else base[name]  # fmt: skip
         return out
 
     follows = (sigma_gamma_follows, sigma_gamma_follows) if isinstance(sigma_gamma_follows, bool) \
         else sigma_gamma_follows  # fmt: skip
     tyres = []
     for base, follow in zip((front, rear), follows, strict=True):
-        t = table(TYRE_NAMES, base)
+        # a no-lag tyre has no relaxation lengths (NaN: the core does not read them)
+        t = table(TYRE_NAMES, base, ("sigma_alpha", "sigma_gamma") if base.get("lag") == "none" else ())
         if follow and "sigma_alpha" in overrides and "sigma_gamma" not in overrides:
             t[:, TYRE_NAMES.index("sigma_gamma")] = 0.1 * t[:, TYRE_NAMES.index("sigma_alpha")]
         tyres.append(t)
@@ -110,6 +113,7 @@ def parameter_arrays(
         "rear": tyres[1],
         "compliance": table(COMPLIANCE_NAMES, compliance) if model == "extended" else None,
         "c_delta": np.ascontiguousarray(c, dtype=float),
+        "lags": (str(front.get("lag", "relaxation")), str(rear.get("lag", "relaxation"))),
     }
 
 
@@ -126,6 +130,7 @@ def evaluate_points(
     threads: int | None = None,
     full: bool = False,
     strict: bool = True,
+    lags: tuple[str, str] | None = None,
 ) -> dict[str, np.ndarray]:
     """Indexes and critical speeds of every parameter set (rows of the arrays).
 
@@ -163,6 +168,10 @@ def evaluate_points(
     strict : bool, default True
         Raise if any parameter set failed; otherwise its row is NaN with the message in
         ``error``.
+    lags : tuple of (str, str) or None, default None
+        ``(front, rear)`` tyre lag of every set, ``"relaxation"`` or ``"none"`` (no-lag
+        tyres: ``v_min`` must be at least :data:`bikestab.tyres.NO_LAG_MIN_SPEED`); None:
+        both relaxation. Not read by the Whipple model.
 
     Returns
     -------
@@ -205,6 +214,8 @@ def evaluate_points(
         k: None if a is None else np.ascontiguousarray(a, dtype=float)
         for k, a in (("front", front), ("rear", rear), ("compliance", compliance), ("c_delta", c_delta))
     }
+    if lags is not None:
+        sets["lags"] = (str(lags[0]), str(lags[1]))
     raw = _core.study_indexes(model, sets, float(v_min), float(v_max), float(rtol), threads)
     out = {k: (np.asarray(v, dtype=str) if isinstance(v, list) else np.asarray(v)) for k, v in raw.items()}
     failed = [(i, e) for i, e in enumerate(raw["error"]) if e]

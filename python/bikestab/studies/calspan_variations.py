@@ -8,9 +8,10 @@ For each variation (and each reading of an ambiguous one, :func:`variations`):
 
 - the weave eigenvalue at the speed (mode tracking of ``model.sweep``: real part, frequency,
   T1/2 or T2 = ln 2 / |Re|) and the weave onset speed (the batched sweep, 15-50 m/s);
-- per time-domain tyre law (``simulate(..., tyres=LAW)``; now ``"linear"`` and
-  ``"saturating"``): convergent or divergent, the envelope exponent, T1/2 or T2 and the
-  "initial" amplitude = the second roll peak normalised by the standard configuration's.
+- per time-domain tyre law (``simulate(..., tyres=LAW)``: ``"linear"``, ``"saturating"``
+  (Magic Formula) and ``"cubic"`` (the data sheet's cubic cornering term)): convergent or
+  divergent, the envelope exponent, T1/2 or T2 and the "initial" amplitude = the second
+  roll peak normalised by the standard configuration's.
 
 Time-domain measurement (:func:`pulse_metrics`). Linear tyres: the weave taken out of the
 roll by the modal fit of :meth:`bikestab.sim.Response.metrics` (``mode="weave"``, as the
@@ -65,7 +66,7 @@ __all__ = ["ENGINE_SHARES", "STANDARD_MPH", "STUDY_MPH", "Variation", "keep_rear
            "second_peak", "changed_parts", "plot_variations", "summary"]  # fmt: skip
 
 #: The time-domain tyre laws run by default (:data:`bikestab.sim.TYRE_MODES`).
-TIME_LAWS: tuple[str, ...] = ("linear", "saturating")
+TIME_LAWS: tuple[str, ...] = ("linear", "saturating", "cubic")
 #: Simulated time [s] and output step [s] of each response.
 T_END, DT = 10.0, 0.005
 #: Roll angle [rad] beyond which a response's filtered roll is not measured (ASSUMED: about
@@ -536,7 +537,7 @@ def plot_variations(df: pd.DataFrame) -> Any:
                                   gridspec_kw={"width_ratios": [3, 1.2]})  # fmt: skip
     y = np.arange(n)[::-1]
     ref = df.loc[df["key"] == "standard:80mph"].iloc[0]
-    marks = {"linear": ("s", False), "saturating": ("x", True)}
+    marks = {"linear": ("s", False), "saturating": ("x", True), "cubic": ("+", True)}
     grey = df["no_effect"].to_numpy()
     ax.scatter(df["eig_real_1_per_s"], y, c=np.where(grey, "0.7", "C0"), s=22, zorder=3, label="eigenvalue")
     for i, law in enumerate(laws):

@@ -235,8 +235,9 @@ def _progress(total: int, enabled: bool | None) -> Any:
 
 def _tyre_dict(tyre: Tyre) -> dict[str, float]:
     d = tyre.to_dict()
-    assert tyre.sigma_gamma is not None
-    d["_sigma_gamma_default"] = float(abs(tyre.sigma_gamma - 0.1 * tyre.sigma_alpha) <= 1e-15)
+    # a no-lag tyre has no relaxation lengths, so none follows the other
+    relaxed = tyre.sigma_gamma is not None and tyre.sigma_alpha is not None
+    d["_sigma_gamma_default"] = float(relaxed and abs(tyre.sigma_gamma - 0.1 * tyre.sigma_alpha) <= 1e-15)
     return d
 
 

@@ -24,7 +24,7 @@ import pandas as pd
 
 from bikestab.bicycle import PARAMETER_NAMES
 from bikestab.kinds import check_kind
-from bikestab.tyres import COMPLIANCE_NAMES, TYRE_NAMES, Compliance
+from bikestab.tyres import COMPLIANCE_NAMES, EXTRA_NAMES, TYRE_NAMES, Compliance
 from bikestab.vehicle import Vehicle
 
 #: The per-sample output columns of :func:`evaluate_samples`, in order: the indexes of
@@ -500,7 +500,7 @@ def base_vehicle(spec: SampleSpec) -> Vehicle:
     from bikestab.tyres import Tyre
 
     def tyre(d: Mapping[str, float]) -> Tyre:
-        return Tyre.from_dict({k: d[k] for k in TYRE_NAMES})
+        return Tyre.from_dict({k: d[k] for k in (*TYRE_NAMES, *EXTRA_NAMES) if k in d})
 
     veh = Vehicle.from_bicycle(Bicycle.from_dict(dict(spec.bike)))
     veh = veh.with_tyre(tyre(spec.front_tyre), tyre(spec.rear_tyre))

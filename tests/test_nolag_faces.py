@@ -1,0 +1,60 @@
+"""The no-lag tyre in every face (issue 17): grids, samples and the batched studies build the
+same model as :meth:`Vehicle.model`, so their indexes equal the single-model API's, and a
+range that starts below the no-lag tyre's smallest speed is refused as it is there."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from bikestab import Vehicle
+from bikestab.studies.batch import evaluate_points, parameter_arrays
+from bikestab.studies.grid import grid
+from bikestab.tyres import NO_LAG_MIN_SPEED
+
+FIELDS = ("weave_area", "capsize_area", "wobble_area", "self_stability_area", "self_stability_range", "n_solves")
+
+
+def no_lag(name: str, front: bool = True, rear: bool = True) -> Vehicle:
+    veh = Vehicle.named(name).with_kind("rigid")
+    f = veh.front_tyre.no_lag() if front else veh.front_tyre
+    r = veh.rear_tyre.no_lag() if rear else veh.rear_tyre
+    return veh.with_tyre(f, r)
+
+
+@pytest.mark.parametrize(("front", "rear"), [(True, True), (True, False), (False, True)])
+def test_batched_indexes_equal_the_model_api(front: bool, rear: bool) -> None:
+    veh = no_lag("benchmark", front, rear)
+    lo, hi = 0.5, 12.0
+    arrays = parameter_arrays("rigid", veh.bike.to_dict(), veh.front_tyre.to_dict(), veh.rear_tyre.to_dict(), {},
+                              veh.c_delta, {}, 1)  # fmt: skip
+    assert arrays["lags"] == (veh.front_tyre.lag, veh.rear_tyre.lag)
+    out = evaluate_points("rigid", **arrays, v_min=lo, v_max=hi)
+    want = veh.model().indexes(lo, hi)
+    for name in FIELDS:
+        np.testing.assert_equal(out[name][0], getattr(want, name), err_msg=name)
+    # the relaxation model differs: the lag reached the core
+    relaxed = Vehicle.named("benchmark").with_kind("rigid").model().indexes(lo, hi)
+    assert out["weave_area"][0] != relaxed.weave_area
+
+
+def test_grid_of_a_no_lag_motorcycle_equals_the_model_api() -> None:
+    veh = no_lag("electra_glide")
+    axes = {"c_delta": [2.0, 3.819, 6.0]}
+    ds = grid(veh, axes, speeds=(5.0, 45.0), chunk_size=2, progress=False)
+    for c in axes["c_delta"]:
+        want = veh.with_c_delta(c).model().indexes(5.0, 45.0)
+        got = ds.sel(c_delta=c)
+        for name in ("weave_area", "wobble_area", "self_stability_range"):
+            np.testing.assert_equal(float(got[name]), getattr(want, name), err_msg=f"{name} at c_delta={c}")
+
+
+def test_a_range_below_the_smallest_speed_is_refused_in_the_batch_too() -> None:
+    veh = no_lag("benchmark")
+    arrays = parameter_arrays("rigid", veh.bike.to_dict(), veh.front_tyre.to_dict(), veh.rear_tyre.to_dict(), {},
+                              veh.c_delta, {}, 1)  # fmt: skip
+    with pytest.raises(ValueError, match="no-lag") as single:
+        veh.model().indexes(0.0, 10.0)
+    with pytest.raises((ValueError, RuntimeError), match="no-lag") as batch:
+        evaluate_points("rigid", **arrays, v_min=0.0, v_max=10.0)
+    assert str(NO_LAG_MIN_SPEED) in str(single.value) and str(NO_LAG_MIN_SPEED) in str(batch.value)
