@@ -409,7 +409,9 @@ def lenth(effects: Sequence[float] | np.ndarray, alpha: float = 0.05) -> Lenth:
     Lenth, R. V. (1989), "Quick and easy analysis of unreplicated factorials",
     Technometrics 31(4):469-473, doi:10.1080/00401706.1989.10488595: an effect whose
     magnitude exceeds ME is active at level ``alpha`` individually, one above SME with
-    the ``m`` effects considered simultaneously. The t quantiles are scipy's.
+    the ``m`` effects considered simultaneously. The t quantiles are scipy's
+    (``scipy.special.stdtrit``, which ``scipy.stats.t.ppf`` evaluates: the same numbers
+    without the second of importing ``scipy.stats``).
 
     Parameters
     ----------
@@ -434,7 +436,7 @@ def lenth(effects: Sequence[float] | np.ndarray, alpha: float = 0.05) -> Lenth:
     >>> round(r.pse, 4), round(r.me, 2), round(r.sme, 2)
     (2.625, 6.75, 13.7)
     """
-    from scipy.stats import t as student
+    from scipy.special import stdtrit
 
     c = np.abs(np.asarray(effects, dtype=float))
     c = c[np.isfinite(c)]
@@ -446,4 +448,4 @@ def lenth(effects: Sequence[float] | np.ndarray, alpha: float = 0.05) -> Lenth:
     pse = 1.5 * float(np.median(trimmed)) if trimmed.size else 0.0
     d = m / 3.0
     gamma = 0.5 * (1.0 + (1.0 - alpha) ** (1.0 / m))
-    return Lenth(pse, float(student.ppf(1.0 - alpha / 2.0, d)) * pse, float(student.ppf(gamma, d)) * pse, d, m)
+    return Lenth(pse, float(stdtrit(d, 1.0 - alpha / 2.0)) * pse, float(stdtrit(d, gamma)) * pse, d, m)

@@ -150,12 +150,12 @@ def plot_half_normal(
     ([0.09, 0.272], 10.0)
     >>> import matplotlib.pyplot as plt; plt.close(fig)
     """
-    from scipy.stats import norm
+    from scipy.special import ndtri  # scipy.stats.norm.ppf's function, without importing scipy.stats
 
     plt = _pyplot()
     a = effects.abs().sort_values()
     m = len(a)
-    q = norm.ppf(0.5 + 0.5 * (np.arange(1, m + 1) - 0.5) / m)
+    q = ndtri(0.5 + 0.5 * (np.arange(1, m + 1) - 0.5) / m)
     own = ax is None
     if own:
         fig, ax = plt.subplots(figsize=(7.5, 4.5), layout="constrained")
