@@ -16,7 +16,7 @@ from bikestab.quantities import unit
 from bikestab.studies.doe import FactorialDesign, Lenth
 from bikestab.style import SELF_STABLE, mode_style
 
-__all__ = ["INDEX_STYLES", "plot_correlations", "plot_half_normal", "plot_ofat"]
+__all__ = ["INDEX_STYLES", "plot_correlations", "plot_half_normal", "plot_half_normal_grid", "plot_ofat"]
 
 #: Index -> (colour, line style, axis): areas on the left axis [1/s x m/s], speeds on the right [m/s].
 INDEX_STYLES: dict[str, tuple[str, str, str]] = {
@@ -80,9 +80,11 @@ def plot_ofat(ofat: pd.DataFrame, design: FactorialDesign, title: str = "") -> A
             ax = axes[r, c]
             colour, ls, _ = INDEX_STYLES[index]
             ax.plot(x, d[index].to_numpy(dtype=float), color=colour, ls=ls, lw=1.5, gid=f"index:{index}")
-            ax.axvline(nominal, color="0.6", lw=0.7, ls=":")
-            ax.grid(alpha=0.25)
-            ax.tick_params(labelsize=7)
+            # the nominal level: axvline's line without its autoscaling of the shared axes (54 panels)
+            ax.plot([nominal, nominal], [0.0, 1.0], color="0.6", lw=0.7, ls=":", transform=ax.get_xaxis_transform(),
+                    scalex=False, scaley=False)  # fmt: skip
+            for axis in (ax.xaxis, ax.yaxis):  # ax.grid and ax.tick_params in one call per axis
+                axis.set_tick_params(which="major", labelsize=7, gridOn=True, grid_alpha=0.25)
             if c == 0:
                 ax.set_ylabel(f"{index}\n[{unit(index)}]", fontsize=8)
         bottom = axes[-1, c]
@@ -187,6 +189,57 @@ def plot_half_normal(
     return fig
 
 
+def plot_half_normal_grid(effects: pd.DataFrame, indexes: list[str], title: str = "") -> Any:
+    """Half-normal plots of the effects of several indexes, one panel each (3 per row).
+
+    Each panel is :func:`plot_half_normal` of one index's effects with Lenth's margins
+    (:func:`bikestab.studies.doe.lenth`), the main effects filled and the index's unit on
+    the y axis. The margins are fixed (no constrained layout: solving it drew every panel
+    twice and cost as much as the drawing).
+
+    Parameters
+    ----------
+    effects : pandas.DataFrame
+        ``FactorialAnalysis.effects``: one row per term, an ``order`` column (1: main
+        effect) and one column per index [the index's unit].
+    indexes : list of str
+        The indexes to show, in panel order.
+    title : str, default ""
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        ``ceil(len(indexes) / 3) x 3`` panels, ``|effect|`` against the half-normal quantile.
+
+    Examples
+    --------
+    >>> e = pd.DataFrame({"order": [1, 1, 2], "weave_speed": [0.4, -0.1, 0.02]}, index=["A", "B", "A:B"])
+    >>> fig = plot_half_normal_grid(e, ["weave_speed"])
+    >>> fig.axes[0].get_title(), fig.axes[0].get_ylabel()
+    ('weave_speed', '|effect| [m/s]')
+    >>> import matplotlib.pyplot as plt; plt.close(fig)
+    """
+    from bikestab.studies.doe import lenth
+
+    plt = _pyplot()
+    cols = min(3, len(indexes))
+    rows = int(np.ceil(len(indexes) / cols))
+    fig, axes = plt.subplots(rows, cols, figsize=(14, 3.75 * rows), squeeze=False)
+    top = 1.0 - 0.6 / (3.75 * rows)  # room for the suptitle
+    fig.subplots_adjust(left=0.045, right=0.99, bottom=0.6 / (3.75 * rows), top=top, wspace=0.2,
+                        hspace=0.35)  # fmt: skip
+    main = set(effects.index[effects["order"] == 1])
+    for ax, index in zip(axes.ravel(), indexes, strict=False):
+        e = effects[index].dropna()
+        plot_half_normal(e, lenth(e.to_numpy()), title=index, ax=ax, main_terms=main, unit=unit(index))
+    for ax in axes.ravel()[len(indexes):]:
+        ax.set_visible(False)
+    if title:
+        fig.suptitle(title, y=1.0 - 0.12 / (3.75 * rows), va="top")
+    return fig
+
+
 def plot_correlations(corr: pd.DataFrame, indexes: list[str], title: str = "") -> Any:
     """Pearson r of each factor with each index: one horizontal bar chart per index.
 
@@ -215,8 +268,13 @@ def plot_correlations(corr: pd.DataFrame, indexes: list[str], title: str = "") -
     plt = _pyplot()
     cols = min(3, len(indexes))
     rows = int(np.ceil(len(indexes) / cols))
-    fig, axes = plt.subplots(rows, cols, figsize=(4 * cols, 3.1 * rows + 0.6), sharey=True, squeeze=False,
-                             layout="constrained")  # fmt: skip
+    height = 3.1 * rows + 0.6
+    fig, axes = plt.subplots(rows, cols, figsize=(4 * cols, height), sharey=True, squeeze=False)
+    # fixed margins (a constrained layout drew the figure twice): the left one fits the longest
+    # factor name (about 0.085 in per character at 10 pt)
+    left = (0.3 + 0.085 * max((len(str(n)) for n in corr.index), default=1)) / (4 * cols)
+    fig.subplots_adjust(left=left, right=0.985, bottom=0.55 / height, top=1.0 - (0.65 if title else 0.35) / height,
+                        wspace=0.2, hspace=0.4)  # fmt: skip
     for ax, index in zip(axes.ravel(), indexes, strict=False):
         r = corr[index].fillna(0.0)
         colour = INDEX_STYLES.get(index, ("0.3",))[0]
