@@ -41,12 +41,14 @@ def _motorcycle(args: argparse.Namespace) -> int:
 
 
 def _factorial(args: argparse.Namespace) -> int:
+    import os
     import time
     from importlib import resources
     from pathlib import Path
 
     from bikestab.studies import factorial
     from bikestab.studies.doe import FactorialDesign
+    from bikestab.studies.render import FigureRenderer
     from bikestab.vehicle import Vehicle
 
     checks.output_dir(args.out, "--out")
@@ -58,25 +60,32 @@ def _factorial(args: argparse.Namespace) -> int:
     factors = args.factors or str(resources.files("bikestab") / "data" / "factors" / "doria2017.toml")
     design = FactorialDesign.from_file(factors)
     out = Path(args.out)
-    t0 = time.perf_counter()
-    study = factorial.run_factorial(bikes, design, (v_min, v_max),
-                                    model=args.model, threads=args.jobs)  # fmt: skip
-    t1 = time.perf_counter()
-    source = f"the factor file {args.factors}" if args.factors else None
-    written = factorial.write_outputs(study, out, factor_source=source)
-    t2 = time.perf_counter()
-    written += factorial.write_figures(study, out, bikes, args.model)
-    t3 = time.perf_counter()
-    command = f"bikestab study factorial --bikes {args.bikes} --speeds {args.speeds} --model {args.model}"
-    if args.factors:
-        command += f" --factors {args.factors}"
-    written.append(factorial.write_report(study, out, study.meta["seconds_runs"], command, factor_source=source))
-    t4 = time.perf_counter()
+    # two figure processes (one with --jobs 1), forked before the core starts its threads; they
+    # import matplotlib while the indexes compute, then draw while this process writes the tables
+    with FigureRenderer(workers=min(2, args.jobs or os.cpu_count() or 1)) as renderer:
+        t0 = time.perf_counter()
+        study = factorial.run_factorial(bikes, design, (v_min, v_max),
+                                        model=args.model, threads=args.jobs)  # fmt: skip
+        t1 = time.perf_counter()
+        figures = factorial.write_figures(study, out, bikes, args.model, renderer=renderer)
+        t_submit = time.perf_counter()
+        source = f"the factor file {args.factors}" if args.factors else None
+        written = factorial.write_outputs(study, out, factor_source=source)
+        t2 = time.perf_counter()
+        command = f"bikestab study factorial --bikes {args.bikes} --speeds {args.speeds} --model {args.model}"
+        if args.factors:
+            command += f" --factors {args.factors}"
+        report = factorial.write_report(study, out, study.meta["seconds_runs"], command, factor_source=source)
+        t3 = time.perf_counter()
+        renderer.wait()
+        t4 = time.perf_counter()
+    written += [*figures, report]
     m = study.meta
+    where = f"in {renderer.workers} processes beside the tables" if renderer.workers else "in this process"
     print(f"{len(bikes)} x {len(design.runs())} runs: compute {t1 - t0:.2f} s (indexes {m['seconds_runs']:.2f} s, "
           f"one-factor curves {m['seconds_ofat']:.2f} s, analysis {m['seconds_analysis']:.2f} s); "
-          f"writing {t4 - t1:.2f} s (tables {t2 - t1:.2f} s, figures {t3 - t2:.2f} s, report {t4 - t3:.2f} s); "
-          f"{len(written)} files in {out}")  # fmt: skip
+          f"writing {t4 - t1:.2f} s (tables {t2 - t_submit:.2f} s, figures {t4 - t1:.2f} s, report {t3 - t2:.2f} s; "
+          f"figures {where}); {len(written)} files in {out}")  # fmt: skip
     return 0
 
 

@@ -368,7 +368,8 @@ def _bike_first(frame: pd.DataFrame) -> pd.DataFrame:
     return frame[cols]
 
 
-def write_figures(study: FactorialStudy, out: Path, bikes: Sequence[Bicycle | Vehicle], model: str) -> list[Path]:
+def write_figures(study: FactorialStudy, out: Path, bikes: Sequence[Bicycle | Vehicle], model: str,
+                  renderer: Any = None) -> list[Path]:  # fmt: skip
     """Figures of a study: per bicycle the correlation bar charts, the nominal real-part curves,
     the one-factor-at-a-time curves and a half-normal plot of the effects of each index.
 
@@ -378,7 +379,7 @@ def write_figures(study: FactorialStudy, out: Path, bikes: Sequence[Bicycle | Ve
     (:func:`bikestab.plots.plot_sweep`); the one-factor figure has one panel per factor, the
     indexes against its physical level (coded level on the top axis;
     :func:`bikestab.studies.factorial_plots.plot_ofat`); the half-normal plots show the
-    effects with Lenth's margins (:func:`bikestab.studies.factorial_plots.plot_half_normal`;
+    effects with Lenth's margins (:func:`bikestab.studies.factorial_plots.plot_half_normal_grid`;
     not for the 0/1 ``wobble_unstable``). Colours come from :mod:`bikestab.style`. Needs
     matplotlib and scipy.
 
@@ -392,12 +393,16 @@ def write_figures(study: FactorialStudy, out: Path, bikes: Sequence[Bicycle | Ve
         The vehicles of the study (the same as given to :func:`run_factorial`).
     model : {"extended", "rigid"}
         Model kind of the nominal curves.
+    renderer : bikestab.studies.render.FigureRenderer or None, default None
+        Where the figures are drawn (e.g. two worker processes, while the caller writes
+        the tables); None: in this process, one after the other. With a renderer the
+        figures are only submitted: its ``wait()`` returns when they are written.
 
     Returns
     -------
     list of pathlib.Path
         ``correlations_NAME.png``, ``nominal_NAME.png``, ``ofat_NAME.png`` and
-        ``halfnormal_NAME.png`` per bicycle.
+        ``halfnormal_NAME.png`` per bicycle (written, or submitted to ``renderer``).
 
     Examples
     --------
@@ -414,49 +419,42 @@ def write_figures(study: FactorialStudy, out: Path, bikes: Sequence[Bicycle | Ve
     ...     print([p.name for p in write_figures(study, Path(tmp), [Bicycle.benchmark()], "extended")])
     ['correlations_benchmark.png', 'nominal_benchmark.png', 'ofat_benchmark.png', 'halfnormal_benchmark.png']
     """
-    from bikestab.plots import _pyplot
-    from bikestab.quantities import unit
-    from bikestab.studies.doe import lenth
-    from bikestab.studies.factorial_plots import plot_correlations, plot_half_normal, plot_ofat
+    import dataclasses
 
-    plt = _pyplot()
+    from bikestab.plots import plot_sweep
+    from bikestab.studies.factorial_plots import plot_correlations, plot_half_normal_grid, plot_ofat
+    from bikestab.studies.render import FigureRenderer
+
+    own = renderer is None
+    renderer = renderer or FigureRenderer(workers=1)
     out.mkdir(parents=True, exist_ok=True)
-    written = []
     indexes = [i for i in INDEX_FIELDS if i != "wobble_unstable"]
-
-    def save(fig: object, name: str) -> None:
-        path = out / name
-        fig.savefig(path, dpi=120)  # type: ignore[attr-defined]
-        plt.close(fig)
-        written.append(path)
-
+    n_runs = len(study.design.runs())
+    jobs: dict[str, tuple] = {}  # file name -> (builder, args, kwargs), in the order of the returned list
     for veh in (Vehicle.load(b) for b in bikes):
-        bike = veh.bike
-        a = study.analyses[bike.name]
-        n_runs = len(study.design.runs())
-        save(plot_correlations(a.correlations, indexes,
-                               title=f"{bike.name}: Pearson r of each factor with each index ({n_runs} runs)"),
-             f"correlations_{bike.name}.png")  # fmt: skip
-
-        m = _nominal_model(veh, study.design, model)
-        sweep = m.sweep(np.linspace(study.v_min, study.v_max, 251))
-        save(sweep.plot(sweep.indexes(study.v_min, study.v_max),
-                        title=f"{bike.name}: {model} model, the factors at their nominal levels"),
-             f"nominal_{bike.name}.png")  # fmt: skip
-
-        of = study.ofat[study.ofat["bike"] == bike.name]
-        save(plot_ofat(of, study.design, title=f"{bike.name}: one factor at a time, the others nominal"),
-             f"ofat_{bike.name}.png")  # fmt: skip
-
-        fig, axes = plt.subplots(2, 3, figsize=(14, 7.5), layout="constrained")
-        main = set(a.effects.index[a.effects["order"] == 1])
-        for ax, index in zip(axes.ravel(), indexes, strict=True):
-            e = a.effects[index].dropna()
-            plot_half_normal(e, lenth(e.to_numpy()), title=index, ax=ax, main_terms=main, unit=unit(index))
-        fig.suptitle(f"{bike.name}: half-normal plots of the {len(a.effects)} effects of each index with Lenth's "
-                     "margins (filled: main effects)")  # fmt: skip
-        save(fig, f"halfnormal_{bike.name}.png")
-    return written
+        name = veh.bike.name
+        a = study.analyses[name]
+        jobs[f"correlations_{name}.png"] = (plot_correlations, (a.correlations, indexes), {
+            "title": f"{name}: Pearson r of each factor with each index ({n_runs} runs)"})  # fmt: skip
+        # the sweep is computed here (the Rust core), so that a worker only draws; its state
+        # space (a core object) stays behind
+        sweep = _nominal_model(veh, study.design, model).sweep(np.linspace(study.v_min, study.v_max, 251))
+        ix = sweep.indexes(study.v_min, study.v_max)
+        jobs[f"nominal_{name}.png"] = (plot_sweep, (dataclasses.replace(sweep, state_space=None), ix), {
+            "title": f"{name}: {model} model, the factors at their nominal levels"})  # fmt: skip
+        jobs[f"ofat_{name}.png"] = (plot_ofat, (study.ofat[study.ofat["bike"] == name], study.design), {
+            "title": f"{name}: one factor at a time, the others nominal"})  # fmt: skip
+        jobs[f"halfnormal_{name}.png"] = (plot_half_normal_grid, (a.effects, indexes), {
+            "title": f"{name}: half-normal plots of the {len(a.effects)} effects of each index with Lenth's "
+                     "margins (filled: main effects)"})  # fmt: skip
+    # the most expensive first, so that two workers finish together
+    cost = {"ofat": 0, "halfnormal": 1, "correlations": 2, "nominal": 3}
+    for file in sorted(jobs, key=lambda f: cost[f.split("_", 1)[0]]):
+        build, args, kwargs = jobs[file]
+        renderer.submit(out / file, build, *args, **kwargs)
+    if own:
+        renderer.wait()
+    return [out / f for f in jobs]
 
 
 def write_report(study: FactorialStudy, out: Path, seconds: float, command: str,
