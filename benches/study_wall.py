@@ -14,16 +14,19 @@ Run: ``python benches/study_wall.py --rev REV [--runs 5] [--out-root DIR] [-- AR
 
 Each run is the full command (interpreter start, imports, indexes, one-factor curves,
 tables, figures, report) writing into a fresh folder; the wall time is measured around
-the subprocess (``time.perf_counter``), and the stage times the CLI prints (``compute ...
-(indexes ..., one-factor curves ...); writing ... (figures ...)``) are kept and their
-medians printed too. ``ARGS`` after ``--`` are passed to both commands (e.g. ``--bikes
-benchmark``). Timings on a loaded machine are noise: run it on a quiet one.
+the subprocess (``time.perf_counter``), its CPU time too (user + system of the command
+and of the processes it waited for, e.g. the figure workers; ``getrusage``), and the
+stage times the CLI prints (``compute ... (indexes ..., one-factor curves ...); writing
+... (figures ...)``) are kept and their medians printed too. ``ARGS`` after ``--`` are
+passed to both commands (e.g. ``--bikes benchmark``). Wall times on a loaded machine are
+noise (the CPU time less so): run it on a quiet one.
 """
 
 from __future__ import annotations
 
 import argparse
 import re
+import resource
 import statistics
 import subprocess
 import sys
@@ -35,7 +38,7 @@ ROOT = Path(__file__).resolve().parent.parent
 STAGES = re.compile(
     r"compute (?P<compute>[\d.]+) s \(indexes (?P<indexes>[\d.]+) s, one-factor curves (?P<curves>[\d.]+) s, "
     r"analysis (?P<analysis>[\d.]+) s\); writing (?P<writing>[\d.]+) s \(tables (?P<tables>[\d.]+) s, "
-    r"figures (?P<figures>[\d.]+) s, report (?P<report>[\d.]+) s\)"
+    r"figures (?P<figures>[\d.]+) s, report (?P<report>[\d.]+) s[;)]"
 )
 
 
@@ -56,17 +59,26 @@ def old_python(rev: str) -> Path:
     return python
 
 
-def one_run(python: Path | str, extra: list[str], root: Path) -> tuple[float, dict[str, float]]:
-    """Wall time [s] of one ``study factorial`` and the stage times it printed."""
+def _children_cpu() -> float:
+    """User + system CPU seconds of the waited-for children (and theirs) so far."""
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def one_run(python: Path | str, extra: list[str], root: Path) -> tuple[float, float, dict[str, float]]:
+    """Wall time [s] and CPU time [s] (user + system, the command's processes together) of one
+    ``study factorial``, and the stage times it printed."""
     out = Path(tempfile.mkdtemp(dir=root))
     cmd = [str(python), "-m", "bikestab.cli", "study", "factorial", "--out", str(out), *extra]
+    c0 = _children_cpu()
     t0 = time.perf_counter()
     done = subprocess.run(cmd, cwd=root, capture_output=True, text=True)
     wall = time.perf_counter() - t0
+    cpu = _children_cpu() - c0
     if done.returncode != 0:
         raise SystemExit(f"{' '.join(cmd)} failed:\n{done.stderr}")
     m = STAGES.search(done.stdout)
-    return wall, ({k: float(v) for k, v in m.groupdict().items()} if m else {})
+    return wall, cpu, ({k: float(v) for k, v in m.groupdict().items()} if m else {})
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -88,13 +100,15 @@ def main(argv: list[str] | None = None) -> None:
     with tempfile.TemporaryDirectory(dir=args.out_root) as tmp:
         root = Path(tmp)
         walls: dict[str, list[float]] = {k: [] for k in versions}
+        cpus: dict[str, list[float]] = {k: [] for k in versions}
         stages: dict[str, list[dict[str, float]]] = {k: [] for k in versions}
         for r in range(args.runs):
             for label, python in versions.items():
-                wall, st = one_run(python, extra, root)
+                wall, cpu, st = one_run(python, extra, root)
                 walls[label].append(wall)
+                cpus[label].append(cpu)
                 stages[label].append(st)
-                print(f"run {r + 1}/{args.runs} {label}: {wall:.2f} s", flush=True)
+                print(f"run {r + 1}/{args.runs} {label}: {wall:.2f} s wall, {cpu:.2f} s CPU", flush=True)
     print(f"\n`bikestab study factorial {' '.join(extra)}`, median of {args.runs} alternating runs:")
     med = {}
     for label in versions:
@@ -103,8 +117,8 @@ def main(argv: list[str] | None = None) -> None:
         if all(stages[label]):
             keys = stages[label][0].keys()
             parts = ", ".join(f"{k} {statistics.median(s[k] for s in stages[label]):.2f}" for k in keys)
-        print(f"  {label:<30} wall {med[label]:6.2f} s (min {min(walls[label]):.2f}, max {max(walls[label]):.2f})"
-              f"; stages [s]: {parts or 'not printed'}")  # fmt: skip
+        print(f"  {label:<30} wall {med[label]:6.2f} s (min {min(walls[label]):.2f}, max {max(walls[label]):.2f}), "
+              f"CPU {statistics.median(cpus[label]):.2f} s; stages [s]: {parts or 'not printed'}")  # fmt: skip
     new, prev = med["this version"], med[next(k for k in versions if k != "this version")]
     print(f"  ratio previous / this: {prev / new:.2f}x")
 
