@@ -173,8 +173,12 @@ def plot_half_normal(
     big = [t for t in a.index[::-1] if a[t] > lenth.me][:label_top]
     for n, t in enumerate(big):  # labels in a column, each with a leader to its point
         i = list(a.index).index(t)
+        # the leader leaves the label's end nearer its point (no clipping of the line to the
+        # label's box at every draw: that cost more than the rest of the labels)
+        side = 1.0 if q[i] / (1.05 * q[-1]) >= 0.62 else 0.0
+        leader = {"arrowstyle": "-", "lw": 0.5, "color": "0.5", "relpos": (side, 0.5), "patchA": None, "shrinkA": 3}
         ax.annotate(t, (q[i], a[t]), xytext=(0.62, 0.9 - 0.1 * n), textcoords="axes fraction", ha="right",
-                    va="center", fontsize=7, arrowprops={"arrowstyle": "-", "lw": 0.5, "color": "0.5"})  # fmt: skip
+                    va="center", fontsize=7, arrowprops=leader)  # fmt: skip
     ax.set_xlabel("half-normal quantile [-]")
     ax.set_ylabel(f"|effect| [{unit}]")
     ax.set_xlim(0.0, q[-1] * 1.05)

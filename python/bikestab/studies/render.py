@@ -26,7 +26,10 @@ DPI = 120
 
 
 def _warm_up() -> None:
-    """A worker's start: import pyplot (Agg) and the figure modules once."""
+    """A worker's start: import pyplot (Agg), scipy.special (the half-normal quantiles) and the
+    figure modules once."""
+    import scipy.special  # noqa: F401
+
     import bikestab.plots
     import bikestab.studies.factorial_plots  # noqa: F401
 
