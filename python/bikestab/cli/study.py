@@ -60,8 +60,8 @@ def _factorial(args: argparse.Namespace) -> int:
     factors = args.factors or str(resources.files("bikestab") / "data" / "factors" / "doria2017.toml")
     design = FactorialDesign.from_file(factors)
     out = Path(args.out)
-    # two figure processes (one with --jobs 1), forked before the core starts its threads; they
-    # import matplotlib while the indexes compute, then draw while this process writes the tables
+    # two figure processes (none with --jobs 1), forked before the core starts its threads; they
+    # draw while this process writes the tables and the report
     with FigureRenderer(workers=min(2, args.jobs or os.cpu_count() or 1)) as renderer:
         t0 = time.perf_counter()
         study = factorial.run_factorial(bikes, design, (v_min, v_max),

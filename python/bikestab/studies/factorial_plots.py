@@ -83,8 +83,12 @@ def plot_ofat(ofat: pd.DataFrame, design: FactorialDesign, title: str = "") -> A
             # the nominal level: axvline's line without its autoscaling of the shared axes (54 panels)
             ax.plot([nominal, nominal], [0.0, 1.0], color="0.6", lw=0.7, ls=":", transform=ax.get_xaxis_transform(),
                     scalex=False, scaley=False)  # fmt: skip
-            for axis in (ax.xaxis, ax.yaxis):  # ax.grid and ax.tick_params in one call per axis
-                axis.set_tick_params(which="major", labelsize=7, gridOn=True, grid_alpha=0.25)
+            if r < len(indexes) - 1:
+                # an inner panel's x axis is not drawn: its unlabelled ticks at low, nominal and high
+                # lie on the panel's edges and under the nominal line (a quarter of the drawing time)
+                ax.xaxis.set_visible(False)
+            for axis in (ax.xaxis, ax.yaxis) if r == len(indexes) - 1 else (ax.yaxis,):
+                axis.set_tick_params(which="major", labelsize=7, gridOn=True, grid_alpha=0.25)  # grid, tick_params
             if c == 0:
                 ax.set_ylabel(f"{index}\n[{unit(index)}]", fontsize=8)
         bottom = axes[-1, c]

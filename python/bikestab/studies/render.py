@@ -2,10 +2,11 @@
 save matplotlib figures (matplotlib is not thread-safe, so processes, not threads).
 
 The workers are forked once (Linux), best before the Rust core starts its thread pool (the
-CLI creates the renderer before the first batch call), and import matplotlib at once, so
-that the import overlaps the computation. A worker only draws: it never calls the core, so
-no lock of the parent's other threads (the core's pool, OpenBLAS's, which re-arms itself
-with ``pthread_atfork``) is taken in the child. A job is a module-level function that
+CLI creates the renderer before the first batch call), after this process has imported
+pyplot and the figure modules: the workers inherit them instead of importing them twice
+more (about 0.5 s of CPU each, which slowed the computation beside them). A worker only
+draws: it never calls the core, so no lock of the parent's other threads (the core's pool,
+OpenBLAS's, which re-arms itself with ``pthread_atfork``) is taken in the child. A job is a module-level function that
 returns a figure, and its (picklable) arguments; the worker saves the figure and closes it.
 Without ``fork`` (Windows; macOS, where forking is unsafe) or with one worker, the renderer
 draws each figure in the calling process when it is submitted: the files are the same.
@@ -26,8 +27,7 @@ DPI = 120
 
 
 def _warm_up() -> None:
-    """A worker's start: import pyplot (Agg), scipy.special (the half-normal quantiles) and the
-    figure modules once."""
+    """Import pyplot (Agg), scipy.special (the half-normal quantiles) and the figure modules."""
     import scipy.special  # noqa: F401
 
     import bikestab.plots
@@ -83,10 +83,10 @@ class FigureRenderer:
             import warnings
             from concurrent.futures import ProcessPoolExecutor
 
+            _warm_up()  # before the fork: the workers share the imported modules
             sys.stdout.flush()  # a forked child must not write the parent's buffered output again
             sys.stderr.flush()
-            self._pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork"),
-                                             initializer=_warm_up)  # fmt: skip
+            self._pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork"))
             with warnings.catch_warnings():  # Python >= 3.12 warns of any other thread (OpenBLAS's): see above
                 warnings.filterwarnings("ignore", "This process .* is multi-threaded", DeprecationWarning)
                 self._pending.append(self._pool.submit(int))  # forks the workers now
