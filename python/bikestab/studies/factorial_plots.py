@@ -104,9 +104,29 @@ def plot_ofat(ofat: pd.DataFrame, design: FactorialDesign, title: str = "") -> A
         top.set_xticks([-1.0, 0.0, 1.0])
         top.tick_params(labelsize=7)
         top.set_xlabel(f"{f.name} coded", fontsize=7)
+    _row_ticks(axes)
     if title:
         fig.suptitle(f"{title}\n(dotted: nominal level; each row shares its axis)", fontsize=10)
     return fig
+
+
+def _row_ticks(axes: np.ndarray) -> None:
+    """Fix each row's y ticks to the ones drawn, and place the inner panels' (empty) y labels.
+
+    A row of shared panels asks its locator for ticks, which include one beyond each limit
+    that is never drawn; every panel builds a tick object for each (the drawing's largest
+    cost). The ticks inside the limits as a fixed locator draw the same figure with fewer
+    objects; an inner panel's y label is empty, so its position need not be computed from
+    its neighbours' tick labels at every draw."""
+    from matplotlib.ticker import FixedLocator
+
+    for row in axes:
+        lo, hi = sorted(row[0].get_ylim())
+        tol = 1e-10 * (hi - lo)  # the tolerance of matplotlib's own test for a tick in view
+        locs = [v for v in row[0].yaxis.get_major_locator()() if lo - tol <= v <= hi + tol]
+        row[0].yaxis.set_major_locator(FixedLocator(locs))  # shared by the row
+        for ax in row[1:]:
+            ax.yaxis.set_label_coords(-0.1, 0.5)
 
 
 def plot_half_normal(
