@@ -28,7 +28,7 @@ MODULES = (
     "limits", "arguments",
     "studies.batch", "studies.doe", "studies.factorial", "studies.grid",
     "studies.checkpoint", "studies.ebike", "studies.motorcycle",
-    "studies.figures", "studies.factorial_plots", "studies.factorial_report",
+    "studies.figures", "studies.factorial_plots", "studies.factorial_report", "studies.render",
     "studies.samples", "studies.sensitivity", "studies.sensitivity_spec",
     "studies.sensitivity_figures", "uncertainty", "uncertainty.propagate", "uncertainty.linear",
     "uncertainty.bands",

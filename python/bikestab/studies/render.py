@@ -104,6 +104,17 @@ class FigureRenderer:
             no lambda or closure).
         *args, **kwargs
             Its arguments (picklable).
+
+        Examples
+        --------
+        >>> import tempfile
+        >>> from bikestab.studies.factorial_plots import plot_correlations
+        >>> import pandas as pd
+        >>> corr = pd.DataFrame({"weave_area": [0.5, -0.2]}, index=["C_alpha", "k_beta"])
+        >>> with tempfile.TemporaryDirectory() as tmp, FigureRenderer(workers=2) as r:
+        ...     r.submit(Path(tmp) / "c.png", plot_correlations, corr, ["weave_area"], title="r")
+        ...     [p.name for p in r.wait()]
+        ['c.png']
         """
         if self._pool is None:
             self._pending.append(_render(path, build, args, kwargs))
@@ -122,13 +133,27 @@ class FigureRenderer:
         ------
         Exception
             Whatever a figure's ``build`` or ``savefig`` raised (the first, in order).
+
+        Examples
+        --------
+        >>> with FigureRenderer(workers=1) as r:
+        ...     r.wait()
+        []
         """
         done = [p if isinstance(p, Path) else p.result() for p in self._pending]
         self._pending = []
         return [p for p in done if isinstance(p, Path)]
 
     def close(self) -> None:
-        """Stop the workers (after the figures submitted are done)."""
+        """Stop the workers (after the figures submitted are done); ``with`` calls it on exit.
+
+        Examples
+        --------
+        >>> r = FigureRenderer(workers=2)
+        >>> r.close()
+        >>> r.workers in (0, 2)
+        True
+        """
         if self._pool is not None:
             self._pool.shutdown(wait=True)
             self._pool = None
