@@ -62,6 +62,7 @@ def _factorial(args: argparse.Namespace) -> int:
     out = Path(args.out)
     # two figure processes (none with --jobs 1), forked before the core starts its threads; they
     # draw while this process writes the tables and the report
+    t_start = time.perf_counter()
     with FigureRenderer(workers=min(2, args.jobs or os.cpu_count() or 1)) as renderer:
         t0 = time.perf_counter()
         study = factorial.run_factorial(bikes, design, (v_min, v_max),
@@ -81,7 +82,8 @@ def _factorial(args: argparse.Namespace) -> int:
         t4 = time.perf_counter()
     written += [*figures, report]
     m = study.meta
-    where = f"in {renderer.workers} processes beside the tables" if renderer.workers else "in this process"
+    where = (f"in {renderer.workers} processes beside the tables, started in {t0 - t_start:.2f} s before the compute"
+             if renderer.workers else "in this process")  # fmt: skip
     print(f"{len(bikes)} x {len(design.runs())} runs: compute {t1 - t0:.2f} s (indexes {m['seconds_runs']:.2f} s, "
           f"one-factor curves {m['seconds_ofat']:.2f} s, analysis {m['seconds_analysis']:.2f} s); "
           f"writing {t4 - t1:.2f} s (tables {t2 - t_submit:.2f} s, figures {t4 - t1:.2f} s, report {t3 - t2:.2f} s; "
