@@ -1,0 +1,85 @@
+"""CPU cost of the main job's figures, drawn in one process (issue 19, target 3).
+
+Run: ``python benches/study_figures.py [--repeat 3] [--calls] [--bikes benchmark,pista_rider]``.
+
+Computes the factorial study of ``bikestab study factorial`` once (the bundled Doria & Roa
+factors, 0-25 m/s), then calls ``bikestab.studies.factorial.write_figures`` ``--repeat``
+times into a temporary folder after one untimed call (imports, caches) and prints the
+CPU time of each figure (its build and ``savefig``, ``time.process_time``) and of the
+whole call, median and minimum over the repeats; ``--calls`` also counts the Python
+function calls of one call (``cProfile``), which the machine's load does not change. It
+uses only the public API, so ``PYTHONPATH=OTHER/python python benches/study_figures.py``
+times another version's figures the same way (the study's data are the same).
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import tempfile
+import time
+from importlib import resources
+from pathlib import Path
+
+
+def main(argv: list[str] | None = None) -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--repeat", type=int, default=3)
+    p.add_argument("--calls", action="store_true", help="count the Python calls of one call (cProfile)")
+    p.add_argument("--bikes", default="benchmark,pista_rider")
+    args = p.parse_args(argv)
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.figure
+
+    from bikestab.studies import factorial
+    from bikestab.studies.doe import FactorialDesign
+    from bikestab.vehicle import Vehicle
+
+    bikes = [Vehicle.load(b) for b in args.bikes.split(",")]
+    design = FactorialDesign.from_file(str(resources.files("bikestab") / "data" / "factors" / "doria2017.toml"))
+    study = factorial.run_factorial(bikes, design, (0.0, 25.0), model="extended")
+
+    per: dict[str, list[float]] = {}
+    mark = [0.0]
+    save = matplotlib.figure.Figure.savefig
+
+    def timed_save(self, fname, *a, **kw):  # the CPU since the previous figure: its build and savefig
+        out = save(self, fname, *a, **kw)
+        now = time.process_time()
+        per.setdefault(Path(fname).name, []).append(now - mark[0])
+        mark[0] = now
+        return out
+
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp)
+        factorial.write_figures(study, out, bikes, "extended")  # untimed: imports, font cache
+        matplotlib.figure.Figure.savefig = timed_save
+        totals = []
+        for _ in range(args.repeat):
+            mark[0] = c0 = time.process_time()
+            factorial.write_figures(study, out, bikes, "extended")
+            totals.append(time.process_time() - c0)
+        matplotlib.figure.Figure.savefig = save
+        calls = None
+        if args.calls:
+            import cProfile
+            import pstats
+
+            prof = cProfile.Profile()
+            prof.enable()
+            factorial.write_figures(study, out, bikes, "extended")
+            prof.disable()
+            calls = pstats.Stats(prof).total_calls
+    print(f"write_figures, {len(bikes)} bicycle(s), CPU [s] over {args.repeat} repeats (median, min):")
+    for name, v in per.items():
+        print(f"  {name:<32} {statistics.median(v):6.3f} {min(v):6.3f}")
+    print(f"  {'all figures':<32} {statistics.median(totals):6.3f} {min(totals):6.3f}")
+    if calls is not None:
+        print(f"  Python calls of one write_figures: {calls / 1e6:.2f} million")
+
+
+if __name__ == "__main__":
+    main()
