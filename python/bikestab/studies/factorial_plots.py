@@ -213,7 +213,7 @@ def plot_half_normal(
         ax.text(0.02, 0.97, f"PSE {lenth.pse:.3g}\nME {lenth.me:.3g}\nSME {lenth.sme:.3g}", transform=ax.transAxes,
                 va="top", fontsize=7, color="#D55E00")  # fmt: skip
     if title:
-        ax.set_title(title, fontsize=9)
+        ax.set_title(title, fontsize=9, y=1.0)  # where matplotlib puts it, without re-measuring the axis per draw
     return fig
 
 
@@ -310,7 +310,7 @@ def plot_correlations(corr: pd.DataFrame, indexes: list[str], title: str = "") -
         ax.axvline(0.0, color="0.4", lw=0.8)
         ax.set_xlim(-1, 1)
         ax.set_xlabel("Pearson r [-]")
-        ax.set_title(f"{index} [{unit(index)}]", fontsize=9)
+        ax.set_title(f"{index} [{unit(index)}]", fontsize=9, y=1.0)  # placed, not re-measured at each draw
     for ax in axes.ravel()[len(indexes):]:
         ax.set_visible(False)
     if title:
