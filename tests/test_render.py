@@ -58,3 +58,9 @@ def test_a_figures_error_reaches_the_caller(tmp_path):
         with pytest.raises(ValueError, match="bad value 1.5"):
             r.wait()
     assert (tmp_path / "ok.png").stat().st_size > 0 and not (tmp_path / "x.png").exists()
+
+
+@pytest.mark.parametrize("workers", [0, -1, 1.5, True, "2"])
+def test_workers_must_be_a_positive_integer(workers):
+    with pytest.raises(ValueError, match=f"workers must be an integer >= 1 .*got {workers!r}"):
+        FigureRenderer(workers=workers)

@@ -62,6 +62,11 @@ class FigureRenderer:
     workers : int
         The worker processes actually used (0: figures drawn in this process).
 
+    Raises
+    ------
+    ValueError
+        ``workers`` is not an integer >= 1.
+
     Examples
     --------
     >>> import tempfile
@@ -75,6 +80,8 @@ class FigureRenderer:
     """
 
     def __init__(self, workers: int = 2) -> None:
+        if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+            raise ValueError(f"workers must be an integer >= 1 (1: draw in this process), got {workers!r}")
         self._pool: Any = None
         self._pending: list[Any] = []
         self.workers = 0
