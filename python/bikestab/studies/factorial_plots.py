@@ -111,13 +111,16 @@ def plot_ofat(ofat: pd.DataFrame, design: FactorialDesign, title: str = "") -> A
 
 
 def _row_ticks(axes: np.ndarray) -> None:
-    """Fix each row's y ticks to the ones drawn, and place the inner panels' (empty) y labels.
+    """Fix each row's y ticks to the ones drawn; the inner panels get the row's grid lines
+    as one line collection instead of a y axis.
 
     A row of shared panels asks its locator for ticks, which include one beyond each limit
-    that is never drawn; every panel builds a tick object for each (the drawing's largest
-    cost). The ticks inside the limits as a fixed locator draw the same figure with fewer
-    objects; an inner panel's y label is empty, so its position need not be computed from
-    its neighbours' tick labels at every draw."""
+    that is never drawn; every panel builds a tick object (five artists) for each, which was
+    the drawing's largest cost. The ticks inside the limits become a fixed locator of the
+    row; an inner panel's y axis has no labels (the row shares the first panel's), so it is
+    not drawn: its grid lines, at the same heights in the same style, are one collection
+    (its unlabelled tick marks on the left edge go)."""
+    from matplotlib.collections import LineCollection
     from matplotlib.ticker import FixedLocator
 
     for row in axes:
@@ -125,8 +128,15 @@ def _row_ticks(axes: np.ndarray) -> None:
         tol = 1e-10 * (hi - lo)  # the tolerance of matplotlib's own test for a tick in view
         locs = [v for v in row[0].yaxis.get_major_locator()() if lo - tol <= v <= hi + tol]
         row[0].yaxis.set_major_locator(FixedLocator(locs))  # shared by the row
+        grid = row[0].yaxis.get_gridlines()[0] if row[0].yaxis.get_gridlines() else None
         for ax in row[1:]:
-            ax.yaxis.set_label_coords(-0.1, 0.5)
+            ax.yaxis.set_visible(False)
+            if grid is not None:
+                ax.add_collection(LineCollection([[(0.0, y), (1.0, y)] for y in locs],
+                                                 transform=ax.get_yaxis_transform(), colors=grid.get_color(),
+                                                 linewidths=grid.get_linewidth(), linestyles=grid.get_linestyle(),
+                                                 alpha=grid.get_alpha(), zorder=grid.get_zorder()),
+                                  autolim=False)  # fmt: skip
 
 
 def plot_half_normal(
