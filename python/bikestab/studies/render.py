@@ -14,6 +14,7 @@ draws each figure in the calling process when it is submitted: the files are the
 
 from __future__ import annotations
 
+import gc
 import os
 import sys
 from collections.abc import Callable
@@ -94,9 +95,15 @@ class FigureRenderer:
             sys.stdout.flush()  # a forked child must not write the parent's buffered output again
             sys.stderr.flush()
             self._pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork"))
-            with warnings.catch_warnings():  # Python >= 3.12 warns of any other thread (OpenBLAS's): see above
-                warnings.filterwarnings("ignore", "This process .* is multi-threaded", DeprecationWarning)
-                self._pending.append(self._pool.submit(int))  # forks the workers now
+            # the objects inherited stay out of the workers' garbage collections, which would
+            # otherwise walk (and so copy, page by page) the whole inherited heap
+            gc.freeze()
+            try:
+                with warnings.catch_warnings():  # Python >= 3.12 warns of any other thread (OpenBLAS's): see above
+                    warnings.filterwarnings("ignore", "This process .* is multi-threaded", DeprecationWarning)
+                    self._pending.append(self._pool.submit(int))  # forks the workers now
+            finally:
+                gc.unfreeze()  # this process collects as before
             self.workers = workers
 
     def submit(self, path: Path, build: Callable[..., Any], *args: Any, **kwargs: Any) -> None:
