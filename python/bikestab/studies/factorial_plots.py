@@ -16,7 +16,7 @@ from bikestab.quantities import unit
 from bikestab.studies.doe import FactorialDesign, Lenth
 from bikestab.style import SELF_STABLE, mode_style
 
-__all__ = ["INDEX_STYLES", "plot_correlations", "plot_half_normal", "plot_ofat"]
+__all__ = ["INDEX_STYLES", "plot_correlations", "plot_half_normal", "plot_half_normal_grid", "plot_ofat"]
 
 #: Index -> (colour, line style, axis): areas on the left axis [1/s x m/s], speeds on the right [m/s].
 INDEX_STYLES: dict[str, tuple[str, str, str]] = {
@@ -80,9 +80,15 @@ def plot_ofat(ofat: pd.DataFrame, design: FactorialDesign, title: str = "") -> A
             ax = axes[r, c]
             colour, ls, _ = INDEX_STYLES[index]
             ax.plot(x, d[index].to_numpy(dtype=float), color=colour, ls=ls, lw=1.5, gid=f"index:{index}")
-            ax.axvline(nominal, color="0.6", lw=0.7, ls=":")
-            ax.grid(alpha=0.25)
-            ax.tick_params(labelsize=7)
+            # the nominal level: axvline's line without its autoscaling of the shared axes (54 panels)
+            ax.plot([nominal, nominal], [0.0, 1.0], color="0.6", lw=0.7, ls=":", transform=ax.get_xaxis_transform(),
+                    scalex=False, scaley=False)  # fmt: skip
+            if r < len(indexes) - 1:
+                # an inner panel's x axis is not drawn: its unlabelled ticks at low, nominal and high
+                # lie on the panel's edges and under the nominal line (a quarter of the drawing time)
+                ax.xaxis.set_visible(False)
+            for axis in (ax.xaxis, ax.yaxis) if r == len(indexes) - 1 else (ax.yaxis,):
+                axis.set_tick_params(which="major", labelsize=7, gridOn=True, grid_alpha=0.25)  # grid, tick_params
             if c == 0:
                 ax.set_ylabel(f"{index}\n[{unit(index)}]", fontsize=8)
         bottom = axes[-1, c]
@@ -98,9 +104,39 @@ def plot_ofat(ofat: pd.DataFrame, design: FactorialDesign, title: str = "") -> A
         top.set_xticks([-1.0, 0.0, 1.0])
         top.tick_params(labelsize=7)
         top.set_xlabel(f"{f.name} coded", fontsize=7)
+    _row_ticks(axes)
     if title:
         fig.suptitle(f"{title}\n(dotted: nominal level; each row shares its axis)", fontsize=10)
     return fig
+
+
+def _row_ticks(axes: np.ndarray) -> None:
+    """Fix each row's y ticks to the ones drawn; the inner panels get the row's grid lines
+    as one line collection instead of a y axis.
+
+    A row of shared panels asks its locator for ticks, which include one beyond each limit
+    that is never drawn; every panel builds a tick object (five artists) for each, which was
+    the drawing's largest cost. The ticks inside the limits become a fixed locator of the
+    row; an inner panel's y axis has no labels (the row shares the first panel's), so it is
+    not drawn: its grid lines, at the same heights in the same style, are one collection
+    (its unlabelled tick marks on the left edge go)."""
+    from matplotlib.collections import LineCollection
+    from matplotlib.ticker import FixedLocator
+
+    for row in axes:
+        lo, hi = sorted(row[0].get_ylim())
+        tol = 1e-10 * (hi - lo)  # the tolerance of matplotlib's own test for a tick in view
+        locs = [v for v in row[0].yaxis.get_major_locator()() if lo - tol <= v <= hi + tol]
+        row[0].yaxis.set_major_locator(FixedLocator(locs))  # shared by the row
+        grid = row[0].yaxis.get_gridlines()[0] if row[0].yaxis.get_gridlines() else None
+        for ax in row[1:]:
+            ax.yaxis.set_visible(False)
+            if grid is not None:
+                ax.add_collection(LineCollection([[(0.0, y), (1.0, y)] for y in locs],
+                                                 transform=ax.get_yaxis_transform(), colors=grid.get_color(),
+                                                 linewidths=grid.get_linewidth(), linestyles=grid.get_linestyle(),
+                                                 alpha=grid.get_alpha(), zorder=grid.get_zorder()),
+                                  autolim=False)  # fmt: skip
 
 
 def plot_half_normal(
@@ -150,12 +186,12 @@ def plot_half_normal(
     ([0.09, 0.272], 10.0)
     >>> import matplotlib.pyplot as plt; plt.close(fig)
     """
-    from scipy.stats import norm
+    from scipy.special import ndtri  # scipy.stats.norm.ppf's function, without importing scipy.stats
 
     plt = _pyplot()
     a = effects.abs().sort_values()
     m = len(a)
-    q = norm.ppf(0.5 + 0.5 * (np.arange(1, m + 1) - 0.5) / m)
+    q = ndtri(0.5 + 0.5 * (np.arange(1, m + 1) - 0.5) / m)
     own = ax is None
     if own:
         fig, ax = plt.subplots(figsize=(7.5, 4.5), layout="constrained")
@@ -171,8 +207,12 @@ def plot_half_normal(
     big = [t for t in a.index[::-1] if a[t] > lenth.me][:label_top]
     for n, t in enumerate(big):  # labels in a column, each with a leader to its point
         i = list(a.index).index(t)
+        # the leader leaves the label's end nearer its point (no clipping of the line to the
+        # label's box at every draw: that cost more than the rest of the labels)
+        side = 1.0 if q[i] / (1.05 * q[-1]) >= 0.62 else 0.0
+        leader = {"arrowstyle": "-", "lw": 0.5, "color": "0.5", "relpos": (side, 0.5), "patchA": None, "shrinkA": 3}
         ax.annotate(t, (q[i], a[t]), xytext=(0.62, 0.9 - 0.1 * n), textcoords="axes fraction", ha="right",
-                    va="center", fontsize=7, arrowprops={"arrowstyle": "-", "lw": 0.5, "color": "0.5"})  # fmt: skip
+                    va="center", fontsize=7, arrowprops=leader)  # fmt: skip
     ax.set_xlabel("half-normal quantile [-]")
     ax.set_ylabel(f"|effect| [{unit}]")
     ax.set_xlim(0.0, q[-1] * 1.05)
@@ -183,7 +223,58 @@ def plot_half_normal(
         ax.text(0.02, 0.97, f"PSE {lenth.pse:.3g}\nME {lenth.me:.3g}\nSME {lenth.sme:.3g}", transform=ax.transAxes,
                 va="top", fontsize=7, color="#D55E00")  # fmt: skip
     if title:
-        ax.set_title(title, fontsize=9)
+        ax.set_title(title, fontsize=9, y=1.0)  # where matplotlib puts it, without re-measuring the axis per draw
+    return fig
+
+
+def plot_half_normal_grid(effects: pd.DataFrame, indexes: list[str], title: str = "") -> Any:
+    """Half-normal plots of the effects of several indexes, one panel each (3 per row).
+
+    Each panel is :func:`plot_half_normal` of one index's effects with Lenth's margins
+    (:func:`bikestab.studies.doe.lenth`), the main effects filled and the index's unit on
+    the y axis. The margins are fixed (no constrained layout: solving it drew every panel
+    twice and cost as much as the drawing).
+
+    Parameters
+    ----------
+    effects : pandas.DataFrame
+        ``FactorialAnalysis.effects``: one row per term, an ``order`` column (1: main
+        effect) and one column per index [the index's unit].
+    indexes : list of str
+        The indexes to show, in panel order.
+    title : str, default ""
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        ``ceil(len(indexes) / 3) x 3`` panels, ``|effect|`` against the half-normal quantile.
+
+    Examples
+    --------
+    >>> e = pd.DataFrame({"order": [1, 1, 2], "weave_speed": [0.4, -0.1, 0.02]}, index=["A", "B", "A:B"])
+    >>> fig = plot_half_normal_grid(e, ["weave_speed"])
+    >>> fig.axes[0].get_title(), fig.axes[0].get_ylabel()
+    ('weave_speed', '|effect| [m/s]')
+    >>> import matplotlib.pyplot as plt; plt.close(fig)
+    """
+    from bikestab.studies.doe import lenth
+
+    plt = _pyplot()
+    cols = min(3, len(indexes))
+    rows = int(np.ceil(len(indexes) / cols))
+    fig, axes = plt.subplots(rows, cols, figsize=(14, 3.75 * rows), squeeze=False)
+    top = 1.0 - 0.6 / (3.75 * rows)  # room for the suptitle
+    fig.subplots_adjust(left=0.045, right=0.99, bottom=0.6 / (3.75 * rows), top=top, wspace=0.2,
+                        hspace=0.35)  # fmt: skip
+    main = set(effects.index[effects["order"] == 1])
+    for ax, index in zip(axes.ravel(), indexes, strict=False):
+        e = effects[index].dropna()
+        plot_half_normal(e, lenth(e.to_numpy()), title=index, ax=ax, main_terms=main, unit=unit(index))
+    for ax in axes.ravel()[len(indexes):]:
+        ax.set_visible(False)
+    if title:
+        fig.suptitle(title, y=1.0 - 0.12 / (3.75 * rows), va="top")
     return fig
 
 
@@ -215,8 +306,13 @@ def plot_correlations(corr: pd.DataFrame, indexes: list[str], title: str = "") -
     plt = _pyplot()
     cols = min(3, len(indexes))
     rows = int(np.ceil(len(indexes) / cols))
-    fig, axes = plt.subplots(rows, cols, figsize=(4 * cols, 3.1 * rows + 0.6), sharey=True, squeeze=False,
-                             layout="constrained")  # fmt: skip
+    height = 3.1 * rows + 0.6
+    fig, axes = plt.subplots(rows, cols, figsize=(4 * cols, height), sharey=True, squeeze=False)
+    # fixed margins (a constrained layout drew the figure twice): the left one fits the longest
+    # factor name (about 0.085 in per character at 10 pt)
+    left = (0.3 + 0.085 * max((len(str(n)) for n in corr.index), default=1)) / (4 * cols)
+    fig.subplots_adjust(left=left, right=0.985, bottom=0.55 / height, top=1.0 - (0.65 if title else 0.35) / height,
+                        wspace=0.2, hspace=0.4)  # fmt: skip
     for ax, index in zip(axes.ravel(), indexes, strict=False):
         r = corr[index].fillna(0.0)
         colour = INDEX_STYLES.get(index, ("0.3",))[0]
@@ -224,7 +320,7 @@ def plot_correlations(corr: pd.DataFrame, indexes: list[str], title: str = "") -
         ax.axvline(0.0, color="0.4", lw=0.8)
         ax.set_xlim(-1, 1)
         ax.set_xlabel("Pearson r [-]")
-        ax.set_title(f"{index} [{unit(index)}]", fontsize=9)
+        ax.set_title(f"{index} [{unit(index)}]", fontsize=9, y=1.0)  # placed, not re-measured at each draw
     for ax in axes.ravel()[len(indexes):]:
         ax.set_visible(False)
     if title:
