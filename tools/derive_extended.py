@@ -88,6 +88,10 @@ inertia dyadics, linearized exactly about upright straight running at speed v):
   the pitch constraint contributes (this gives the benchmark's K0). The loads'
   generalized forces are linearized the same way (the products with the load vanish
   except the zeroth-order partial velocity; the script computes it, it does not assume it).
+Aerodynamic loads (drag of body and windshield, lift, pitching moment, drive thrust) do
+not vanish in the reference motion; tools/derive_aero.py derives them on these
+kinematics, by the same linearization, into separate matrices (aero_generated.rs) that
+add v C1a and v^2 K2a to the equations below; main() runs it.
 Result, for the speeds u = [v_y, r, phidot, deltadot, betadot] and q = [phi, delta, beta]:
   M du/dt + v C1 u + (g K0 + v^2 K2) q = B [Fy_r, Fy_f, Mz_r, Mz_f, Mx_r, Mx_f, T_delta, T_beta]
   s = (S0 + v S1) u + (Q0 + v Q1) q,   g = G q,   dq/dt = [phidot, deltadot, betadot].
@@ -594,6 +598,10 @@ def main() -> None:
     OUT.write_text(src)
     subprocess.run(["rustfmt", "--edition", "2021", str(OUT)], check=True)
     log(f"wrote {OUT.relative_to(ROOT)}")
+    sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+    import derive_aero  # the aerodynamic loads, on this module's kinematics
+
+    derive_aero.main(sys.modules[__name__], check="--check" in sys.argv)
 
 
 if __name__ == "__main__":

@@ -40,6 +40,9 @@ use crate::extended_generated::{mechanics, Mechanics};
 use crate::model::StateSpace;
 use crate::params::{Bicycle, Compliance, Tyre};
 
+pub mod aero;
+use aero::Aero;
+
 /// SHA-256 of `tools/derive_extended.py`, the derivation that generated the mechanics.
 pub use crate::extended_generated::SCRIPT_SHA256 as DERIVATION_SHA256;
 
@@ -79,6 +82,10 @@ pub struct Extended {
     minv: DMatrix<f64>,
     /// The mechanics without tyre, damper and twist loads (see [`LoadSplit`]).
     split: LoadSplit,
+    /// The aerodynamics, if any ([`Extended::with_aero`]).
+    aero: Option<Aero>,
+    /// Speed at which a normal load reaches zero (infinity without aerodynamics).
+    speed_limit: f64,
 }
 
 /// The state matrix split into mechanics and loads: `A(v) = A_m(v) + Bl Lx`.
@@ -89,6 +96,9 @@ pub struct Extended {
 /// loads into the speed equations; `Lx` (8 x n) is the linear load law of the module
 /// documentation, `f = Lx x`. A saturating tyre replaces the `Fy` and `Mz` rows of `Lx x`
 /// by nonlinear functions of the same normalised quantities (see `crate::sim`).
+/// With aerodynamics ([`Extended::with_aero`]) `Lx` and `fz` are those of the static
+/// loads (v = 0) and `A2` holds the load transfer `Bl Lx2` besides the mechanics, so the
+/// saturation of a simulated tyre is applied to its static-load part only.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LoadSplit {
     /// Number of states n.
@@ -143,6 +153,40 @@ impl Extended {
         let h_beta = compliance.map_or(0.0, |k| k.h_beta);
         let mech = mechanics(bike, h_beta);
         Self::assemble(bike, &mech, front, rear, compliance, c_delta)
+    }
+
+    /// As [`Extended::new`], with aerodynamics and load transfer ([`aero`]): `None` gives
+    /// exactly [`Extended::new`]'s model. With `Some`, `A1` gains `-M^-1 C1a`, `A2` gains
+    /// `-M^-1 K2a` and the load transfer `Bl Lx2` (`A0` is unchanged), valid for
+    /// `0 < v <` [`Extended::speed_limit`].
+    pub fn with_aero(
+        bike: &Bicycle,
+        front: &Tyre,
+        rear: &Tyre,
+        compliance: Option<&Compliance>,
+        c_delta: f64,
+        aero: Option<&Aero>,
+    ) -> Result<Self> {
+        if let Some(a) = aero {
+            a.validate()?;
+        }
+        let mut model = Self::new(bike, front, rear, compliance, c_delta)?;
+        if let Some(a) = aero {
+            let h_beta = compliance.map_or(0.0, |k| k.h_beta);
+            aero::apply(&mut model, bike, h_beta, a);
+        }
+        Ok(model)
+    }
+
+    /// The aerodynamics of the model, if any.
+    pub fn aero(&self) -> Option<&Aero> {
+        self.aero.as_ref()
+    }
+
+    /// The speed \[m/s\] at which a normal load reaches zero through the aerodynamic load
+    /// transfer ([`Aero::speed_limit`]); infinity without aerodynamics.
+    pub fn speed_limit(&self) -> f64 {
+        self.speed_limit
     }
 
     fn assemble(
@@ -272,6 +316,8 @@ impl Extended {
                 lx: row_major(&lx),
                 fz: [fz_r, fz_f],
             },
+            aero: None,
+            speed_limit: f64::INFINITY,
         };
         if out
             .a0
@@ -346,8 +392,10 @@ impl Extended {
 
     /// The coefficients `(A0, A1, A2)` of `A(v) = A0 + v A1 + v^2 A2`, row-major.
     ///
-    /// `A2` is zero for this model (the mechanics have no `v^2` stiffness once `v_y` and
-    /// `r` are speeds); it is kept so that every model has the same polynomial form.
+    /// `A2` is zero for this model without aerodynamics (the mechanics have no `v^2`
+    /// stiffness once `v_y` and `r` are speeds); it is kept so that every model has the
+    /// same polynomial form. With aerodynamics it holds the drag stiffness and the load
+    /// transfer ([`Extended::with_aero`]).
     pub fn polynomial(&self) -> (&[f64], &[f64], &[f64]) {
         (&self.a0, &self.a1, &self.a2)
     }

@@ -34,6 +34,7 @@
 // Index loops mirror the matrix formulas they implement.
 #![allow(clippy::needless_range_loop)]
 
+mod aero_generated;
 pub mod brent;
 pub mod checks;
 pub mod critical;
@@ -55,6 +56,7 @@ pub mod study;
 pub mod whipple;
 
 pub use error::{BikestabError, Result};
+pub use extended::aero::Aero;
 pub use extended::Extended;
 pub use model::StateSpace;
 pub use params::{Bicycle, Compliance, Tyre};

@@ -1,0 +1,231 @@
+//! Aerodynamics and load transfer of the extended model.
+//!
+//! Loads (derived and cross-checked in `tools/derive_aero.py`; benchmark axes, x forward,
+//! z down, origin at the rear contact; `k = rho Cd A / 2`):
+//!
+//! ```text
+//! body drag        F_a = -k_a |V_a| V_a  at A = (x, 0, z) on the rear frame B
+//! windshield drag  F_w = -k_w |V_w| V_w  at W = (windshield_x, 0, windshield_z), fixed in
+//!                                         the front frame H (it turns with the fork)
+//! lift             L = rho C_L A v^2 / 2, up, at A
+//! pitching moment  M_p = rho C_M A l v^2 / 2 about B.y on B, positive nose up
+//! drive thrust     T0 = (k_a + k_w) v^2 at the rear contact (rear-wheel drive torque rR T0)
+//! ```
+//!
+//! `V` is the velocity of the point relative to still air. Linearized about upright
+//! running at `v > 0` they add `v C1a u + v^2 K2a q` to the mechanics
+//! `M du/dt + v C1 u + (g K0 + v^2 K2) q = B f` (generated in `aero_generated.rs`).
+//!
+//! Load transfer: the steady normal loads from the pitch balance about the rear contact
+//! (weight `m g` at the mass centre `x_G`; drags at their heights `h = -z` with the thrust
+//! at the ground; lift at `x`; pitching moment):
+//!
+//! ```text
+//! Fz_f(v) = Fz_f0 - v^2 (k_a h_a + k_w h_w + k_l x + c_m) / w
+//! Fz_r(v) = Fz_r0 - v^2 k_l - (Fz_f(v) - Fz_f0)
+//! ```
+//!
+//! (`Fz0` = [`Bicycle::static_loads`], `k_l = rho C_L A / 2`, `c_m = rho C_M A l / 2`).
+//! The tyre forces, per unit load, scale with them, so the tyre rows of the load law
+//! become `Lx (Fz0 + v^2 Fz2) / Fz0` and `A2` gains `Bl Lx2`.
+
+use crate::aero_generated::aero_mechanics;
+use crate::error::{BikestabError, Result};
+use crate::params::Bicycle;
+
+use super::{Extended, FY, MX, MZ, N_LOADS};
+
+/// Aerodynamic parameters of a vehicle (SI units, benchmark axes: x forward, z down,
+/// origin at the rear contact point, upright).
+///
+/// See the module documentation for the loads and the load transfer they give.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[allow(non_snake_case)]
+pub struct Aero {
+    /// Air density `rho` \[kg/m^3\], > 0 (ISA sea level: 1.225).
+    pub rho: f64,
+    /// Body drag area `Cd A` \[m^2\], >= 0 (acts on the rear frame).
+    pub cd_area: f64,
+    /// Body centre of pressure, x \[m\].
+    pub x: f64,
+    /// Body centre of pressure, z \[m\] (negative: above the ground).
+    pub z: f64,
+    /// Windshield drag area `Cd A` \[m^2\], >= 0 (acts on the front frame).
+    pub windshield_cd_area: f64,
+    /// Windshield centre of pressure, x \[m\], upright.
+    pub windshield_x: f64,
+    /// Windshield centre of pressure, z \[m\], upright.
+    pub windshield_z: f64,
+    /// Lift area `C_L A` \[m^2\] (positive: lift up), at the body centre of pressure.
+    pub cl_area: f64,
+    /// Pitching-moment volume `C_M A l` \[m^3\] (positive: nose up), on the rear frame.
+    pub cm_volume: f64,
+}
+
+/// The loads' coefficients as the generated code names them (`k = rho Cd A / 2`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct AeroLoads {
+    pub k_a: f64,
+    pub x_a: f64,
+    pub z_a: f64,
+    pub k_w: f64,
+    pub x_w: f64,
+    pub z_w: f64,
+    pub k_l: f64,
+    pub c_m: f64,
+}
+
+/// Largest magnitude accepted for any aerodynamic parameter.
+const MAX: f64 = 1e6;
+
+impl Aero {
+    /// Validate: every field finite and of magnitude <= 1e6; `rho > 0`; drag areas >= 0.
+    /// Errors name the field (`aero.NAME`).
+    pub fn validate(&self) -> Result<()> {
+        let fields = [
+            ("rho", self.rho),
+            ("cd_area", self.cd_area),
+            ("x", self.x),
+            ("z", self.z),
+            ("windshield_cd_area", self.windshield_cd_area),
+            ("windshield_x", self.windshield_x),
+            ("windshield_z", self.windshield_z),
+            ("cl_area", self.cl_area),
+            ("cm_volume", self.cm_volume),
+        ];
+        for (name, value) in fields {
+            if !(value.is_finite() && value.abs() <= MAX) {
+                return Err(BikestabError::invalid(
+                    format!("aero.{name}"),
+                    value,
+                    "must be finite, of magnitude <= 1e6",
+                ));
+            }
+        }
+        if self.rho <= 0.0 {
+            return Err(BikestabError::invalid(
+                "aero.rho",
+                self.rho,
+                "air density must be > 0 kg/m^3",
+            ));
+        }
+        for (name, value) in [
+            ("cd_area", self.cd_area),
+            ("windshield_cd_area", self.windshield_cd_area),
+        ] {
+            if value < 0.0 {
+                return Err(BikestabError::invalid(
+                    format!("aero.{name}"),
+                    value,
+                    "a drag area must be >= 0 m^2",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    pub(crate) fn loads(&self) -> AeroLoads {
+        let q = 0.5 * self.rho;
+        AeroLoads {
+            k_a: q * self.cd_area,
+            x_a: self.x,
+            z_a: self.z,
+            k_w: q * self.windshield_cd_area,
+            x_w: self.windshield_x,
+            z_w: self.windshield_z,
+            k_l: q * self.cl_area,
+            c_m: q * self.cm_volume,
+        }
+    }
+
+    /// `(Fz0, Fz2)`: the steady normal loads `[rear, front]` \[N\] are `Fz0 + v^2 Fz2`
+    /// (pitch balance about the rear contact, module documentation).
+    pub fn load_coefficients(&self, bike: &Bicycle) -> ([f64; 2], [f64; 2]) {
+        let (r0, f0) = bike.static_loads();
+        let a = self.loads();
+        let f2 = -(a.k_a * -a.z_a + a.k_w * -a.z_w + a.k_l * a.x_a + a.c_m) / bike.w;
+        ([r0, f0], [-a.k_l - f2, f2])
+    }
+
+    /// The lowest speed `v > 0` \[m/s\] at which a normal load reaches zero (infinity if
+    /// none does): above it the tyre forces would change sign.
+    pub fn speed_limit(&self, bike: &Bicycle) -> f64 {
+        let (f0, f2) = self.load_coefficients(bike);
+        (0..2)
+            .filter(|&t| f2[t] < 0.0)
+            .map(|t| (f0[t] / -f2[t]).sqrt())
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The steady normal loads `[Fz_r, Fz_f]` \[N\] at speed `v` \[m/s\]; an error when
+    /// either is <= 0 (the tyre law, per unit load, has no meaning there).
+    pub fn normal_loads(&self, bike: &Bicycle, v: f64) -> Result<[f64; 2]> {
+        let (f0, f2) = self.load_coefficients(bike);
+        let fz = [f0[0] + v * v * f2[0], f0[1] + v * v * f2[1]];
+        if fz.iter().all(|&f| f > 0.0) {
+            Ok(fz)
+        } else {
+            Err(BikestabError::invalid(
+                "speed",
+                v,
+                format!(
+                    "the aerodynamic load transfer leaves a normal load <= 0 (Fz_r = {:.6} N, \
+                     Fz_f = {:.6} N); speeds must be below {:.6} m/s",
+                    fz[0],
+                    fz[1],
+                    self.speed_limit(bike)
+                ),
+            ))
+        }
+    }
+}
+
+/// Add the aerodynamic damping `v C1a`, stiffness `v^2 K2a` and the load transfer
+/// `v^2 Bl Lx2` to a built model (A0 untouched; without aero this is never called).
+pub(super) fn apply(model: &mut Extended, bike: &Bicycle, h_beta: f64, aero: &Aero) {
+    let mech = aero_mechanics(bike, h_beta, &aero.loads());
+    let n = model.n;
+    let qi: &[usize] = if model.rigid { &[0, 1] } else { &[0, 1, 2] };
+    let ui: &[usize] = if model.rigid {
+        &[0, 1, 2, 3]
+    } else {
+        &[0, 1, 2, 3, 4]
+    };
+    let (nq, nu) = (qi.len(), ui.len());
+    let minv = &model.minv;
+    for i in 0..nu {
+        for k in 0..nu {
+            let s: f64 = (0..nu)
+                .map(|l| minv[(i, l)] * mech.c1[ui[l] * 5 + ui[k]])
+                .sum();
+            model.a1[(nq + i) * n + nq + k] -= s;
+        }
+        for (j, &q) in qi.iter().enumerate() {
+            let s: f64 = (0..nu).map(|l| minv[(i, l)] * mech.k2[ui[l] * 3 + q]).sum();
+            model.a2[(nq + i) * n + j] -= s;
+        }
+    }
+    // load transfer: the tyre rows of Lx scale with the normal load of their tyre
+    let (f0, f2) = aero.load_coefficients(bike);
+    let mut ratio = [0.0; N_LOADS];
+    for t in 0..2 {
+        for row in [FY + t, MZ + t, MX + t] {
+            ratio[row] = f2[t] / f0[t];
+        }
+    }
+    let split = &model.split;
+    for i in 0..n {
+        for j in 0..n {
+            let s: f64 = (0..N_LOADS)
+                .map(|k| split.bl[i * N_LOADS + k] * ratio[k] * split.lx[k * n + j])
+                .sum();
+            model.a2[i * n + j] += s;
+        }
+    }
+    model.aero = Some(*aero);
+    model.speed_limit = aero.speed_limit(bike);
+}
+
+#[cfg(test)]
+#[path = "aero_tests.rs"]
+mod tests;
