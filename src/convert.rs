@@ -8,7 +8,7 @@
 use bikecore::model::StateSpace;
 use bikecore::study::ModelKind;
 use bikecore::whipple::Canonical;
-use bikecore::{Bicycle, BikestabError, Compliance, Extended, Tyre};
+use bikecore::{Aero, Bicycle, BikestabError, Compliance, Extended, Tyre};
 use numpy::ndarray::{Array2, ArrayView2};
 use numpy::{PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::{PyKeyError, PyTypeError};
@@ -66,6 +66,59 @@ pub fn extended_model(
     let rear = Tyre::from_slice(rear).map_err(|e| e.prefixed("rear tyre"))?;
     let comp = compliance.map(Compliance::from_slice).transpose()?;
     Extended::new(bike, &front, &rear, comp.as_ref(), c_delta)
+}
+
+/// As [`extended_model`], with optional aerodynamics ([`Extended::with_aero`]).
+pub fn extended_model_aero(
+    bike: &Bicycle,
+    front: &[f64],
+    rear: &[f64],
+    compliance: Option<&[f64]>,
+    c_delta: f64,
+    aero: Option<&Aero>,
+) -> bikecore::Result<Extended> {
+    let front = Tyre::from_slice(front).map_err(|e| e.prefixed("front tyre"))?;
+    let rear = Tyre::from_slice(rear).map_err(|e| e.prefixed("rear tyre"))?;
+    let comp = compliance.map(Compliance::from_slice).transpose()?;
+    Extended::with_aero(bike, &front, &rear, comp.as_ref(), c_delta, aero)
+}
+
+/// The names of the aerodynamic values in the order [`aero_row`] reads them.
+pub const AERO_NAMES: [&str; 9] = [
+    "rho",
+    "cd_area",
+    "x",
+    "z",
+    "windshield_cd_area",
+    "windshield_x",
+    "windshield_z",
+    "cl_area",
+    "cm_volume",
+];
+
+/// An [`Aero`] from its 9 values in the order [`AERO_NAMES`] (validated by the model).
+pub fn aero_row(row: &[f64]) -> bikecore::Result<Aero> {
+    match *row {
+        [rho, cd_area, x, z, windshield_cd_area, windshield_x, windshield_z, cl_area, cm_volume] => {
+            Ok(Aero {
+                rho,
+                cd_area,
+                x,
+                z,
+                windshield_cd_area,
+                windshield_x,
+                windshield_z,
+                cl_area,
+                cm_volume,
+            })
+        }
+        _ => Err(BikestabError::Shape(format!(
+            "aero needs {} values ({}), got {}",
+            AERO_NAMES.len(),
+            AERO_NAMES.join(", "),
+            row.len()
+        ))),
+    }
 }
 
 /// The single element of a batch that must hold exactly one (`what` names it in the error).

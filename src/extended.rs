@@ -3,7 +3,7 @@
 //! and the batched eigenvalues of stacked parameter sets ([`ParameterSets`]).
 
 use crate::boundary::{attached, detached};
-use crate::convert::{extended_model, ParameterSets};
+use crate::convert::ParameterSets;
 use crate::modes::PyStateSpace;
 use bikecore::eig::state_space_eigenvalues_batch;
 use bikecore::model::StateSpace;
@@ -63,21 +63,47 @@ pub struct PyExtendedModel {
 #[pymethods]
 impl PyExtendedModel {
     #[new]
-    #[pyo3(signature = (bike, front, rear, compliance, c_delta))]
+    #[pyo3(signature = (bike, front, rear, compliance, c_delta, aero=None))]
     fn new(
         bike: PyReadonlyArray1<'_, f64>,
         front: PyReadonlyArray1<'_, f64>,
         rear: PyReadonlyArray1<'_, f64>,
         compliance: Option<PyReadonlyArray1<'_, f64>>,
         c_delta: f64,
+        aero: Option<PyReadonlyArray1<'_, f64>>,
     ) -> PyResult<Self> {
         let vec = |a: &PyReadonlyArray1<'_, f64>| a.as_array().to_vec();
         let (bike, front, rear) = (vec(&bike), vec(&front), vec(&rear));
         let compliance = compliance.as_ref().map(vec);
+        let aero = aero.as_ref().map(vec);
         attached(|| {
             let b = crate::convert::bicycle_row(&bike)?;
-            let inner = extended_model(&b, &front, &rear, compliance.as_deref(), c_delta)?;
+            let a = aero.as_deref().map(crate::convert::aero_row).transpose()?;
+            let inner = crate::convert::extended_model_aero(
+                &b,
+                &front,
+                &rear,
+                compliance.as_deref(),
+                c_delta,
+                a.as_ref(),
+            )?;
             Ok(Self { inner })
+        })
+    }
+
+    /// Speed [m/s] at which a normal load reaches zero (aerodynamic load transfer);
+    /// infinity without aerodynamics.
+    #[getter]
+    fn speed_limit(&self) -> f64 {
+        self.inner.speed_limit()
+    }
+
+    /// Steady normal loads `[Fz_r, Fz_f]` [N] at a speed (static without aerodynamics);
+    /// ValueError when one is <= 0.
+    fn normal_loads(&self, v: f64) -> PyResult<(f64, f64)> {
+        attached(|| {
+            let [r, f] = self.inner.normal_loads(v)?;
+            Ok((r, f))
         })
     }
 
@@ -231,8 +257,22 @@ fn extended_eigenvalues<'py>(
     Ok(eigenvalues_of(py, ss, v, threads)?.into_pyarray(py))
 }
 
+/// Names of the aerodynamic values, in the order `ExtendedModel(..., aero=...)` reads them.
+#[pyfunction]
+fn aero_names() -> Vec<&'static str> {
+    crate::convert::AERO_NAMES.to_vec()
+}
+
+/// Validate aerodynamic values (order `aero_names()`); ValueError naming the field.
+#[pyfunction]
+fn validate_aero(values: Vec<f64>) -> PyResult<()> {
+    attached(|| crate::convert::aero_row(&values)?.validate())
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyExtendedModel>()?;
+    m.add_function(wrap_pyfunction!(aero_names, m)?)?;
+    m.add_function(wrap_pyfunction!(validate_aero, m)?)?;
     m.add_function(wrap_pyfunction!(extended_state_names, m)?)?;
     m.add_function(wrap_pyfunction!(extended_eigenvalues, m)?)?;
     Ok(())

@@ -25,7 +25,7 @@ import bikestab
 MODULES = (
     "bicycle", "whipple", "tyres", "speeds", "modes", "sim", "disturbance", "extended", "plots", "vehicle", "kinds",
     "tables", "loading", "calspan", "errors", "style", "free_modes", "quantities", "rider", "geometry", "comparison",
-    "limits", "arguments",
+    "limits", "arguments", "aero",
     "studies.batch", "studies.doe", "studies.factorial", "studies.grid",
     "studies.checkpoint", "studies.ebike", "studies.motorcycle",
     "studies.figures", "studies.factorial_plots", "studies.factorial_report",

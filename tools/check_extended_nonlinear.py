@@ -4,6 +4,7 @@
 Run (from the repository root; needs numpy; a few minutes)::
 
     python3 tools/check_extended_nonlinear.py
+    python3 tools/check_extended_nonlinear.py --aero   # with the aerodynamic loads too
 
 Route: the *nonlinear* equations of motion with sympy.physics.mechanics.KanesMethod
 (its own partial velocities, accelerations from time derivatives of the orientation
@@ -21,6 +22,12 @@ It compares du/dt = A_q q + A_u u + B_f f of the independent speeds
 u = [v_y, r, phidot, deltadot, betadot] with Minv (-g K0 q - v C1 u + B f) of the
 generated mechanics, and the linearized sliding velocities and camber angles (dependent
 speeds and pitch eliminated through the linearized constraints), at three speeds.
+
+With ``--aero`` the loads of tools/derive_aero.py are added in their nonlinear form (drag
+-k |V| V at the body and windshield centres of pressure with V the points' velocities in
+the ground frame from sympy's v2pt_theory, lift, a pitching moment on B, the thrust on the
+rear wheel's material contact point and the drive torque between B and R) at AERO below,
+and du/dt is compared with Minv (-g K0 q - v (C1 + C1a) u - v^2 K2a q + B f).
 """
 
 from __future__ import annotations
@@ -43,11 +50,14 @@ BENCH = dict(w=1.02, c=0.08, lam=math.pi / 10, g=9.81, rR=0.3, mR=2.0, IRxx=0.06
              IHxz=-0.00756, rF=0.35, mF=3.0, IFxx=0.1405, IFyy=0.28, h_beta=0.32)
 
 
+AERO = dict(k_a=0.4, x_a=0.5, z_a=-0.8, k_w=0.15, x_w=1.25, z_w=-1.05, k_l=0.07, c_m=0.3)
+
+
 def log(msg):
     print(f"[{time.time() - T0:7.1f} s] {msg}", flush=True)
 
 
-def nonlinear_linearized():
+def nonlinear_linearized(aero=False):
     p = {k: sm.Float(x) for k, x in BENCH.items()}
     lam, hb = p["lam"], p["h_beta"]
     v = sm.Symbol("v")
@@ -122,6 +132,20 @@ def nonlinear_linearized():
         (H, Tdel * steer), (B, -Tdel * steer),
         (T, Tbet * twist), (H, -Tbet * twist),
     ]
+    if aero:
+        a = {k: sm.Float(x) for k, x in AERO.items()}
+        Ap = Ro.locatenew("Ap", a["x_a"] * B.x + (a["z_a"] + p["rR"]) * B.z)
+        Ap.v2pt_theory(Ro, N, B)
+        Wp = S.locatenew("Wp", (a["x_w"] - p["w"] - p["c"]) * H.x + a["z_w"] * H.z)
+        Wp.v2pt_theory(S, N, H)
+        t0 = (a["k_a"] + a["k_w"]) * v**2
+        for pt, k in ((Ap, a["k_a"]), (Wp, a["k_w"])):
+            V = pt.vel(N)
+            loads.append((pt, -k * sm.sqrt(V.dot(V)) * V))
+        loads += [
+            (Ap, -a["k_l"] * v**2 * N.z), (B, a["c_m"] * v**2 * B.y),
+            (P0m, t0 * Y.x), (Rw, -p["rR"] * t0 * B.y), (B, p["rR"] * t0 * B.y),
+        ]
     kane = me.KanesMethod(N, q_ind, u_ind, kd, q_dependent=[theta],
                           configuration_constraints=[height], u_dependent=[thetad, wR, wF],
                           velocity_constraints=vel_con)
@@ -166,21 +190,29 @@ def nonlinear_linearized():
 
 
 def main():
-    A_full, B_full, v, (s_q, s_u, g_q) = nonlinear_linearized()
+    aero = "--aero" in sys.argv
+    A_full, B_full, v, (s_q, s_u, g_q) = nonlinear_linearized(aero)
     import derive_extended as d  # the first route (runs its derivation)
 
     sub = d.benchmark_values()
     num = {k: np.array(mx.xreplace(sub).evalf(), dtype=float) for k, mx in d.RESULTS.items()}
+    c1a, k2a = np.zeros((5, 5)), np.zeros((5, 3))
+    if aero:
+        import derive_aero
+
+        res = derive_aero.derive(d)
+        sub.update({derive_aero.A[k]: x for k, x in AERO.items()})
+        c1a, k2a = (np.array(res[k].xreplace(sub).evalf(), dtype=float) for k in ("c1", "k2"))
     Minv = np.linalg.inv(num["m"])
     g = BENCH["g"]
     # states of the Linearizer: [psi, phi, delta, beta, thR, thF, vy, r, phid, deltad, betad]
     worst = 0.0
-    for speed in (0.0, 3.7, 11.0):
+    for speed in (3.7, 11.0) if aero else (0.0, 3.7, 11.0):
         A = np.array(A_full.xreplace({v: speed}).evalf(), dtype=float)
         Bn = np.array(B_full.xreplace({v: speed}).evalf(), dtype=float)
         Au, Aq = A[6:, 6:], A[6:, [1, 2, 3]]
-        want_u = -speed * Minv @ num["c1"]
-        want_q = -g * Minv @ num["k0"]
+        want_u = -speed * Minv @ (num["c1"] + c1a)
+        want_q = -Minv @ (g * num["k0"] + speed**2 * k2a)
         want_b = Minv @ num["b"]
         errs = dict(
             A_u=np.max(np.abs(Au - want_u)), A_q=np.max(np.abs(Aq - want_q)),

@@ -7,7 +7,7 @@ Regenerate (from the repository root)::
     python3 tools/electra_glide.py --check    # exit 1 if the committed file differs
 
 Input: the data sheet bundled with the package, ``python/bikestab/data/calspan/electra_glide.toml``
-(Roland 1973, Figure 3). The conversion and its assumptions A1-A12 are in
+(Roland 1973, Figure 3). The conversion and its assumptions A1-A15 are in
 :mod:`bikestab.calspan` (the package needs them for the motorcycle study's sign
 sensitivity); this script only renders the vehicle file, repeating the assumptions in it.
 """
@@ -42,12 +42,12 @@ PROVENANCE = {
 }
 
 
-def render(conv: dict) -> str:
+def render(conv: dict, sheet: dict | None = None) -> str:
     """The vehicle file text (the nested layout of Bicycle.from_file plus the extra
     tables [tyre], [compliance], [steering], [saddle])."""
     from bikestab import Bicycle
 
-    doc = calspan.__doc__.split("Assumptions (A1-A12)")[1].strip("\n-")
+    doc = calspan.__doc__.split("Assumptions (A1-A15)")[1].strip("\n-")
     head = [
         "# Harley-Davidson Electra-Glide, standard configuration, with a 220 lb rider, converted",
         "# from the Calspan data (Roland 1973, Figure 3; bikestab/data/calspan/electra_glide.toml)",
@@ -68,6 +68,13 @@ def render(conv: dict) -> str:
         "[saddle]   # point of the saddle force [m]",
         *(f"{k} = {v!r}" for k, v in conv["saddle"].items()),
     ]
+    sheet = calspan.load_sheet() if sheet is None else sheet
+    tables += [
+        "# No [aero] table: the bundled vehicle has no aerodynamics (A15). The data sheet's, by",
+        "# bikestab.calspan.electra_glide_aero() (A13-A15), for Vehicle.with_aero or a copy of this file:",
+        "# [aero]",
+        *(f"# {k} = {v!r}" for k, v in calspan.convert_aero(sheet).items()),
+    ]
     return "\n".join(head) + "\n" + body + "\n".join(tables) + "\n"
 
 
@@ -76,7 +83,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--check", action="store_true", help="compare with the committed file, write nothing")
     p.add_argument("--source", type=Path, default=SOURCE)
     args = p.parse_args(argv)
-    text = render(calspan.convert(tomllib.loads(args.source.read_text(encoding="utf-8"))))
+    sheet = tomllib.loads(args.source.read_text(encoding="utf-8"))
+    text = render(calspan.convert(sheet), sheet)
     if args.check:
         same = TARGET.read_text(encoding="utf-8") == text
         print(f"{TARGET}: {'up to date' if same else 'differs from the conversion'}")

@@ -5,6 +5,7 @@ tables, plots and a command line.
 """
 
 from bikestab._core import __version__
+from bikestab.aero import Aero
 from bikestab.bicycle import PARAMETER_NAMES, Bicycle, bundled_names
 from bikestab.errors import InvalidParameterError
 from bikestab.extended import Extended
@@ -17,6 +18,7 @@ from bikestab.whipple import CriticalSpeeds, Whipple, eigenvalues
 
 __all__ = [
     "PARAMETER_NAMES",
+    "Aero",
     "Tyre",
     "Bicycle",
     "Compliance",

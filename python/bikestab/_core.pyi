@@ -24,6 +24,7 @@ _Sets = dict[str, npt.NDArray[np.float64] | None]
 
 __all__ = [
     "__version__",
+    "aero_names",
     "bicycle_names",
     "design_add_hub_motor",
     "design_add_mass",
@@ -47,6 +48,7 @@ __all__ = [
     "STUDY_COLUMNS",
     "STUDY_INDEX_COLUMNS",
     "study_indexes",
+    "validate_aero",
     "validate_bicycles",
     "validate_compliances",
     "validate_tyres",
@@ -127,6 +129,12 @@ def whipple_state_space(params: _F) -> StateSpace:
 def extended_state_names(rigid_front: bool) -> list[str]:
     """State names of the extended model (12, or 10 with a rigid front)."""
 
+def aero_names() -> list[str]:
+    """Names of the aerodynamic values, in the order ``ExtendedModel(..., aero=...)`` reads them."""
+
+def validate_aero(values: list[float]) -> None:
+    """Validate aerodynamic values (order ``aero_names()``); ValueError naming the field."""
+
 @final
 class ExtendedModel:
     """The extended model of one parameter set, built and validated once."""
@@ -138,8 +146,15 @@ class ExtendedModel:
         rear: _F,
         compliance: _F | None,
         c_delta: float,
+        aero: _F | None = None,
     ) -> ExtendedModel:
-        """From the bicycle's 26 values, each tyre's 7, the compliance's 3 (or None) and ``c_delta``."""
+        """From the bicycle's 26 values, each tyre's 7, the compliance's 3 (or None), ``c_delta``
+        and the aerodynamics' 9 (order ``aero_names()``, or None)."""
+    @property
+    def speed_limit(self) -> float:
+        """Speed [m/s] at which a normal load reaches zero (inf without aerodynamics)."""
+    def normal_loads(self, v: float) -> tuple[float, float]:
+        """Steady normal loads ``(Fz_r, Fz_f)`` [N] at a speed; ValueError when one is <= 0."""
     @property
     def n_states(self) -> int:
         """Number of states: 12, or 10 with a rigid front."""

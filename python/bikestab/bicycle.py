@@ -64,7 +64,7 @@ _BODY_KEYS = {
 _IGNORED_KEYS = {"name", "v", "units", "description", "source"}
 #: Tables of a vehicle file that describe more than the bicycle (read by
 #: :class:`bikestab.vehicle.Vehicle`, skipped here); any other table still raises.
-VEHICLE_TABLES = ("tyre", "front_tyre", "rear_tyre", "compliance", "steering", "saddle")
+VEHICLE_TABLES = ("tyre", "front_tyre", "rear_tyre", "compliance", "steering", "saddle", "aero")
 
 
 def _unknown(unknown: list[str], given: Mapping[str, Any], allowed: tuple[str, ...]) -> ValueError:

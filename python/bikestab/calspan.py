@@ -5,8 +5,9 @@ The sheet (``bikestab/data/calspan/electra_glide.toml``, bundled) is the standar
 configuration as measured for the Calspan study: Roland, "Simulation study of motorcycle
 stability at high speed", 1973, Figure 3. It gives whole-vehicle data in US units; the
 benchmark model (Meijaard et al. 2007, doi:10.1098/rspa.2007.1857) needs four bodies in SI
-units. Every assumption is listed here; ``tools/electra_glide.py`` writes the bundled
-vehicle file ``electra_glide`` from :func:`convert` and repeats them in it as comments.
+units. Every assumption is listed here (A13-A15: the aerodynamics, :func:`convert_aero`);
+``tools/electra_glide.py`` writes the bundled vehicle file ``electra_glide`` from
+:func:`convert` and repeats them in it as comments.
 
 Units (factors as printed in the data file): 1 in = 0.0254 m; 1 lb (weight) -> 0.45359237
 kg of mass; 1 lb-in-s^2 = 0.112984829 kg m^2; 1 in-lb = 0.112984829 N m; deg -> rad by
@@ -15,7 +16,7 @@ pi/180.
 Axes: benchmark axes x forward, y right, z down, origin at the rear contact point. The
 benchmark's products of inertia are *tensor entries*, ``Ixz = -int x z dm``.
 
-Assumptions (A1-A12)
+Assumptions (A1-A15)
 --------------------
 A1  Geometry. w = wheelbase; lam = caster angle (the caster angle is the steer-axis tilt
     from vertical); c = trail; rR, rF = rolling radii.
@@ -90,6 +91,26 @@ A12 Steering damper 0.59 in-lb per deg/s -> c_delta = 0.59 x 0.112984829 x 180/p
     (their model (c): torsion at the steering head about an axis perpendicular to the
     steering axis); their stiffnesses were not read. The motorcycle study uses the
     compliant front only as a variant; the rigid front is primary.
+A13 Aerodynamics (:func:`convert_aero`; off in the bundled vehicle, see A15): air density
+    rho = 1.225 kg/m^3, the ISA sea-level value (ISO 2533:1975; ICAO Doc 7488), not in the
+    data. Drag areas Cd A from the data: total 1.20 x 1193 in^2 = 0.9236 m^2, windshield
+    1.00 x 500 in^2 = 0.3226 m^2. ASSUMED: the frontal area 1193 in^2 is the *total* and
+    includes the windshield (issue #17 calls it the "total frontal area"; and the drag
+    power 0.5 rho 0.9236 v^3 is 50 kW at 100 mph, while 0.9236 + 0.3226 m^2 would need 68 kW,
+    more than the roughly 60 hp of the engine as remembered, NOT checked in a source: a
+    plausibility argument only), so the windshield's drag acts on the front frame and the
+    rest, 0.6011 m^2, on the rear frame. ASSUMED: the data's centre
+    of pressure height (24 in) is that of the total drag, so the rear frame's part acts at
+    the height that keeps the total drag's moment about the ground; its x is ASSUMED at
+    the whole vehicle's centre of mass (the data gives no x).
+A14 Windshield centre of pressure: 12 in ahead of the steer axis (perpendicular distance,
+    data); its height is ASSUMED 45 in (1.143 m, about the middle of a fork-mounted
+    fairing's windshield; not in the data). It is fixed in the front frame and turns with
+    the fork.
+A15 No lift and no pitching moment (cl_area = cm_volume = 0): the data gives none. The
+    bundled vehicle file carries no [aero] table (its results stay those of the model
+    without aerodynamics); :func:`electra_glide_aero` gives these values for
+    ``Vehicle.with_aero``.
 
 Sources checked (issue #7, in stored copies of public pages and code; nothing was read in
 the original books or reports)
@@ -127,9 +148,12 @@ from __future__ import annotations
 
 import math
 from importlib import resources
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from bikestab.loading import parse_toml
+
+if TYPE_CHECKING:
+    from bikestab.aero import Aero
 
 #: The bundled data sheet (US units, as printed).
 SHEET = resources.files("bikestab") / "data" / "calspan" / "electra_glide.toml"
@@ -145,6 +169,10 @@ WHEEL_GYRATION_RATIO = 0.75
 PNEUMATIC_TRAIL = 0.03
 SIGMA_ALPHA = 0.2286
 K_BETA, C_BETA, H_BETA = 1.0e5, 50.0, 0.40
+#: Air density [kg/m^3]: ISA sea level (ISO 2533:1975), A13.
+RHO = 1.225
+#: ASSUMED height of the windshield's centre of pressure [in] (A14).
+WINDSHIELD_CP_HEIGHT_IN = 45.0
 
 
 def load_sheet() -> dict[str, Any]:
@@ -235,7 +263,8 @@ def convert(d: dict, product_sign: float = -1.0) -> dict:
 
     Converts Roland (1973, Figure 3) into the bodies R, B, H, F of Meijaard et al. (2007,
     doi:10.1098/rspa.2007.1857) and the tyre of Doria & Roa (2017,
-    doi:10.1080/00423114.2017.1403032) under assumptions A1-A12 of the module.
+    doi:10.1080/00423114.2017.1403032) under assumptions A1-A12 of the module (the
+    aerodynamics, A13-A15, are :func:`convert_aero`'s).
 
     Parameters
     ----------
@@ -367,3 +396,64 @@ def convert(d: dict, product_sign: float = -1.0) -> dict:
         "front_assembly": {"m": m_a, "x": x_a, "z": z_a, "inertia": i_a},
         "saddle": {"x": x_p, "z": -d["saddle_height_in"] * IN},
     }
+
+
+def convert_aero(d: dict) -> dict[str, float]:
+    """The aerodynamic parameters of :class:`bikestab.aero.Aero` from the Calspan data (A13-A15).
+
+    Parameters
+    ----------
+    d : dict
+        The data sheet in US units, keys as in :func:`load_sheet`.
+
+    Returns
+    -------
+    dict of str to float
+        ``rho`` [kg/m^3], ``cd_area`` [m^2] and centre of pressure ``x``, ``z`` [m] of the
+        rear frame's part, ``windshield_cd_area`` [m^2], ``windshield_x``,
+        ``windshield_z`` [m], ``cl_area`` = ``cm_volume`` = 0.
+
+    Examples
+    --------
+    >>> a = convert_aero(load_sheet())
+    >>> round(a["cd_area"] + a["windshield_cd_area"], 4), round(a["windshield_cd_area"], 4)  # 1.2 x 1193, 500 in^2
+    (0.9236, 0.3226)
+    >>> round(a["windshield_z"] / IN, 2)
+    -45.0
+    """
+    conv = convert(d)
+    bike = conv["bike"]
+    w, c, lam = bike["w"], bike["c"], bike["lam"]
+    total = d["aero_drag_coefficient"] * d["frontal_area_in2"] * IN * IN
+    shield = d["windshield_drag_coefficient"] * d["windshield_area_in2"] * IN * IN
+    body = total - shield
+    h_total = d["centre_of_pressure_height_in"] * IN
+    h_w = WINDSHIELD_CP_HEIGHT_IN * IN
+    h_body = (total * h_total - shield * h_w) / body  # keeps the total's moment (A13)
+    ahead = d["windshield_centre_of_pressure_ahead_of_steer_axis_in"] * IN
+    # distance ahead of the steer axis: (x - w - c) cos(lam) - z sin(lam), z = -h_w (A14)
+    x_w = w + c + (ahead - h_w * math.sin(lam)) / math.cos(lam)
+    return {
+        "rho": RHO, "cd_area": body, "x": conv["whole"]["x"], "z": -h_body,
+        "windshield_cd_area": shield, "windshield_x": x_w, "windshield_z": -h_w,
+        "cl_area": 0.0, "cm_volume": 0.0,
+    }  # fmt: skip
+
+
+def electra_glide_aero() -> Aero:
+    """The Electra-Glide's aerodynamics from the bundled data sheet (A13-A15).
+
+    Returns
+    -------
+    Aero
+        For ``Vehicle.named("electra_glide").with_aero(...)`` (the bundled vehicle has none).
+
+    Examples
+    --------
+    >>> a = electra_glide_aero()
+    >>> round(a.rho, 3), round(a.cd_area, 4), a.cl_area
+    (1.225, 0.601, 0.0)
+    """
+    from bikestab.aero import Aero
+
+    return Aero.from_dict(convert_aero(load_sheet()))

@@ -10,7 +10,10 @@ documented there) and closed in Rust as ``x' = A(v) x + B u`` with
 
 ``phi, delta, beta, v_y, r, phidot, deltadot, betadot, alpha_r, alpha_f, gamma_r, gamma_f``
 
-(without ``beta`` and ``betadot`` when ``rigid_front=True``).
+(without ``beta`` and ``betadot`` when ``rigid_front=True``). With ``aero``
+(:class:`bikestab.aero.Aero`) drag, lift, pitching moment and the load transfer of the
+normal loads enter ``A1`` and ``A2`` (``tools/derive_aero.py``); without it the model is
+bit-identical to the one without the argument.
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from bikestab import _core
+from bikestab.aero import Aero
 from bikestab.arguments import speeds_array, threads_value
 from bikestab.bicycle import Bicycle
 from bikestab.errors import not_a_bicycle
@@ -54,6 +58,10 @@ class Extended(ModalAnalysis):
         No twist joint (10 states instead of 12).
     c_delta : float, optional
         Steering damper [N m s/rad], >= 0 (default 0).
+    aero : Aero or None, optional
+        Aerodynamics and load transfer (:mod:`bikestab.aero`); None (default): none. With
+        it the model holds for ``0 <= v <`` :attr:`speed_limit` (speeds outside are refused
+        by :meth:`state_matrix` and :meth:`eigenvalues`).
 
     Raises
     ------
@@ -81,7 +89,10 @@ class Extended(ModalAnalysis):
         compliance: Compliance | None = None,
         rigid_front: bool = False,
         c_delta: float = 0.0,
+        aero: Aero | None = None,
     ) -> None:
+        if aero is not None and not isinstance(aero, Aero):
+            raise TypeError(f"aero must be an Aero or None, got {type(aero).__name__}")
         if not isinstance(bike, Bicycle):
             raise not_a_bicycle("Extended", bike)
         if tyre is None:
@@ -109,6 +120,7 @@ class Extended(ModalAnalysis):
         self.compliance = compliance
         self.rigid_front = bool(rigid_front)
         self.c_delta = float(c_delta)
+        self.aero = aero
         # Built and validated once (ValueError naming the field), before any computation.
         self._model = _core.ExtendedModel(
             bike.core_row[0],
@@ -116,6 +128,7 @@ class Extended(ModalAnalysis):
             rear.values,
             None if compliance is None else compliance.values,
             self.c_delta,
+            None if aero is None else aero.values,
         )
         self.state_names: tuple[str, ...] = tuple(self._model.state_names)
 
@@ -123,6 +136,50 @@ class Extended(ModalAnalysis):
     def n_states(self) -> int:
         """Number of states: 12, or 10 with a rigid front frame (int)."""
         return len(self.state_names)
+
+    @property
+    def speed_limit(self) -> float:
+        """The speed [m/s] at which the aerodynamic load transfer leaves a normal load at
+        zero (float; ``inf`` without :attr:`aero`)."""
+        return float(self._model.speed_limit)
+
+    def normal_loads(self, v: float) -> tuple[float, float]:
+        """The steady normal loads ``(Fz_r, Fz_f)`` [N] at a speed: ``Fz0 + v^2 Fz2``.
+
+        Parameters
+        ----------
+        v : float
+            Forward speed [m/s].
+
+        Returns
+        -------
+        (float, float)
+            Rear and front normal load [N] (the static loads without :attr:`aero`).
+
+        Raises
+        ------
+        ValueError
+            A speed at which a normal load would be <= 0 (naming ``speed``).
+
+        Examples
+        --------
+        >>> from bikestab.aero import Aero
+        >>> m = Extended(Bicycle.benchmark(), aero=Aero(cd_area=0.5, x=0.5, z=-1.0))
+        >>> [round(f, 3) for f in m.normal_loads(10.0)]
+        [642.861, 279.279]
+        """
+        return self._model.normal_loads(float(v))
+
+    def _checked(self, speeds: np.ndarray) -> np.ndarray:
+        if self.aero is not None and speeds.size and not (
+            np.all(speeds >= 0.0) and np.all(speeds < self.speed_limit)
+        ):
+            bad = speeds[(speeds < 0.0) | (speeds >= self.speed_limit)][0]
+            raise ValueError(
+                f"speed = {bad!r}: with aerodynamics speeds must be >= 0 (the drag is -k v |v|) and below "
+                f"the speed limit {self.speed_limit:.6g} m/s where a normal load reaches zero"
+            )
+        return speeds
 
     def state_matrix(self, v: float | Any) -> np.ndarray:
         """The state matrix ``A(v) = A0 + v A1 + v^2 A2``.
@@ -148,7 +205,7 @@ class Extended(ModalAnalysis):
         >>> model.state_matrix(5.0).shape, model.state_matrix([1.0, 2.0]).shape
         ((12, 12), (2, 12, 12))
         """
-        a = self._model.state_matrices(_speeds(v))
+        a = self._model.state_matrices(self._checked(_speeds(v)))
         return a[0] if np.ndim(v) == 0 else a
 
     def input_matrix(self) -> np.ndarray:
@@ -248,7 +305,7 @@ class Extended(ModalAnalysis):
         >>> ev.shape, ev.real.max(axis=1).round(4).tolist()
         ((2, 12), [1.8122, -1.3443])
         """
-        return self._model.eigenvalues(_speeds(speeds), threads_value(threads))
+        return self._model.eigenvalues(self._checked(_speeds(speeds)), threads_value(threads))
 
     def _core_state_space(self) -> Any:
         """The model as a ``bikestab._core.StateSpace`` (for sweeps, indexes, responses)."""
@@ -291,4 +348,5 @@ class Extended(ModalAnalysis):
 
     def __repr__(self) -> str:
         front = "rigid front" if self.rigid_front else f"{self.compliance}"
-        return f"Extended({self.bike.name!r}, {front}, c_delta={self.c_delta})"
+        aero = "" if self.aero is None else f", {self.aero}"
+        return f"Extended({self.bike.name!r}, {front}, c_delta={self.c_delta}{aero})"

@@ -15,11 +15,13 @@ optional extra tables::
     [compliance]  k_beta, c_beta, h_beta
     [steering]    c_delta            # steering damper [N m s/rad]
     [saddle]      x, z               # where a saddle force acts [m]
+    [aero]        cd_area, x, z[, windshield_cd_area, windshield_x, windshield_z, cl_area,
+                  cm_volume, rho]    # aerodynamics (bikestab.aero.Aero), SI units
 
 Any other table, and unknown keys inside these, raise ValueError. What a file does not
 give is nominal: the tyre and compliance of Doria & Roa (2017, Table 4,
 doi:10.1080/00423114.2017.1403032; ``Tyre.nominal()``, ``Compliance.nominal()``), no
-steering damper (``c_delta = 0``), no saddle point; :attr:`Vehicle.sources` then says
+steering damper (``c_delta = 0``), no saddle point, no aerodynamics; :attr:`Vehicle.sources` then says
 ``"nominal (Doria & Roa 2017)"``. YAML and ``*Benchmark.txt`` files hold a bicycle only.
 """
 
@@ -34,6 +36,7 @@ from types import MappingProxyType
 from typing import Any
 
 from bikestab import _html
+from bikestab.aero import Aero
 from bikestab.bicycle import Bicycle, bundled_names
 from bikestab.errors import not_a_bicycle, shorten
 from bikestab.extended import Extended
@@ -45,7 +48,7 @@ from bikestab.whipple import Whipple
 #: What :attr:`Vehicle.sources` says of a part the file does not give.
 NOMINAL = "nominal (Doria & Roa 2017)"
 #: The parts :attr:`Vehicle.sources` names.
-PARTS = ("bike", "tyres", "compliance", "c_delta", "saddle")
+PARTS = ("bike", "tyres", "compliance", "c_delta", "saddle", "aero")
 
 
 @dataclass(frozen=True)
@@ -76,8 +79,11 @@ class Vehicle:
         :data:`bikestab.kinds.MODEL_KINDS`.
     sources : mapping of str to str, default {}
         Where each part came from, for the parts ``bike``, ``tyres``, ``compliance``,
-        ``c_delta``, ``saddle`` (missing ones: ``"given"``); e.g. ``"from electra_glide"``,
-        ``"nominal (Doria & Roa 2017)"``. Not compared by ``==``.
+        ``c_delta``, ``saddle``, ``aero`` (missing ones: ``"given"``); e.g. ``"from
+        electra_glide"``, ``"nominal (Doria & Roa 2017)"``. Not compared by ``==``.
+    aero : Aero or None, default None
+        Aerodynamics and load transfer (:class:`bikestab.aero.Aero`) of the extended
+        models; None: none.
 
     Raises
     ------
@@ -109,8 +115,11 @@ class Vehicle:
     saddle: tuple[float, float] | None = None
     kind: str = "whipple"
     sources: Mapping[str, str] = field(default_factory=dict, compare=False)
+    aero: Aero | None = None
 
     def __post_init__(self) -> None:
+        if self.aero is not None and not isinstance(self.aero, Aero):
+            raise TypeError(f"aero must be an Aero or None, got {type(self.aero).__name__}")
         if not isinstance(self.bike, Bicycle):
             raise not_a_bicycle("Vehicle.bike", self.bike)
         for name in ("front_tyre", "rear_tyre"):
@@ -129,7 +138,7 @@ class Vehicle:
 
     def __reduce__(self) -> tuple[Any, ...]:  # pickle / copy (the read-only sources mapping cannot be pickled)
         args = (self.bike, self.front_tyre, self.rear_tyre, self.compliance, self.c_delta, self.saddle, self.kind)
-        return (type(self), (*args, dict(self.sources)))
+        return (type(self), (*args, dict(self.sources), self.aero))
 
     # -- the legacy tuple view -----------------------------------------------------------
     @property
@@ -290,7 +299,7 @@ class Vehicle:
         tyre = Tyre.nominal()
         return cls(bike, tyre, tyre, Compliance.nominal(), 0.0, None, "whipple",
                    {"bike": source, "tyres": NOMINAL, "compliance": NOMINAL, "c_delta": "none",
-                    "saddle": "none"})  # fmt: skip
+                    "saddle": "none", "aero": "none"})  # fmt: skip
 
     @classmethod
     def _from_text(cls, text: str, where: str, default_name: str, source: str) -> Vehicle:
@@ -329,11 +338,13 @@ class Vehicle:
                 _only(s, "saddle", ("x", "z"))
                 saddle = (float(s["x"]), float(s["z"]))
                 sources["saddle"] = source
+            aero = Aero.from_dict(_table(doc, "aero")) if "aero" in doc else None
+            sources["aero"] = source if aero is not None else "none"
         except (ValueError, TypeError, KeyError) as e:
             raise ValueError(f"{where}: {e}") from None
         if c_delta < 0:
             raise ValueError(f"{where}: steering.c_delta = {c_delta} must be >= 0 N m s/rad")
-        return cls(bike, front, rear, compliance, float(c_delta), saddle, "whipple", sources)
+        return cls(bike, front, rear, compliance, float(c_delta), saddle, "whipple", sources, aero)
 
     # -- overrides -------------------------------------------------------------------
     def replace(self, **changes: Any) -> Vehicle:
@@ -343,7 +354,7 @@ class Vehicle:
         ----------
         **changes
             New values of fields (``bike``, ``front_tyre``, ``rear_tyre``, ``compliance``,
-            ``c_delta``, ``saddle``, ``kind``); the :attr:`sources` of the changed parts
+            ``c_delta``, ``saddle``, ``kind``, ``aero``); the :attr:`sources` of the changed parts
             become ``"given"`` unless ``sources`` (a mapping of parts) is passed too.
 
         Returns
@@ -357,7 +368,7 @@ class Vehicle:
         ((0.3, -1.0), 'given')
         """
         part = {"bike": "bike", "front_tyre": "tyres", "rear_tyre": "tyres", "compliance": "compliance",
-                "c_delta": "c_delta", "saddle": "saddle"}  # fmt: skip
+                "c_delta": "c_delta", "saddle": "saddle", "aero": "aero"}  # fmt: skip
         sources = dict(self.sources)
         for k in changes:
             if k in part:
@@ -433,6 +444,30 @@ class Vehicle:
         """
         return self.replace(c_delta=c_delta, sources={"c_delta": source})
 
+    def with_aero(self, aero: Aero | None, source: str = "given") -> Vehicle:
+        """The same vehicle with other aerodynamics (or none).
+
+        Parameters
+        ----------
+        aero : Aero or None
+            Drag, lift, pitching moment and their load transfer (:mod:`bikestab.aero`);
+            None: no aerodynamics.
+        source : str, default "given"
+            What :attr:`sources` says of the aerodynamics.
+
+        Returns
+        -------
+        Vehicle
+
+        Examples
+        --------
+        >>> from bikestab import calspan
+        >>> eg = Vehicle.named("electra_glide").with_aero(calspan.electra_glide_aero(), "Calspan data")
+        >>> round(eg.aero.cd_area, 4), eg.sources["aero"]
+        (0.601, 'Calspan data')
+        """
+        return self.replace(aero=aero, sources={"aero": source if aero is not None else "none"})
+
     def with_kind(self, kind: str) -> Vehicle:
         """The same vehicle whose :meth:`model` builds another kind by default.
 
@@ -472,7 +507,7 @@ class Vehicle:
         -------
         Whipple or Extended
             ``Whipple(bike)``, or ``Extended(bike, tyre=(front_tyre, rear_tyre),
-            compliance=..., rigid_front=..., c_delta=c_delta)``.
+            compliance=..., rigid_front=..., c_delta=c_delta, aero=aero)``.
 
         Raises
         ------
@@ -497,6 +532,7 @@ class Vehicle:
             compliance=None if rigid else self.compliance,
             rigid_front=rigid,
             c_delta=self.c_delta,
+            aero=self.aero,
         )
 
     def extended(self, rigid_front: bool = False) -> Extended:
@@ -546,14 +582,15 @@ class Vehicle:
             return f"bike: {s['bike']}; Whipple model (no tyres, compliance or damper)"
         rigid = kind == "rigid" or self.compliance is None
         comp = "none (rigid front)" if rigid else s["compliance"]
-        return f"tyres: {s['tyres']}; compliance: {comp}; c_delta: {self.c_delta:.5g} N m s/rad ({s['c_delta']})"
+        out = f"tyres: {s['tyres']}; compliance: {comp}; c_delta: {self.c_delta:.5g} N m s/rad ({s['c_delta']})"
+        return out if self.aero is None else f"{out}; aero: {s['aero']}"
 
     def to_toml(self) -> str:
         """This vehicle as a vehicle file that :meth:`from_file` reads back.
 
         The bicycle (:meth:`Bicycle.to_toml`) followed by ``[tyre]`` (or ``[front_tyre]``
-        and ``[rear_tyre]`` when they differ), ``[compliance]``, ``[steering]`` and
-        ``[saddle]``. A rigid front (compliance None) has no ``[compliance]`` table, so it
+        and ``[rear_tyre]`` when they differ), ``[compliance]``, ``[steering]``,
+        ``[saddle]`` and ``[aero]``. A rigid front (compliance None) has no ``[compliance]`` table, so it
         reads back with the nominal one; the model kind is not stored.
 
         Returns
@@ -585,6 +622,8 @@ class Vehicle:
         parts.append(table("steering", {"c_delta": self.c_delta}))
         if self.saddle is not None:
             parts.append(table("saddle", {"x": self.saddle[0], "z": self.saddle[1]}))
+        if self.aero is not None:
+            parts.append(table("aero", self.aero.to_dict()))
         return "".join(parts)
 
     def __repr__(self) -> str:

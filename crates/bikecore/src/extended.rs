@@ -84,8 +84,8 @@ pub struct Extended {
     split: LoadSplit,
     /// The aerodynamics, if any ([`Extended::with_aero`]).
     aero: Option<Aero>,
-    /// Speed at which a normal load reaches zero (infinity without aerodynamics).
-    speed_limit: f64,
+    /// `Fz2` of the normal loads `Fz0 + v^2 Fz2` (zero without aerodynamics).
+    fz2: [f64; 2],
 }
 
 /// The state matrix split into mechanics and loads: `A(v) = A_m(v) + Bl Lx`.
@@ -186,7 +186,13 @@ impl Extended {
     /// The speed \[m/s\] at which a normal load reaches zero through the aerodynamic load
     /// transfer ([`Aero::speed_limit`]); infinity without aerodynamics.
     pub fn speed_limit(&self) -> f64 {
-        self.speed_limit
+        aero::speed_limit(self.split.fz, self.fz2)
+    }
+
+    /// The steady normal loads `[Fz_r, Fz_f]` \[N\] at speed `v`, `Fz0 + v^2 Fz2` (the
+    /// static loads without aerodynamics); an error naming the speed when one is <= 0.
+    pub fn normal_loads(&self, v: f64) -> Result<[f64; 2]> {
+        aero::normal_loads(self.split.fz, self.fz2, v)
     }
 
     fn assemble(
@@ -317,7 +323,7 @@ impl Extended {
                 fz: [fz_r, fz_f],
             },
             aero: None,
-            speed_limit: f64::INFINITY,
+            fz2: [0.0; 2],
         };
         if out
             .a0

@@ -35,6 +35,9 @@ use crate::params::Bicycle;
 
 use super::{Extended, FY, MX, MZ, N_LOADS};
 
+/// SHA-256 of `tools/derive_aero.py`, the derivation that generated the aerodynamic parts.
+pub use crate::aero_generated::SCRIPT_SHA256 as DERIVATION_SHA256;
+
 /// Aerodynamic parameters of a vehicle (SI units, benchmark axes: x forward, z down,
 /// origin at the rear contact point, upright).
 ///
@@ -151,32 +154,42 @@ impl Aero {
     /// none does): above it the tyre forces would change sign.
     pub fn speed_limit(&self, bike: &Bicycle) -> f64 {
         let (f0, f2) = self.load_coefficients(bike);
-        (0..2)
-            .filter(|&t| f2[t] < 0.0)
-            .map(|t| (f0[t] / -f2[t]).sqrt())
-            .fold(f64::INFINITY, f64::min)
+        speed_limit(f0, f2)
     }
 
     /// The steady normal loads `[Fz_r, Fz_f]` \[N\] at speed `v` \[m/s\]; an error when
     /// either is <= 0 (the tyre law, per unit load, has no meaning there).
     pub fn normal_loads(&self, bike: &Bicycle, v: f64) -> Result<[f64; 2]> {
         let (f0, f2) = self.load_coefficients(bike);
-        let fz = [f0[0] + v * v * f2[0], f0[1] + v * v * f2[1]];
-        if fz.iter().all(|&f| f > 0.0) {
-            Ok(fz)
-        } else {
-            Err(BikestabError::invalid(
-                "speed",
-                v,
-                format!(
-                    "the aerodynamic load transfer leaves a normal load <= 0 (Fz_r = {:.6} N, \
-                     Fz_f = {:.6} N); speeds must be below {:.6} m/s",
-                    fz[0],
-                    fz[1],
-                    self.speed_limit(bike)
-                ),
-            ))
-        }
+        normal_loads(f0, f2, v)
+    }
+}
+
+/// The lowest speed at which `f0 + v^2 f2` has a component <= 0 (infinity if none).
+pub(super) fn speed_limit(f0: [f64; 2], f2: [f64; 2]) -> f64 {
+    (0..2)
+        .filter(|&t| f2[t] < 0.0)
+        .map(|t| (f0[t] / -f2[t]).sqrt())
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// `f0 + v^2 f2`, or an error naming the speed when a component is <= 0.
+pub(super) fn normal_loads(f0: [f64; 2], f2: [f64; 2], v: f64) -> Result<[f64; 2]> {
+    let fz = [f0[0] + v * v * f2[0], f0[1] + v * v * f2[1]];
+    if fz.iter().all(|&f| f > 0.0) && v.is_finite() {
+        Ok(fz)
+    } else {
+        Err(BikestabError::invalid(
+            "speed",
+            v,
+            format!(
+                "the aerodynamic load transfer leaves a normal load <= 0 (Fz_r = {:.6} N, \
+                 Fz_f = {:.6} N); speeds must be below {:.6} m/s",
+                fz[0],
+                fz[1],
+                speed_limit(f0, f2)
+            ),
+        ))
     }
 }
 
@@ -223,7 +236,7 @@ pub(super) fn apply(model: &mut Extended, bike: &Bicycle, h_beta: f64, aero: &Ae
         }
     }
     model.aero = Some(*aero);
-    model.speed_limit = aero.speed_limit(bike);
+    model.fz2 = f2;
 }
 
 #[cfg(test)]

@@ -115,6 +115,10 @@ fn aero_enters_a1_and_a2_only() {
     assert!(a1 != b1 && a2 != b2);
     assert_eq!(new.aero(), Some(&sample()));
     assert!(new.speed_limit().is_finite() && old.speed_limit().is_infinite());
+    let (r, f) = bike.static_loads();
+    assert!(old.normal_loads(30.0).unwrap() == [r, f]);
+    assert!(new.normal_loads(10.0).unwrap() == sample().normal_loads(&bike, 10.0).unwrap());
+    assert!(new.normal_loads(1.01 * new.speed_limit()).is_err());
 }
 
 #[test]
