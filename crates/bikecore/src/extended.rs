@@ -84,8 +84,6 @@ pub struct Extended {
     split: LoadSplit,
     /// The aerodynamics, if any ([`Extended::with_aero`]).
     aero: Option<Aero>,
-    /// `Fz2` of the normal loads `Fz0 + v^2 Fz2` (zero without aerodynamics).
-    fz2: [f64; 2],
 }
 
 /// The state matrix split into mechanics and loads: `A(v) = A_m(v) + Bl Lx`.
@@ -97,8 +95,8 @@ pub struct Extended {
 /// documentation, `f = Lx x`. A saturating tyre replaces the `Fy` and `Mz` rows of `Lx x`
 /// by nonlinear functions of the same normalised quantities (see `crate::sim`).
 /// With aerodynamics ([`Extended::with_aero`]) `Lx` and `fz` are those of the static
-/// loads (v = 0) and `A2` holds the load transfer `Bl Lx2` besides the mechanics, so the
-/// saturation of a simulated tyre is applied to its static-load part only.
+/// loads (v = 0) and `A2` holds the load transfer `Bl Lx2` besides the mechanics: at speed
+/// `v` the tyre rows of the load law are `Lx (fz + v^2 fz2) / fz`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LoadSplit {
     /// Number of states n.
@@ -111,6 +109,9 @@ pub struct LoadSplit {
     pub lx: Vec<f64>,
     /// Static vertical loads `[Fz_r, Fz_f]` \[N\] that normalise the tyre law.
     pub fz: [f64; 2],
+    /// `Fz2` of the steady normal loads `fz + v^2 fz2` \[N s^2/m^2\] (aerodynamic load
+    /// transfer, [`Extended::with_aero`]; zero without aerodynamics).
+    pub fz2: [f64; 2],
 }
 
 impl LoadSplit {
@@ -186,13 +187,13 @@ impl Extended {
     /// The speed \[m/s\] at which a normal load reaches zero through the aerodynamic load
     /// transfer ([`Aero::speed_limit`]); infinity without aerodynamics.
     pub fn speed_limit(&self) -> f64 {
-        aero::speed_limit(self.split.fz, self.fz2)
+        aero::speed_limit(self.split.fz, self.split.fz2)
     }
 
     /// The steady normal loads `[Fz_r, Fz_f]` \[N\] at speed `v`, `Fz0 + v^2 Fz2` (the
     /// static loads without aerodynamics); an error naming the speed when one is <= 0.
     pub fn normal_loads(&self, v: f64) -> Result<[f64; 2]> {
-        aero::normal_loads(self.split.fz, self.fz2, v)
+        aero::normal_loads(self.split.fz, self.split.fz2, v)
     }
 
     fn assemble(
@@ -321,9 +322,9 @@ impl Extended {
                 bl: row_major(&bl),
                 lx: row_major(&lx),
                 fz: [fz_r, fz_f],
+                fz2: [0.0; 2],
             },
             aero: None,
-            fz2: [0.0; 2],
         };
         if out
             .a0

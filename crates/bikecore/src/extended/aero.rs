@@ -29,7 +29,7 @@
 //! The tyre forces, per unit load, scale with them, so the tyre rows of the load law
 //! become `Lx (Fz0 + v^2 Fz2) / Fz0` and `A2` gains `Bl Lx2`.
 
-use crate::aero_generated::aero_mechanics;
+use crate::aero_generated::{aero_mechanics, AeroLoads};
 use crate::error::{BikestabError, Result};
 use crate::params::Bicycle;
 
@@ -63,19 +63,6 @@ pub struct Aero {
     pub cl_area: f64,
     /// Pitching-moment volume `C_M A l` \[m^3\] (positive: nose up), on the rear frame.
     pub cm_volume: f64,
-}
-
-/// The loads' coefficients as the generated code names them (`k = rho Cd A / 2`).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct AeroLoads {
-    pub k_a: f64,
-    pub x_a: f64,
-    pub z_a: f64,
-    pub k_w: f64,
-    pub x_w: f64,
-    pub z_w: f64,
-    pub k_l: f64,
-    pub c_m: f64,
 }
 
 /// Largest magnitude accepted for any aerodynamic parameter.
@@ -236,9 +223,8 @@ pub(super) fn apply(model: &mut Extended, bike: &Bicycle, h_beta: f64, aero: &Ae
         }
     }
     model.aero = Some(*aero);
-    model.fz2 = f2;
+    model.split.fz2 = f2;
 }
 
 #[cfg(test)]
-#[path = "aero_tests.rs"]
 mod tests;

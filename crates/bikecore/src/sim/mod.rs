@@ -156,7 +156,7 @@ pub fn simulate(model: &SimModel, setup: &SimSetup) -> Result<Response> {
     }
     for k in 0..ns {
         let xk = out.x[k * n..(k + 1) * n].to_vec();
-        rhs.tyre_loads(&xk, &mut out.tyre_loads);
+        rhs.tyre_loads(out.speed[k], &xk, &mut out.tyre_loads);
     }
     Ok(out)
 }

@@ -131,6 +131,8 @@ struct SatRows {
     lrow: [Vec<f64>; 4],
     bcol: [Vec<f64>; 4],
     fz: [f64; 4],
+    /// `Fz2` of the normal loads `fz + v^2 fz2` (aerodynamic load transfer; else 0).
+    fz2: [f64; 4],
     law: [MagicFormula; 4],
 }
 
@@ -142,13 +144,22 @@ impl SatRows {
         let lrow = std::array::from_fn(|k| split.lx[k * n..(k + 1) * n].to_vec());
         let bcol = std::array::from_fn(|k| (0..n).map(|i| split.bl[i * nl + k]).collect());
         let fz = [split.fz[0], split.fz[1], split.fz[0], split.fz[1]];
+        let fz2 = [split.fz2[0], split.fz2[1], split.fz2[0], split.fz2[1]];
         let law = [sat.force[0], sat.force[1], sat.moment[0], sat.moment[1]];
         Self {
             lrow,
             bcol,
             fz,
+            fz2,
             law,
         }
+    }
+
+    /// `Fz(v) / Fz0` of load k: the tyre loads at speed v are those of the static loads
+    /// (normalised the same way) times it; exactly 1 without aerodynamics.
+    #[inline]
+    fn scale(&self, k: usize, v: f64) -> f64 {
+        1.0 + v * v * self.fz2[k] / self.fz[k]
     }
 
     /// `(linear, saturated)` load k at state x.
@@ -202,7 +213,7 @@ impl<'a> Rhs<'a> {
         if let Some(sat) = &self.sat {
             for k in 0..4 {
                 let (l, y) = sat.load(k, x);
-                let d = y - l;
+                let d = (y - l) * sat.scale(k, v);
                 if d != 0.0 {
                     for (o, b) in dx.iter_mut().zip(&sat.bcol[k]) {
                         *o += b * d;
@@ -212,7 +223,7 @@ impl<'a> Rhs<'a> {
         }
     }
 
-    pub(super) fn tyre_loads(&self, x: &[f64], out: &mut Vec<f64>) {
+    pub(super) fn tyre_loads(&self, v: f64, x: &[f64], out: &mut Vec<f64>) {
         if let Some(split) = &self.model.loads {
             let n = split.n;
             for k in 0..4 {
@@ -221,9 +232,10 @@ impl<'a> Rhs<'a> {
                     .zip(x)
                     .map(|(a, b)| a * b)
                     .sum();
+                let scale = 1.0 + v * v * split.fz2[k % 2] / split.fz[k % 2];
                 out.push(match &self.sat {
-                    Some(s) => s.fz[k] * s.law[k].y(l / s.fz[k]),
-                    None => l,
+                    Some(s) => s.fz[k] * s.law[k].y(l / s.fz[k]) * scale,
+                    None => l * scale,
                 });
             }
         }

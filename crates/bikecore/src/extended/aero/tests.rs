@@ -167,3 +167,57 @@ fn generated_aero_file_is_fresh() {
         "aero_generated.rs is stale: run python3 tools/derive_extended.py"
     );
 }
+
+#[test]
+fn saturating_tyres_follow_the_speed_dependent_loads() {
+    use crate::sim::{
+        simulate, Input, Method, Saturation, Signal, SimModel, SimSetup, Speed, Tyres,
+    };
+    let bike = Bicycle::benchmark();
+    let t = Tyre::nominal();
+    let v = 13.0;
+    let model = Extended::with_aero(&bike, &t, &t, None, 0.0, Some(&sample())).unwrap();
+    let m = SimModel::extended(&model);
+    let mut setup = SimSetup::new(
+        3.0,
+        0.001,
+        Input::SteerTorque,
+        Signal::Impulse {
+            magnitude: 1e-6,
+            time: 0.0,
+        },
+        Speed::Constant(v),
+    );
+    setup.method = Method::Adaptive;
+    let lin = simulate(&m, &setup).unwrap();
+    setup.tyres = Tyres::Saturating(Saturation::literature());
+    let sat = simulate(&m, &setup).unwrap();
+    let diff = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .fold(0.0_f64, |s, (x, y)| s.max((x - y).abs()))
+    };
+    let amax = |a: &[f64]| a.iter().fold(0.0_f64, |s, x| s.max(x.abs()));
+    // at tiny amplitude the saturating tyre is the linear one, load transfer included
+    assert!(diff(&lin.x, &sat.x) < 1e-9 * amax(&lin.x));
+    assert!(diff(&lin.tyre_loads, &sat.tyre_loads) < 1e-9 * amax(&lin.tyre_loads));
+    // the reported linear loads are those of the loads at speed v: Lx x (Fz(v) / Fz0)
+    let sp = model.load_split();
+    let fz = model.normal_loads(v).unwrap();
+    let n = sp.n;
+    let k = lin.t.len() / 2;
+    let x = &lin.x[k * n..(k + 1) * n];
+    for load in 0..4 {
+        let l: f64 = sp.lx[load * n..(load + 1) * n]
+            .iter()
+            .zip(x)
+            .map(|(a, b)| a * b)
+            .sum();
+        let want = l * fz[load % 2] / sp.fz[load % 2];
+        let got = lin.tyre_loads[k * 4 + load];
+        assert!(
+            (got - want).abs() <= 1e-12 * want.abs().max(1e-30),
+            "{load}: {got} vs {want}"
+        );
+    }
+}
