@@ -32,6 +32,10 @@
 //! `x = [phi, delta, beta, v_y, r, phidot, deltadot, betadot, alpha_r, alpha_f, gamma_r,
 //! gamma_f]` (without `beta`, `betadot` for a rigid front frame). The polynomial
 //! coefficients are computed once per parameter set, so a new speed costs one assembly.
+//!
+//! Optional aerodynamics ([`aero`], [`Extended::with_aero`]: drag of body and windshield,
+//! lift, pitching moment, drive thrust; `tools/derive_aero.py`) add `v C1a u + v^2 K2a q`
+//! to the mechanics and make the normal loads `Fz0 + v^2 Fz2`, so `A1` and `A2` change.
 
 use nalgebra::DMatrix;
 
