@@ -9,7 +9,7 @@ use crate::options::Wrap;
 use bikecore::model::StateSpace;
 use bikecore::study::ModelKind;
 use bikecore::whipple::Canonical;
-use bikecore::{Bicycle, BikestabError, Compliance, Extended, Tyre};
+use bikecore::{Aero, Bicycle, BikestabError, Compliance, Extended, Tyre};
 use numpy::ndarray::{Array2, ArrayView2};
 use numpy::{PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::{PyKeyError, PyTypeError};
@@ -56,16 +56,18 @@ pub fn mat<const R: usize, const C: usize>(m: &[[f64; C]; R]) -> Array2<f64> {
 
 /// The extended model of a validated bicycle, front and rear tyre values (order
 /// `Tyre::NAMES`), compliance values (order `Compliance::NAMES`, None: rigid front), a
-/// steering damper and the lag of each tyre (`[rear, front]`); tyre errors are prefixed
-/// `front tyre` / `rear tyre`. A no-lag tyre's relaxation lengths are not used (any finite
-/// or NaN value is accepted there).
-pub fn extended_model_with_lags(
+/// steering damper, the lag of each tyre (`[rear, front]`) and optional aerodynamics
+/// ([`Extended::with_lags_and_aero`]); tyre errors are prefixed `front tyre` / `rear tyre`.
+/// A no-lag tyre's relaxation lengths are not used (any finite or NaN value is accepted
+/// there).
+pub fn extended_model(
     bike: &Bicycle,
     front: &[f64],
     rear: &[f64],
     compliance: Option<&[f64]>,
     c_delta: f64,
     lags: [bikecore::extended::Lag; 2],
+    aero: Option<&Aero>,
 ) -> bikecore::Result<Extended> {
     let tyre = |v: &[f64], lag, which: &str| {
         let mut v = v.to_vec();
@@ -80,7 +82,45 @@ pub fn extended_model_with_lags(
     let front = tyre(front, lags[1], "front tyre")?;
     let rear = tyre(rear, lags[0], "rear tyre")?;
     let comp = compliance.map(Compliance::from_slice).transpose()?;
-    Extended::with_lags(bike, &front, &rear, comp.as_ref(), c_delta, lags)
+    Extended::with_lags_and_aero(bike, &front, &rear, comp.as_ref(), c_delta, lags, aero)
+}
+
+/// The names of the aerodynamic values in the order [`aero_row`] reads them.
+pub const AERO_NAMES: [&str; 9] = [
+    "rho",
+    "cd_area",
+    "x",
+    "z",
+    "windshield_cd_area",
+    "windshield_x",
+    "windshield_z",
+    "cl_area",
+    "cm_volume",
+];
+
+/// An [`Aero`] from its 9 values in the order [`AERO_NAMES`] (validated by the model).
+pub fn aero_row(row: &[f64]) -> bikecore::Result<Aero> {
+    match *row {
+        [rho, cd_area, x, z, windshield_cd_area, windshield_x, windshield_z, cl_area, cm_volume] => {
+            Ok(Aero {
+                rho,
+                cd_area,
+                x,
+                z,
+                windshield_cd_area,
+                windshield_x,
+                windshield_z,
+                cl_area,
+                cm_volume,
+            })
+        }
+        _ => Err(BikestabError::Shape(format!(
+            "aero needs {} values ({}), got {}",
+            AERO_NAMES.len(),
+            AERO_NAMES.join(", "),
+            row.len()
+        ))),
+    }
 }
 
 /// The single element of a batch that must hold exactly one (`what` names it in the error).
@@ -105,17 +145,21 @@ pub const PARAMETER_SET_KEYS: [&str; 6] =
 /// Stacked parameter sets, row `i` of every array being set `i`: a dict with `bikes`
 /// `(n, 26)` and, for the models with tyres, `front` and `rear` `(n, 7)`, `compliance`
 /// `(n, 3)` or None (rigid front) and `c_delta` `(n,)` (the dict of
-/// `bikestab.studies.parameter_arrays`), and `lags`, the `(front, rear)` lag of the tyres
-/// of every set (`"relaxation"` or `"none"`; None: both relaxation). Absent keys count as
-/// None.
+/// `bikestab.studies.parameter_arrays`), `lags`, the `(front, rear)` lag of the tyres
+/// of every set (`"relaxation"` or `"none"`; None: both relaxation), and `aero`, `(1, 9)`
+/// (the same for every set) or `(n, 9)` aerodynamic values ([`AERO_NAMES`]; None: no
+/// aerodynamics). Absent keys count as None.
 pub struct ParameterSets<'py> {
     bikes: PyReadonlyArray2<'py, f64>,
     front: Option<PyReadonlyArray2<'py, f64>>,
     rear: Option<PyReadonlyArray2<'py, f64>>,
     compliance: Option<PyReadonlyArray2<'py, f64>>,
     c_delta: Option<PyReadonlyArray1<'py, f64>>,
-    /// `[rear, front]`, the order of [`extended_model_with_lags`].
+    /// `[rear, front]`, the order of [`extended_model`].
     lags: [bikecore::extended::Lag; 2],
+    /// The aerodynamics of every set: `(1, 9)` or `(n, 9)` values in the order
+    /// [`AERO_NAMES`], or None.
+    aero: Option<PyReadonlyArray2<'py, f64>>,
 }
 
 fn item<'py, T: for<'a> FromPyObject<'a, 'py, Error = PyErr>>(
@@ -163,6 +207,7 @@ impl<'a, 'py> FromPyObject<'a, 'py> for ParameterSets<'py> {
                 Some((front, rear)) => [rear.0, front.0],
                 None => [bikecore::extended::Lag::Relaxation; 2],
             },
+            aero: item(&d, "aero")?,
         })
     }
 }
@@ -204,16 +249,35 @@ impl ParameterSets<'_> {
         if !rows_ok || f.ncols() != Tyre::NAMES.len() || r.ncols() != Tyre::NAMES.len() {
             return Err(shape_error());
         }
+        let aero: Vec<Aero> = match &self.aero {
+            None => Vec::new(),
+            Some(a) => {
+                let a = a.as_array();
+                if a.ncols() != AERO_NAMES.len() || !(a.nrows() == 1 || a.nrows() == n) {
+                    return Err(BikestabError::Shape(format!(
+                        "extended model batch of {n} sets needs aero (1, {m}) or ({n}, {m}), got ({}, {})",
+                        a.nrows(),
+                        a.ncols(),
+                        m = AERO_NAMES.len()
+                    )));
+                }
+                a.rows()
+                    .into_iter()
+                    .map(|r| aero_row(&r.to_vec()))
+                    .collect::<bikecore::Result<_>>()?
+            }
+        };
         (0..n)
             .map(|i| {
                 let comp = k.as_ref().map(|k| k.row(i).to_vec());
-                extended_model_with_lags(
+                extended_model(
                     &b[i],
                     &f.row(i).to_vec(),
                     &r.row(i).to_vec(),
                     comp.as_deref(),
                     c[i],
                     self.lags,
+                    aero.get(i).or(aero.first()),
                 )
             })
             .collect()

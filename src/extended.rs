@@ -3,7 +3,7 @@
 //! and the batched eigenvalues of stacked parameter sets ([`ParameterSets`]).
 
 use crate::boundary::{attached, detached};
-use crate::convert::{extended_model_with_lags, ParameterSets};
+use crate::convert::{extended_model, ParameterSets};
 use crate::modes::PyStateSpace;
 use crate::options::Wrap;
 use bikecore::eig::state_space_eigenvalues_batch;
@@ -66,7 +66,7 @@ pub struct PyExtendedModel {
 #[pymethods]
 impl PyExtendedModel {
     #[new]
-    #[pyo3(signature = (bike, front, rear, compliance, c_delta, front_lag=Wrap(Lag::Relaxation), rear_lag=Wrap(Lag::Relaxation)))]
+    #[pyo3(signature = (bike, front, rear, compliance, c_delta, front_lag=Wrap(Lag::Relaxation), rear_lag=Wrap(Lag::Relaxation), aero=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         bike: PyReadonlyArray1<'_, f64>,
@@ -76,16 +76,42 @@ impl PyExtendedModel {
         c_delta: f64,
         front_lag: Wrap<Lag>,
         rear_lag: Wrap<Lag>,
+        aero: Option<PyReadonlyArray1<'_, f64>>,
     ) -> PyResult<Self> {
         let vec = |a: &PyReadonlyArray1<'_, f64>| a.as_array().to_vec();
         let (bike, front, rear) = (vec(&bike), vec(&front), vec(&rear));
         let compliance = compliance.as_ref().map(vec);
+        let aero = aero.as_ref().map(vec);
         attached(|| {
             let b = crate::convert::bicycle_row(&bike)?;
             let lags = [rear_lag.0, front_lag.0];
-            let inner =
-                extended_model_with_lags(&b, &front, &rear, compliance.as_deref(), c_delta, lags)?;
+            let a = aero.as_deref().map(crate::convert::aero_row).transpose()?;
+            let inner = extended_model(
+                &b,
+                &front,
+                &rear,
+                compliance.as_deref(),
+                c_delta,
+                lags,
+                a.as_ref(),
+            )?;
             Ok(Self { inner })
+        })
+    }
+
+    /// Speed [m/s] at which a normal load reaches zero (aerodynamic load transfer);
+    /// infinity without aerodynamics.
+    #[getter]
+    fn speed_limit(&self) -> f64 {
+        self.inner.speed_limit()
+    }
+
+    /// Steady normal loads `[Fz_r, Fz_f]` [N] at a speed (static without aerodynamics);
+    /// ValueError when one is <= 0.
+    fn normal_loads(&self, v: f64) -> PyResult<(f64, f64)> {
+        attached(|| {
+            let [r, f] = self.inner.normal_loads(v)?;
+            Ok((r, f))
         })
     }
 
@@ -263,8 +289,22 @@ fn extended_eigenvalues<'py>(
     Ok(eigenvalues_of(py, ss, v, threads)?.into_pyarray(py))
 }
 
+/// Names of the aerodynamic values, in the order `ExtendedModel(..., aero=...)` reads them.
+#[pyfunction]
+fn aero_names() -> Vec<&'static str> {
+    crate::convert::AERO_NAMES.to_vec()
+}
+
+/// Validate aerodynamic values (order `aero_names()`); ValueError naming the field.
+#[pyfunction]
+fn validate_aero(values: Vec<f64>) -> PyResult<()> {
+    attached(|| crate::convert::aero_row(&values)?.validate())
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyExtendedModel>()?;
+    m.add_function(wrap_pyfunction!(aero_names, m)?)?;
+    m.add_function(wrap_pyfunction!(validate_aero, m)?)?;
     m.add_function(wrap_pyfunction!(extended_state_names, m)?)?;
     m.add_function(wrap_pyfunction!(extended_eigenvalues, m)?)?;
     Ok(())

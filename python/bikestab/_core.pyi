@@ -25,6 +25,7 @@ _Sets = dict[str, npt.NDArray[np.float64] | None]
 
 __all__ = [
     "__version__",
+    "aero_names",
     "bicycle_names",
     "design_add_hub_motor",
     "design_add_mass",
@@ -48,6 +49,7 @@ __all__ = [
     "STUDY_COLUMNS",
     "STUDY_INDEX_COLUMNS",
     "study_indexes",
+    "validate_aero",
     "validate_bicycles",
     "validate_compliances",
     "validate_tyres",
@@ -128,6 +130,12 @@ def whipple_state_space(params: _F) -> StateSpace:
 def extended_state_names(rigid_front: bool) -> list[str]:
     """State names of the extended model (12, or 10 with a rigid front)."""
 
+def aero_names() -> list[str]:
+    """Names of the aerodynamic values, in the order ``ExtendedModel(..., aero=...)`` reads them."""
+
+def validate_aero(values: list[float]) -> None:
+    """Validate aerodynamic values (order ``aero_names()``); ValueError naming the field."""
+
 @final
 class ExtendedModel:
     """The extended model of one parameter set, built and validated once."""
@@ -141,9 +149,16 @@ class ExtendedModel:
         c_delta: float,
         front_lag: str = ...,
         rear_lag: str = ...,
+        aero: _F | None = None,
     ) -> ExtendedModel:
-        """From the bicycle's 26 values, each tyre's 7, the compliance's 3 (or None), ``c_delta``
-        and each tyre's lag (``"relaxation"`` or ``"none"``)."""
+        """From the bicycle's 26 values, each tyre's 7, the compliance's 3 (or None), ``c_delta``,
+        each tyre's lag (``"relaxation"`` or ``"none"``) and the aerodynamics' 9 (order
+        ``aero_names()``, or None)."""
+    @property
+    def speed_limit(self) -> float:
+        """Speed [m/s] at which a normal load reaches zero (inf without aerodynamics)."""
+    def normal_loads(self, v: float) -> tuple[float, float]:
+        """Steady normal loads ``(Fz_r, Fz_f)`` [N] at a speed; ValueError when one is <= 0."""
     @property
     def n_states(self) -> int:
         """Number of states: 12, or 10 with a rigid front (two fewer per no-lag tyre)."""

@@ -13,7 +13,11 @@ documented there) and closed in Rust as ``x' = A(v) x + B u`` with
 (without ``beta`` and ``betadot`` when ``rigid_front=True``, and without the ``alpha``,
 ``gamma`` of a tyre with ``lag="none"``: its forces follow the slip ``-s/v`` instantly,
 which adds ``A_{-1} / v`` to ``A(v)``; such a model accepts speeds ``>= v_min = 0.1`` m/s
-only, and every call refuses lower or negative speeds with a ValueError).
+only, and every call refuses lower or negative speeds with a ValueError). With ``aero``
+(:class:`bikestab.aero.Aero`) drag, lift, pitching moment and the load transfer of the
+normal loads enter ``A1`` and ``A2`` (``tools/derive_aero.py``; with a no-lag tyre ``A1``
+also gets the load transfer of its ``1/v`` term); without it the model is bit-identical to
+the one without the argument.
 """
 
 from __future__ import annotations
@@ -23,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from bikestab import _core
+from bikestab.aero import Aero
 from bikestab.arguments import speeds_array, threads_value
 from bikestab.bicycle import Bicycle
 from bikestab.errors import not_a_bicycle
@@ -57,6 +62,10 @@ class Extended(ModalAnalysis):
         No twist joint (10 states instead of 12).
     c_delta : float, optional
         Steering damper [N m s/rad], >= 0 (default 0).
+    aero : Aero or None, optional
+        Aerodynamics and load transfer (:mod:`bikestab.aero`); None (default): none. With
+        it the model holds for ``0 <= v <`` :attr:`speed_limit` (speeds outside are refused
+        by :meth:`state_matrix` and :meth:`eigenvalues`).
 
     Raises
     ------
@@ -84,7 +93,10 @@ class Extended(ModalAnalysis):
         compliance: Compliance | None = None,
         rigid_front: bool = False,
         c_delta: float = 0.0,
+        aero: Aero | None = None,
     ) -> None:
+        if aero is not None and not isinstance(aero, Aero):
+            raise TypeError(f"aero must be an Aero or None, got {type(aero).__name__}")
         if not isinstance(bike, Bicycle):
             raise not_a_bicycle("Extended", bike)
         if tyre is None:
@@ -112,6 +124,7 @@ class Extended(ModalAnalysis):
         self.compliance = compliance
         self.rigid_front = bool(rigid_front)
         self.c_delta = float(c_delta)
+        self.aero = aero
         # Built and validated once (ValueError naming the field), before any computation.
         self._model = _core.ExtendedModel(
             bike.core_row[0],
@@ -121,6 +134,7 @@ class Extended(ModalAnalysis):
             self.c_delta,
             front.lag,
             rear.lag,
+            None if aero is None else aero.values,
         )
         self.state_names: tuple[str, ...] = tuple(self._model.state_names)
 
@@ -133,6 +147,50 @@ class Extended(ModalAnalysis):
     def v_min(self) -> float | None:
         """Smallest speed [m/s] the model accepts: 0.1 with a no-lag tyre, else None (any speed)."""
         return self._model.v_min
+
+    @property
+    def speed_limit(self) -> float:
+        """The speed [m/s] at which the aerodynamic load transfer leaves a normal load at
+        zero (float; ``inf`` without :attr:`aero`)."""
+        return float(self._model.speed_limit)
+
+    def normal_loads(self, v: float) -> tuple[float, float]:
+        """The steady normal loads ``(Fz_r, Fz_f)`` [N] at a speed: ``Fz0 + v^2 Fz2``.
+
+        Parameters
+        ----------
+        v : float
+            Forward speed [m/s].
+
+        Returns
+        -------
+        (float, float)
+            Rear and front normal load [N] (the static loads without :attr:`aero`).
+
+        Raises
+        ------
+        ValueError
+            A speed at which a normal load would be <= 0 (naming ``speed``).
+
+        Examples
+        --------
+        >>> from bikestab.aero import Aero
+        >>> m = Extended(Bicycle.benchmark(), aero=Aero(cd_area=0.5, x=0.5, z=-1.0))
+        >>> [round(f, 3) for f in m.normal_loads(10.0)]
+        [642.861, 279.279]
+        """
+        return self._model.normal_loads(float(v))
+
+    def _checked(self, speeds: np.ndarray) -> np.ndarray:
+        if self.aero is not None and speeds.size and not (
+            np.all(speeds >= 0.0) and np.all(speeds < self.speed_limit)
+        ):
+            bad = speeds[(speeds < 0.0) | (speeds >= self.speed_limit)][0]
+            raise ValueError(
+                f"speed = {bad!r}: with aerodynamics speeds must be >= 0 (the drag is -k v |v|) and below "
+                f"the speed limit {self.speed_limit:.6g} m/s where a normal load reaches zero"
+            )
+        return speeds
 
     def state_matrix(self, v: float | Any) -> np.ndarray:
         """The state matrix ``A(v) = A0 + v A1 + v^2 A2``.
@@ -158,7 +216,7 @@ class Extended(ModalAnalysis):
         >>> model.state_matrix(5.0).shape, model.state_matrix([1.0, 2.0]).shape
         ((12, 12), (2, 12, 12))
         """
-        a = self._model.state_matrices(_speeds(v))
+        a = self._model.state_matrices(self._checked(_speeds(v)))
         return a[0] if np.ndim(v) == 0 else a
 
     def input_matrix(self) -> np.ndarray:
@@ -258,7 +316,7 @@ class Extended(ModalAnalysis):
         >>> ev.shape, ev.real.max(axis=1).round(4).tolist()
         ((2, 12), [1.8122, -1.3443])
         """
-        return self._model.eigenvalues(_speeds(speeds), threads_value(threads))
+        return self._model.eigenvalues(self._checked(_speeds(speeds)), threads_value(threads))
 
     def _core_state_space(self) -> Any:
         """The model as a ``bikestab._core.StateSpace`` (for sweeps, indexes, responses)."""
@@ -301,4 +359,5 @@ class Extended(ModalAnalysis):
 
     def __repr__(self) -> str:
         front = "rigid front" if self.rigid_front else f"{self.compliance}"
-        return f"Extended({self.bike.name!r}, {front}, c_delta={self.c_delta})"
+        aero = "" if self.aero is None else f", {self.aero}"
+        return f"Extended({self.bike.name!r}, {front}, c_delta={self.c_delta}{aero})"

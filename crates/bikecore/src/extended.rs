@@ -37,6 +37,9 @@
 //! [`Extended::with_lags`]; the closure is in the `nolag` submodule): its slip and camber
 //! states are eliminated, `alpha = -s / v` and `gamma = G q`, and the state matrix gains a
 //! term `A_{-1} / v` (defined for `v >=` [`NO_LAG_MIN_SPEED`]).
+//! Optional aerodynamics ([`aero`], [`Extended::with_aero`]: drag of body and windshield,
+//! lift, pitching moment, drive thrust; `tools/derive_aero.py`) add `v C1a u + v^2 K2a q`
+//! to the mechanics and make the normal loads `Fz0 + v^2 Fz2`, so `A1` and `A2` change.
 
 use nalgebra::DMatrix;
 
@@ -47,6 +50,8 @@ use crate::params::{Bicycle, Compliance, Tyre};
 
 mod nolag;
 pub use nolag::{Lag, NO_LAG_MIN_SPEED};
+pub mod aero;
+use aero::Aero;
 
 /// SHA-256 of `tools/derive_extended.py`, the derivation that generated the mechanics.
 pub use crate::extended_generated::SCRIPT_SHA256 as DERIVATION_SHA256;
@@ -93,6 +98,8 @@ pub struct Extended {
     minv: DMatrix<f64>,
     /// The mechanics without tyre, damper and twist loads (see [`LoadSplit`]).
     split: LoadSplit,
+    /// The aerodynamics, if any ([`Extended::with_aero`]).
+    aero: Option<Aero>,
 }
 
 /// The state matrix split into mechanics and loads: `A(v) = A_m(v) + Bl Lx`.
@@ -103,6 +110,9 @@ pub struct Extended {
 /// loads into the speed equations; `Lx` (8 x n) is the linear load law of the module
 /// documentation, `f = Lx x`. A saturating tyre replaces the `Fy` and `Mz` rows of `Lx x`
 /// by nonlinear functions of the same normalised quantities (see `crate::sim`).
+/// With aerodynamics ([`Extended::with_aero`]) `Lx` and `fz` are those of the static
+/// loads (v = 0) and `A2` holds the load transfer `Bl Lx2` besides the mechanics: at speed
+/// `v` the tyre rows of the load law are `Lx (fz + v^2 fz2) / fz`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LoadSplit {
     /// Number of states n.
@@ -125,6 +135,9 @@ pub struct LoadSplit {
     /// The `1/v` parts of the slip rows (`-[S0, Q0]` for a no-lag tyre, zero for a
     /// relaxed one); None when both tyres are relaxed.
     pub slip_inv: Option<[Vec<f64>; 2]>,
+    /// `Fz2` of the steady normal loads `fz + v^2 fz2` \[N s^2/m^2\] (aerodynamic load
+    /// transfer, [`Extended::with_aero`]; zero without aerodynamics).
+    pub fz2: [f64; 2],
 }
 
 impl LoadSplit {
@@ -232,6 +245,71 @@ impl Extended {
     /// None (any finite speed) with two relaxed tyres.
     pub fn speed_floor(&self) -> Option<f64> {
         self.a_inv.as_ref().map(|_| NO_LAG_MIN_SPEED)
+    }
+
+    /// As [`Extended::new`], with aerodynamics and load transfer ([`aero`]): `None` gives
+    /// exactly [`Extended::new`]'s model. With `Some`, `A1` gains `-M^-1 C1a`, `A2` gains
+    /// `-M^-1 K2a` and the load transfer `Bl Lx2` (`A0` is unchanged), valid for
+    /// `0 < v <` [`Extended::speed_limit`].
+    pub fn with_aero(
+        bike: &Bicycle,
+        front: &Tyre,
+        rear: &Tyre,
+        compliance: Option<&Compliance>,
+        c_delta: f64,
+        aero: Option<&Aero>,
+    ) -> Result<Self> {
+        Self::with_lags_and_aero(
+            bike,
+            front,
+            rear,
+            compliance,
+            c_delta,
+            [Lag::Relaxation; 2],
+            aero,
+        )
+    }
+
+    /// The extended model with both options: the lag of each tyre (`lags = [rear, front]`,
+    /// [`Extended::with_lags`]) and aerodynamics with load transfer (`aero`,
+    /// [`Extended::with_aero`]). `[Lag::Relaxation; 2]` and `None` give exactly
+    /// [`Extended::new`]'s model. With a no-lag tyre the load transfer also scales its
+    /// `1/v` load law, `Fz2 v^2 L_{-1} / v`, which adds to `A1`.
+    pub fn with_lags_and_aero(
+        bike: &Bicycle,
+        front: &Tyre,
+        rear: &Tyre,
+        compliance: Option<&Compliance>,
+        c_delta: f64,
+        lags: [Lag; 2],
+        aero: Option<&Aero>,
+    ) -> Result<Self> {
+        if let Some(a) = aero {
+            a.validate()?;
+        }
+        let mut model = Self::with_lags(bike, front, rear, compliance, c_delta, lags)?;
+        if let Some(a) = aero {
+            let h_beta = compliance.map_or(0.0, |k| k.h_beta);
+            aero::apply(&mut model, bike, h_beta, a);
+        }
+        Ok(model)
+    }
+
+    /// The aerodynamics of the model, if any.
+    pub fn aero(&self) -> Option<&Aero> {
+        self.aero.as_ref()
+    }
+
+    /// The speed \[m/s\] at which a normal load reaches zero through the aerodynamic load
+    /// transfer ([`Aero::speed_limit`]); infinity without aerodynamics.
+    pub fn speed_limit(&self) -> f64 {
+        aero::speed_limit(self.split.fz, self.split.fz2)
+    }
+
+    /// The steady normal loads `[Fz_r, Fz_f]` \[N\] at speed `v`, `Fz0 + v^2 Fz2` (the
+    /// static loads without aerodynamics); an error naming the speed when one is <= 0.
+    pub fn normal_loads(&self, v: f64) -> Result<[f64; 2]> {
+        aero::normal_loads(self.split.fz, self.split.fz2, v)
     }
 
     fn assemble(
@@ -378,7 +456,9 @@ impl Extended {
                     row
                 }),
                 slip_inv: None,
+                fz2: [0.0; 2],
             },
+            aero: None,
         };
         if out
             .a0
@@ -456,8 +536,10 @@ impl Extended {
 
     /// The coefficients `(A0, A1, A2)` of `A(v) = A0 + v A1 + v^2 A2`, row-major.
     ///
-    /// `A2` is zero for this model (the mechanics have no `v^2` stiffness once `v_y` and
-    /// `r` are speeds); it is kept so that every model has the same polynomial form.
+    /// `A2` is zero for this model without aerodynamics (the mechanics have no `v^2`
+    /// stiffness once `v_y` and `r` are speeds); it is kept so that every model has the
+    /// same polynomial form. With aerodynamics it holds the drag stiffness and the load
+    /// transfer ([`Extended::with_aero`]).
     pub fn polynomial(&self) -> (&[f64], &[f64], &[f64]) {
         (&self.a0, &self.a1, &self.a2)
     }

@@ -329,7 +329,9 @@ pub(super) fn assemble(
             fz: [fz_r, fz_f],
             slip: [slips[0].1.clone(), slips[1].1.clone()],
             slip_inv: any_none.then(|| [slips[0].0.clone(), slips[1].0.clone()]),
+            fz2: [0.0; 2],
         },
+        aero: None,
     };
     let finite = out
         .a0

@@ -134,16 +134,20 @@ struct SatRows {
     lrow_inv: Option<[Vec<f64>; 4]>,
     bcol: [Vec<f64>; 4],
     fz: [f64; 4],
+    /// `Fz2` of the normal loads `fz + v^2 fz2` (aerodynamic load transfer; else 0).
+    fz2: [f64; 4],
     law: [MagicFormula; 4],
 }
 
-/// The cubic slip term `Fz C3 alpha^3` of each tyre's lateral force: the slip rows
-/// (`alpha_t = (slip_inv / v + slip) x`), the `Bl` columns of `Fy_r, Fy_f`, `Fz C3`.
+/// The cubic slip term `Fz(v) C3 alpha^3` of each tyre's lateral force: the slip rows
+/// (`alpha_t = (slip_inv / v + slip) x`), the `Bl` columns of `Fy_r, Fy_f`, `Fz0 C3` and
+/// `Fz2 / Fz0` (the aerodynamic load transfer `Fz(v) = Fz0 + v^2 Fz2`; 0 without it).
 struct CubicRows {
     slip: [Vec<f64>; 2],
     slip_inv: Option<[Vec<f64>; 2]>,
     bcol: [Vec<f64>; 2],
     coef: [f64; 2],
+    transfer: [f64; 2],
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
@@ -158,17 +162,23 @@ impl CubicRows {
             slip_inv: split.slip_inv.clone(),
             bcol: std::array::from_fn(|k| (0..n).map(|i| split.bl[i * nl + k]).collect()),
             coef: [split.fz[0] * law.c3[0], split.fz[1] * law.c3[1]],
+            transfer: [split.fz2[0] / split.fz[0], split.fz2[1] / split.fz[1]],
         }
     }
 
-    /// The cubic part `Fz C3 alpha^3` of tyre `t`'s lateral force at speed `v`, state `x`.
+    /// The cubic part `Fz(v) C3 alpha^3` of tyre `t`'s lateral force at speed `v`, state `x`.
     #[inline]
     fn force(&self, t: usize, v: f64, x: &[f64]) -> f64 {
         let mut alpha = dot(&self.slip[t], x);
         if let Some(inv) = &self.slip_inv {
             alpha += dot(&inv[t], x) / v;
         }
-        self.coef[t] * alpha * alpha * alpha
+        let c = self.coef[t] * alpha * alpha * alpha;
+        if self.transfer[t] == 0.0 {
+            c // without aerodynamics: the expression of the static loads, bit for bit
+        } else {
+            c * (1.0 + v * v * self.transfer[t])
+        }
     }
 }
 
@@ -184,14 +194,23 @@ impl SatRows {
             .map(|l| std::array::from_fn(|k| l[k * n..(k + 1) * n].to_vec()));
         let bcol = std::array::from_fn(|k| (0..n).map(|i| split.bl[i * nl + k]).collect());
         let fz = [split.fz[0], split.fz[1], split.fz[0], split.fz[1]];
+        let fz2 = [split.fz2[0], split.fz2[1], split.fz2[0], split.fz2[1]];
         let law = [sat.force[0], sat.force[1], sat.moment[0], sat.moment[1]];
         Self {
             lrow,
             lrow_inv,
             bcol,
             fz,
+            fz2,
             law,
         }
+    }
+
+    /// `Fz(v) / Fz0` of load k: the tyre loads at speed v are those of the static loads
+    /// (normalised the same way) times it; exactly 1 without aerodynamics.
+    #[inline]
+    fn scale(&self, k: usize, v: f64) -> f64 {
+        1.0 + v * v * self.fz2[k] / self.fz[k]
     }
 
     /// `(linear, saturated)` load k at speed v, state x.
@@ -254,7 +273,7 @@ impl<'a> Rhs<'a> {
         if let Some(sat) = &self.sat {
             for k in 0..4 {
                 let (l, y) = sat.load(k, v, x);
-                let d = y - l;
+                let d = (y - l) * sat.scale(k, v);
                 if d != 0.0 {
                     for (o, b) in dx.iter_mut().zip(&sat.bcol[k]) {
                         *o += b * d;
@@ -285,10 +304,11 @@ impl<'a> Rhs<'a> {
                 if let Some(inv) = &split.lx_inv {
                     l += dot(&inv[k * n..(k + 1) * n], x) / v;
                 }
+                let scale = 1.0 + v * v * split.fz2[k % 2] / split.fz[k % 2];
                 out.push(match (&self.sat, &self.cubic) {
-                    (Some(s), _) => s.fz[k] * s.law[k].y(l / s.fz[k]),
-                    (None, Some(c)) if k < 2 => l + c.force(k, v, x),
-                    _ => l,
+                    (Some(s), _) => s.fz[k] * s.law[k].y(l / s.fz[k]) * scale,
+                    (None, Some(c)) if k < 2 => l * scale + c.force(k, v, x),
+                    _ => l * scale,
                 });
             }
         }
