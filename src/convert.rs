@@ -139,8 +139,15 @@ pub fn one_bicycle(params: &PyReadonlyArray2<'_, f64>) -> bikecore::Result<Bicyc
 }
 
 /// The keys of a [`ParameterSets`] dict.
-pub const PARAMETER_SET_KEYS: [&str; 6] =
-    ["bikes", "front", "rear", "compliance", "c_delta", "lags"];
+pub const PARAMETER_SET_KEYS: [&str; 7] = [
+    "bikes",
+    "front",
+    "rear",
+    "compliance",
+    "c_delta",
+    "lags",
+    "aero",
+];
 
 /// Stacked parameter sets, row `i` of every array being set `i`: a dict with `bikes`
 /// `(n, 26)` and, for the models with tyres, `front` and `rear` `(n, 7)`, `compliance`

@@ -276,7 +276,8 @@ def labelled_eigenvalues(model: object, speed: float, n_speeds: int = 101) -> li
     speed : float
         Forward speed [m/s], >= 0.
     n_speeds : int, default 101
-        Speeds of the sweep from 0 to ``speed`` that track the labels.
+        Speeds of the sweep from 0 (or the model's ``v_min``, e.g. with no-lag tyres) to
+        ``speed`` that track the labels.
 
     Returns
     -------
@@ -289,7 +290,9 @@ def labelled_eigenvalues(model: object, speed: float, n_speeds: int = 101) -> li
     >>> sorted({n for n, _ in labelled_eigenvalues(Whipple(Bicycle.benchmark()), 5.0)})
     ['capsize', 'castering', 'weave']
     """
-    speeds = np.linspace(0.0, speed, n_speeds) if speed > 0 else np.array([speed])
+    # from 0, or from the smallest speed of a model that has one (no-lag tyres)
+    lo = min(float(getattr(model, "v_min", None) or 0.0), speed)
+    speeds = np.linspace(lo, speed, n_speeds) if speed > lo else np.array([speed])
     sweep = model.sweep(speeds)  # type: ignore[attr-defined]
     return [(str(n), complex(e)) for n, e in zip(sweep.curve_labels, sweep.eigenvalues[-1], strict=True)]
 

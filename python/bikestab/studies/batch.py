@@ -24,6 +24,7 @@ def parameter_arrays(
     overrides: Mapping[str, np.ndarray],
     n: int,
     sigma_gamma_follows: bool | tuple[bool, bool] = True,
+    aero: Mapping[str, float] | None = None,
 ) -> dict[str, np.ndarray | None]:
     """Stacked arguments of :func:`evaluate_points` for ``n`` parameter sets.
 
@@ -58,6 +59,9 @@ def parameter_arrays(
     sigma_gamma_follows : bool or tuple of (bool, bool), default True
         Whether ``sigma_gamma`` follows a varied ``sigma_alpha`` (both tyres, or
         ``(front, rear)``).
+    aero : Mapping[str, float] or None, default None
+        Aerodynamics of every set by name (:data:`bikestab.aero.AERO_NAMES`, SI units), e.g.
+        ``Aero.to_dict()``; None: none. Read by the tyre models only.
 
     Returns
     -------
@@ -66,7 +70,7 @@ def parameter_arrays(
         ``(n, 3)`` (``None`` unless ``model == "extended"``) and ``c_delta`` ``(n,)``,
         columns in the order of the name lists, and ``lags``, the ``(front, rear)`` tyre
         lag of every set (``"relaxation"`` or ``"none"``, from the tyres' ``lag``): the
-        keyword arguments of :func:`evaluate_points`.
+        keyword arguments of :func:`evaluate_points`, with ``aero`` ``(1, 9)`` or None.
 
     Raises
     ------
@@ -114,7 +118,15 @@ def parameter_arrays(
         "compliance": table(COMPLIANCE_NAMES, compliance) if model == "extended" else None,
         "c_delta": np.ascontiguousarray(c, dtype=float),
         "lags": (str(front.get("lag", "relaxation")), str(rear.get("lag", "relaxation"))),
+        "aero": None if aero is None or model == "whipple" else _aero_row(aero),
     }
+
+
+def _aero_row(aero: Mapping[str, float]) -> np.ndarray:
+    """The one ``(1, 9)`` row of an aerodynamics mapping, in the order of ``AERO_NAMES``."""
+    from bikestab.aero import AERO_NAMES, Aero
+
+    return Aero.from_dict(aero).values.reshape(1, len(AERO_NAMES))
 
 
 def evaluate_points(
@@ -131,6 +143,7 @@ def evaluate_points(
     full: bool = False,
     strict: bool = True,
     lags: tuple[str, str] | None = None,
+    aero: np.ndarray | None = None,
 ) -> dict[str, np.ndarray]:
     """Indexes and critical speeds of every parameter set (rows of the arrays).
 
@@ -172,6 +185,9 @@ def evaluate_points(
         ``(front, rear)`` tyre lag of every set, ``"relaxation"`` or ``"none"`` (no-lag
         tyres: ``v_min`` must be at least :data:`bikestab.tyres.NO_LAG_MIN_SPEED`); None:
         both relaxation. Not read by the Whipple model.
+    aero : numpy.ndarray or None, default None
+        Aerodynamics, shape ``(1, 9)`` (every set) or ``(n, 9)``, columns of
+        :data:`bikestab.aero.AERO_NAMES`; None: none. Not read by the Whipple model.
 
     Returns
     -------
@@ -216,6 +232,8 @@ def evaluate_points(
     }
     if lags is not None:
         sets["lags"] = (str(lags[0]), str(lags[1]))
+    if aero is not None:
+        sets["aero"] = np.ascontiguousarray(np.atleast_2d(aero), dtype=float)
     raw = _core.study_indexes(model, sets, float(v_min), float(v_max), float(rtol), threads)
     out = {k: (np.asarray(v, dtype=str) if isinstance(v, list) else np.asarray(v)) for k, v in raw.items()}
     failed = [(i, e) for i, e in enumerate(raw["error"]) if e]

@@ -111,7 +111,8 @@ def _parameter_arrays(bike: Bicycle | Vehicle, values: pd.DataFrame, model: str)
     overrides = {name: values[name].to_numpy(dtype=float) for name in values.columns}
     comp = (veh.compliance or Compliance.nominal()).to_dict()
     return parameter_arrays(model, veh.bike.to_dict(), veh.front_tyre.to_dict(), veh.rear_tyre.to_dict(), comp,
-                            veh.c_delta, overrides, len(values))  # fmt: skip
+                            veh.c_delta, overrides, len(values),
+                            aero=None if veh.aero is None else veh.aero.to_dict())  # fmt: skip
 
 
 def run_factorial(

@@ -70,6 +70,8 @@ class GridSpec:
         Points per chunk.
     extra : tuple of (str, Any), default ()
         Further settings that change the results (part of the digest).
+    aero : dict of str to float or None, default None
+        The base vehicle's aerodynamics (:data:`bikestab.aero.AERO_NAMES`), or None.
 
     Examples
     --------
@@ -91,6 +93,7 @@ class GridSpec:
     rtol: float
     chunk_size: int
     extra: tuple[tuple[str, Any], ...] = field(default=())
+    aero: dict[str, float] | None = None
 
     @property
     def shape(self) -> tuple[int, ...]:
@@ -218,7 +221,7 @@ def evaluate_chunk(spec: GridSpec, i: int, threads: int | None = None) -> dict[s
     flat, values = spec.chunk_points(i)
     follows = tuple(bool(t.get("_sigma_gamma_default")) for t in (spec.front_tyre, spec.rear_tyre))
     arrays = parameter_arrays(spec.model, spec.bike, spec.front_tyre, spec.rear_tyre, spec.compliance, spec.c_delta,
-                              values, len(flat), sigma_gamma_follows=follows)  # fmt: skip
+                              values, len(flat), sigma_gamma_follows=follows, aero=spec.aero)  # fmt: skip
     out = evaluate_points(spec.model, **arrays, v_min=spec.v_min, v_max=spec.v_max, rtol=spec.rtol,
                           threads=threads)  # fmt: skip
     out = {k: v for k, v in out.items() if not k.startswith("event_")}  # per point only
@@ -414,6 +417,7 @@ def make_spec(
         v_max=float(v.max()),
         rtol=float(rtol),
         chunk_size=int(chunk_size),
+        aero=None if veh.aero is None else veh.aero.to_dict(),
     )
 
 

@@ -109,6 +109,7 @@ class SampleSpec:
     rtol: float
     chunk_size: int
     extra: tuple[tuple[str, Any], ...] = field(default=())
+    aero: dict[str, float] | None = None
 
     @property
     def size(self) -> int:
@@ -267,7 +268,7 @@ def sample_spec(
         model=veh.kind, bike=veh.bike.to_dict(), front_tyre=_tyre_dict(veh.front_tyre),
         rear_tyre=_tyre_dict(veh.rear_tyre), compliance=comp, c_delta=veh.c_delta, names=names,
         samples=np.ascontiguousarray(x), v_min=v_min, v_max=v_max, rtol=float(rtol), chunk_size=int(chunk_size),
-        extra=tuple(sorted((extra or {}).items())),
+        extra=tuple(sorted((extra or {}).items())), aero=None if veh.aero is None else veh.aero.to_dict(),
     )  # fmt: skip
 
 
@@ -335,7 +336,7 @@ def arrays_of(spec: SampleSpec, values: Mapping[str, np.ndarray], n: int) -> dic
 
     follows = tuple(bool(t.get("_sigma_gamma_default")) for t in (spec.front_tyre, spec.rear_tyre))
     return parameter_arrays(spec.model, spec.bike, spec.front_tyre, spec.rear_tyre, spec.compliance, spec.c_delta,
-                            values, n, sigma_gamma_follows=follows)  # fmt: skip
+                            values, n, sigma_gamma_follows=follows, aero=spec.aero)  # fmt: skip
 
 
 def _first_event(out: Mapping[str, np.ndarray], n: int, mode: str, direction: str) -> np.ndarray:
@@ -496,6 +497,7 @@ def base_vehicle(spec: SampleSpec) -> Vehicle:
     >>> base_vehicle(sample_spec("benchmark", ["c"], np.array([[0.06]]))).kind
     'whipple'
     """
+    from bikestab.aero import Aero
     from bikestab.bicycle import Bicycle
     from bikestab.tyres import Tyre
 
@@ -505,4 +507,5 @@ def base_vehicle(spec: SampleSpec) -> Vehicle:
     veh = Vehicle.from_bicycle(Bicycle.from_dict(dict(spec.bike)))
     veh = veh.with_tyre(tyre(spec.front_tyre), tyre(spec.rear_tyre))
     veh = veh.with_compliance(Compliance.from_dict(spec.compliance) if spec.model == "extended" else None)
+    veh = veh.with_aero(None if spec.aero is None else Aero.from_dict(spec.aero))
     return veh.with_c_delta(spec.c_delta).with_kind(spec.model)

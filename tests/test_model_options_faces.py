@@ -1,6 +1,7 @@
-"""The no-lag tyre in every face (issue 17): grids, samples and the batched studies build the
-same model as :meth:`Vehicle.model`, so their indexes equal the single-model API's, and a
-range that starts below the no-lag tyre's smallest speed is refused as it is there."""
+"""The no-lag tyre and the aerodynamics in every face (issue 17): grids, samples and the
+batched studies build the same model as :meth:`Vehicle.model`, so their indexes equal the
+single-model API's bit for bit, and a range that starts below the no-lag tyre's smallest
+speed is refused as it is there."""
 
 from __future__ import annotations
 
@@ -58,3 +59,37 @@ def test_a_range_below_the_smallest_speed_is_refused_in_the_batch_too() -> None:
     with pytest.raises((ValueError, RuntimeError), match="no-lag") as batch:
         evaluate_points("rigid", **arrays, v_min=0.0, v_max=10.0)
     assert str(NO_LAG_MIN_SPEED) in str(single.value) and str(NO_LAG_MIN_SPEED) in str(batch.value)
+
+
+def with_aero(veh: Vehicle) -> Vehicle:
+    from bikestab import calspan
+
+    return veh.with_aero(calspan.electra_glide_aero(), "Calspan data")
+
+
+@pytest.mark.parametrize("lag", [False, True])
+def test_batched_indexes_with_aerodynamics_equal_the_model_api(lag: bool) -> None:
+    veh = with_aero(no_lag("electra_glide") if lag else Vehicle.named("electra_glide").with_kind("rigid"))
+    lo, hi = 5.0, 45.0
+    arrays = parameter_arrays("rigid", veh.bike.to_dict(), veh.front_tyre.to_dict(), veh.rear_tyre.to_dict(), {},
+                              veh.c_delta, {}, 1, aero=veh.aero.to_dict())  # fmt: skip
+    out = evaluate_points("rigid", **arrays, v_min=lo, v_max=hi)
+    want = veh.model().indexes(lo, hi)
+    for name in FIELDS:
+        np.testing.assert_equal(out[name][0], getattr(want, name), err_msg=name)
+    without = (no_lag("electra_glide") if lag else veh.with_aero(None)).model().indexes(lo, hi)
+    assert out["weave_area"][0] != without.weave_area  # the aerodynamics reached the core
+
+
+def test_grid_with_aerodynamics_equals_the_model_api_and_keys_its_checkpoint() -> None:
+    from bikestab.studies.grid import make_spec
+
+    veh = with_aero(no_lag("electra_glide"))
+    axes = {"c_delta": [2.0, 6.0]}
+    ds = grid(veh, axes, speeds=(5.0, 45.0), progress=False)
+    for c in axes["c_delta"]:
+        want = veh.with_c_delta(c).model().indexes(5.0, 45.0)
+        np.testing.assert_equal(float(ds.sel(c_delta=c)["weave_area"]), want.weave_area)
+    # a checkpoint of the grid without aerodynamics is not this grid's
+    assert make_spec(veh, axes, speeds=(5.0, 45.0)).digest() != make_spec(veh.with_aero(None), axes,
+                                                                          speeds=(5.0, 45.0)).digest()  # fmt: skip
