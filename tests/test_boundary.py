@@ -55,7 +55,9 @@ def test_handle_and_batch_agree_bit_for_bit() -> None:
     speeds = np.array([1.0, 5.0, 9.0])
     batch = _core.extended_eigenvalues(sets, speeds, threads=1)
     for i in range(3):
-        one = _core.ExtendedModel(*(None if a is None else a[i] for a in sets.values()))
+        arrays = (sets[k] for k in ("bikes", "front", "rear", "compliance", "c_delta"))
+        one = _core.ExtendedModel(*(None if a is None else a[i] for a in arrays), *sets["lags"],
+                                  None if sets["aero"] is None else sets["aero"][0])  # fmt: skip
         assert np.array_equal(one.eigenvalues(speeds), batch[i])
     rigid = _sets(2, compliance=False)
     assert _core.extended_eigenvalues(rigid, speeds).shape == (2, 3, 10)

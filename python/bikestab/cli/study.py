@@ -40,9 +40,14 @@ def _variations(args: argparse.Namespace) -> int:
     for law in laws:
         if law not in TYRE_MODES:
             raise ValueError(f"--laws: {law!r} is not a time-domain tyre law; allowed: {', '.join(TYRE_MODES)}")
-    print("electra_glide from the Calspan data sheet, rigid model; every variation converted as the bundled vehicle",
-          file=sys.stderr)  # fmt: skip
-    df = cv.run(args.out, only=only, laws=laws)
+    from bikestab.studies import calspan_models
+
+    if args.config not in calspan_models.CONFIGURATIONS:
+        raise ValueError(f"--config: {args.config!r} is not a model configuration; allowed: "
+                         f"{', '.join(calspan_models.CONFIGURATIONS)}")  # fmt: skip
+    print(f"electra_glide from the Calspan data sheet, rigid model, {args.config}; every variation converted as the "
+          "bundled vehicle", file=sys.stderr)  # fmt: skip
+    df = cv.run(args.out, only=only, laws=laws, build=calspan_models.builder(args.config))
     print(cv.summary(df))
     print(f"{len(df)} rows in {df.attrs['seconds']:.1f} s; wrote calspan_variations.csv, calspan_variations.png "
           f"to {args.out}", file=sys.stderr)  # fmt: skip
@@ -58,12 +63,20 @@ def _motorcycle(args: argparse.Namespace) -> int:
         return _variations(args)
     if args.only is not None:
         raise ValueError("--only needs --variations")
+    if args.config != "relaxation":
+        raise ValueError("--config needs --variations")
     veh = Vehicle.load(args.vehicle)
     for kind in ("rigid", "extended"):
         print(f"{veh.bike.name}: {kind} model; {veh.describe(kind)}", file=sys.stderr)
     tables = motorcycle.run(args.out, name=args.vehicle, quick=args.quick)
     print(motorcycle.summary(tables))
-    print(f"wrote motorcycle_*.csv, motorcycle_modes.png to {args.out}", file=sys.stderr)
+    from bikestab.studies import calspan_models
+
+    if args.vehicle == "electra_glide":  # the model comparison is of the Calspan vehicle
+        models = calspan_models.compare(veh)
+        calspan_models.write(args.out, models)
+        print(calspan_models.summary(models))
+    print(f"wrote motorcycle_*.csv, calspan_models.csv, motorcycle_modes.png to {args.out}", file=sys.stderr)
     return 0
 
 
@@ -208,6 +221,9 @@ def register(sub: Any) -> None:
                    help="the Calspan variation study instead (calspan_variations.csv, .png)")  # fmt: skip
     m.add_argument("--only", default=None,
                    help="with --variations: keys, key prefixes or groups, comma-separated")  # fmt: skip
-    m.add_argument("--laws", default="linear,saturating",
+    m.add_argument("--laws", default="linear,saturating,cubic",
                    help="with --variations: time-domain tyre laws, comma-separated")  # fmt: skip
+    m.add_argument("--config", default="relaxation",
+                   help="with --variations: the model, 'relaxation', 'relaxation + aero', 'no lag' or "
+                        "'no lag + aero' (tyre lag and aerodynamics; default: the bundled vehicle's)")  # fmt: skip
     m.set_defaults(func=_motorcycle)

@@ -19,18 +19,20 @@ the rest of the motorcycle study); :func:`configure` builds the others from it:
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 import pandas as pd
 
 from bikestab import calspan
+from bikestab.aero import Aero
 from bikestab.studies.calspan_variations import evaluate
+from bikestab.studies.calspan_variations_spec import vehicle_from_sheet
 from bikestab.studies.motorcycle import CALSPAN, MARKS_MPH, MPH
 from bikestab.vehicle import Vehicle
 
-__all__ = ["CONFIGURATIONS", "configure", "compare", "write"]
+__all__ = ["CONFIGURATIONS", "configure", "builder", "compare", "summary", "write"]
 
 #: Configuration name -> ``(no-lag tyres, aerodynamics)``.
 CONFIGURATIONS: dict[str, tuple[bool, bool]] = {
@@ -79,6 +81,53 @@ def configure(veh: Vehicle, name: str) -> Vehicle:
     return veh
 
 
+def builder(name: str) -> Callable[[Mapping[str, Any]], Vehicle]:
+    """A data sheet -> vehicle conversion of one configuration, for the variation study.
+
+    The sheet is converted as the bundled vehicle is
+    (:func:`~bikestab.studies.calspan_variations_spec.vehicle_from_sheet`), then given no-lag
+    tyres and/or the aerodynamics of *that* sheet (:func:`bikestab.calspan.convert_aero`,
+    A13-A15), so that the frontal and windshield area variations change the model.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`CONFIGURATIONS`.
+
+    Returns
+    -------
+    callable
+        ``build(sheet) -> Vehicle``, the ``build`` argument of
+        :func:`bikestab.studies.calspan_variations.run`.
+
+    Raises
+    ------
+    ValueError
+        ``name`` is not a configuration.
+
+    Examples
+    --------
+    >>> sheet = calspan.load_sheet()
+    >>> big = builder("no lag + aero")({**sheet, "windshield_area_in2": 600.0})
+    >>> round(big.aero.windshield_cd_area / builder("no lag + aero")(sheet).aero.windshield_cd_area, 6)
+    1.2
+    """
+    if name not in CONFIGURATIONS:
+        raise ValueError(f"configuration = {name!r}: allowed {', '.join(map(repr, CONFIGURATIONS))}")
+    no_lag, aero = CONFIGURATIONS[name]
+
+    def build(sheet: Mapping[str, Any]) -> Vehicle:
+        veh = vehicle_from_sheet(sheet)
+        if no_lag:
+            veh = veh.with_tyre(veh.front_tyre.no_lag(), veh.rear_tyre.no_lag(), "from the data sheet, no lag")
+        if aero:
+            plain = {k: x for k, x in sheet.items() if not k.endswith("_cornering_coefficient_per_deg")}
+            veh = veh.with_aero(Aero.from_dict(calspan.convert_aero(plain)), "from the data sheet (A13-A15)")
+        return veh
+
+    return build
+
+
 def compare(
     veh: Vehicle | None = None,
     configurations: Sequence[str] = tuple(CONFIGURATIONS),
@@ -110,7 +159,8 @@ def compare(
     Examples
     --------
     >>> df = compare(configurations=["no lag"], speeds_mph=[70.0], laws=["linear"])
-    >>> df.loc[0, "direction"], round(df.loc[0, "eig_real_1_per_s"], 3), round(df.loc[0, "weave_onset_mph"], 1)
+    >>> r = df.iloc[0]
+    >>> r["direction"], round(float(r["eig_real_1_per_s"]), 3), round(float(r["weave_onset_mph"]), 1)
     ('convergent', -0.25, 79.0)
     """
     base = veh if veh is not None else Vehicle.named("electra_glide")
@@ -148,8 +198,8 @@ def write(out: str | Path, df: pd.DataFrame | None = None) -> Path:
     Examples
     --------
     >>> import tempfile
-    >>> with tempfile.TemporaryDirectory() as tmp:  # doctest: +SKIP
-    ...     write(tmp).name
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     write(tmp, compare(configurations=["no lag"], speeds_mph=[80.0], laws=["linear"])).name
     'calspan_models.csv'
     """
     out = Path(out)
@@ -157,3 +207,31 @@ def write(out: str | Path, df: pd.DataFrame | None = None) -> Path:
     path = out / "calspan_models.csv"
     (compare() if df is None else df).to_csv(path, index=False)
     return path
+
+
+def summary(df: pd.DataFrame) -> str:
+    """A few lines: each configuration's weave at each speed and its onset, and Calspan's.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        :func:`compare`'s table.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> print(summary(compare(configurations=["no lag"], speeds_mph=[70.0], laws=["linear"])))
+    weave by model (eigenvalue; Calspan: convergent at 70, T1/2 21.3 s at 80, T2 28.2 s at 87 mph):
+      no lag: 70 mph Re -0.250 1/s (T1/2 2.8 s); onset 79.0 mph
+    """
+    lines = ["weave by model (eigenvalue; Calspan: convergent at 70, T1/2 21.3 s at 80, T2 28.2 s at 87 mph):"]
+    for name, g in df.groupby("configuration", sort=False):
+        parts = []
+        for _, r in g.iterrows():
+            t = f"T1/2 {r['eig_t_half_s']:.1f} s" if r["eig_real_1_per_s"] < 0 else f"T2 {r['eig_t_double_s']:.1f} s"
+            parts.append(f"{r['v_mph']:g} mph Re {r['eig_real_1_per_s']:+.3f} 1/s ({t})")
+        lines.append(f"  {name}: {', '.join(parts)}; onset {g['weave_onset_mph'].iloc[0]:.1f} mph")
+    return "\n".join(lines)

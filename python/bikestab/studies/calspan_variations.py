@@ -382,7 +382,8 @@ def changed_parts(veh: Vehicle, ref: Vehicle, rtol: float = 1e-12) -> str:
     -------
     str
         Space-separated names: benchmark parameters, ``front.NAME`` / ``rear.NAME`` of the
-        tyres, ``c_delta``, ``saddle.x``, ``saddle.z`` (``""``: none).
+        tyres, ``c_delta``, ``saddle.x``, ``saddle.z``, ``aero.NAME`` (``aero``: one has
+        aerodynamics, the other none) (``""``: none).
 
     Examples
     --------
@@ -397,7 +398,19 @@ def changed_parts(veh: Vehicle, ref: Vehicle, rtol: float = 1e-12) -> str:
     pairs.append(("c_delta", veh.c_delta, ref.c_delta))
     if veh.saddle and ref.saddle:
         pairs += [("saddle.x", veh.saddle[0], ref.saddle[0]), ("saddle.z", veh.saddle[1], ref.saddle[1])]
-    return " ".join(k for k, a, b in pairs if not math.isclose(float(a), float(b), rel_tol=rtol, abs_tol=1e-14))
+    if veh.aero is not None and ref.aero is not None:
+        a, b = veh.aero.to_dict(), ref.aero.to_dict()
+        pairs += [(f"aero.{k}", a[k], b[k]) for k in b]
+    elif (veh.aero is None) != (ref.aero is None):
+        pairs.append(("aero", veh.aero is None, ref.aero is None))
+
+    def same(a: Any, b: Any) -> bool:
+        if isinstance(a, str) or isinstance(b, str) or isinstance(a, bool):
+            return a == b  # the tyre's lag
+        a, b = float(a), float(b)
+        return (math.isnan(a) and math.isnan(b)) or math.isclose(a, b, rel_tol=rtol, abs_tol=1e-14)
+
+    return " ".join(k for k, a, b in pairs if not same(a, b))
 
 
 # -- the study ----------------------------------------------------------------------------

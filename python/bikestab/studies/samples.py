@@ -87,6 +87,8 @@ class SampleSpec:
         Rows per core call and per checkpoint file.
     extra : tuple of (str, Any)
         Further settings recorded in the checkpoint (e.g. the sampling method and seed).
+    aero : dict of str to float or None, default None
+        The base vehicle's aerodynamics (:data:`bikestab.aero.AERO_NAMES`), or None.
 
     Examples
     --------
