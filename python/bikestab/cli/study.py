@@ -47,7 +47,8 @@ def _variations(args: argparse.Namespace) -> int:
                          f"{', '.join(calspan_models.CONFIGURATIONS)}")  # fmt: skip
     print(f"electra_glide from the Calspan data sheet, rigid model, {args.config}; every variation converted as the "
           "bundled vehicle", file=sys.stderr)  # fmt: skip
-    df = cv.run(args.out, only=only, laws=laws, build=calspan_models.builder(args.config))
+    df = cv.run(args.out, only=only, laws=laws, build=calspan_models.builder(args.config),
+                label=calspan_models.LABELS[args.config])  # fmt: skip
     print(cv.summary(df))
     print(f"{len(df)} rows in {df.attrs['seconds']:.1f} s; wrote calspan_variations.csv, calspan_variations.png "
           f"to {args.out}", file=sys.stderr)  # fmt: skip

@@ -32,7 +32,7 @@ from bikestab.studies.calspan_variations_spec import vehicle_from_sheet
 from bikestab.studies.motorcycle import CALSPAN, MARKS_MPH, MPH
 from bikestab.vehicle import Vehicle
 
-__all__ = ["CONFIGURATIONS", "configure", "builder", "compare", "summary", "write"]
+__all__ = ["CONFIGURATIONS", "LABELS", "configure", "builder", "compare", "summary", "write"]
 
 #: Configuration name -> ``(no-lag tyres, aerodynamics)``.
 CONFIGURATIONS: dict[str, tuple[bool, bool]] = {
@@ -40,6 +40,13 @@ CONFIGURATIONS: dict[str, tuple[bool, bool]] = {
     "relaxation + aero": (False, True),
     "no lag": (True, False),
     "no lag + aero": (True, True),
+}
+#: Configuration name -> how a figure title says it.
+LABELS: dict[str, str] = {
+    "relaxation": "relaxation tyres, no aerodynamics",
+    "relaxation + aero": "relaxation tyres, aerodynamics",
+    "no lag": "no-lag tyres, no aerodynamics",
+    "no lag + aero": "no-lag tyres, aerodynamics",
 }
 #: The time-domain tyre laws of the comparison (``tyres`` of :func:`bikestab.sim.simulate`).
 LAWS: tuple[str, ...] = ("linear", "cubic")

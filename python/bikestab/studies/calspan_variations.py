@@ -39,6 +39,7 @@ conversion of the sheet goes there). A variation whose built vehicle equals the 
 from __future__ import annotations
 
 import math
+import re
 import time
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
@@ -245,8 +246,8 @@ def pulse(model: Any, v: float, saddle: tuple[float, float], law: str, t_end: fl
         Further keywords of :func:`bikestab.sim.simulate`.
 
     A response that overflows (a nonlinear law whose weave saturates and diverges) is
-    simulated again over half the time, down to 4 s; the measurement stops at
-    :data:`PHI_LIMIT` anyway.
+    simulated again up to 95 % of the time at which it left the linear range (if that is
+    after two force periods); the measurement stops at :data:`PHI_LIMIT` anyway.
 
     Returns
     -------
@@ -267,9 +268,11 @@ def pulse(model: Any, v: float, saddle: tuple[float, float], law: str, t_end: fl
         try:
             return model.simulate(t_end, DT, speed=float(v), disturbance=d, tyres=law, **kw)
         except InvalidParameterError as e:  # a nonlinear law's divergence overflows: a shorter record
-            if "leaves the linear range" not in str(e) or t_end <= 4.0:
+            left = re.search(r"leaves the linear range at t = ([0-9.eE+-]+) s", str(e))
+            if left is None or float(left.group(1)) <= 2.0 * (1.0 / SADDLE_FORCE_HZ):
                 raise
-            t_end /= 2
+            # the record up to just before it left (the measurement stops at PHI_LIMIT anyway)
+            t_end = math.floor(0.95 * float(left.group(1)) / DT) * DT
 
 
 def pulse_metrics(res: Any, law: str, f_weave: float, f_wobble: float | None = None) -> dict[str, float]:
@@ -431,6 +434,7 @@ def run(
     build: Callable[[Mapping[str, Any]], Vehicle] = vehicle_from_sheet,
     kind: str = "rigid",
     t_end: float = T_END,
+    label: str = "relaxation tyres, no aerodynamics",
 ) -> pd.DataFrame:
     """The Calspan parameter-variation table (and, with ``out``, its CSV and figure).
 
@@ -454,6 +458,8 @@ def run(
         Model kind (:meth:`Vehicle.model`).
     t_end : float, default :data:`T_END`
         Simulated time of each response [s].
+    label : str, default "relaxation tyres, no aerodynamics"
+        The model configuration, for the figure's title (``attrs["label"]``).
 
     Returns
     -------
@@ -509,6 +515,7 @@ def run(
         df[f"{law}_initial_amplitude_rel"] = df[f"{law}_second_peak_rad"] / ref_row[f"{law}_second_peak_rad"]
     df.attrs["seconds"] = time.perf_counter() - t0
     df.attrs["laws"] = tuple(laws)
+    df.attrs["label"] = label
     if out is not None:
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)
@@ -575,7 +582,9 @@ def plot_variations(df: pd.DataFrame) -> Any:
     ax2.set_xlabel("second roll peak / standard's [-]")
     ax.set_ylim(-0.7, n - 0.3)
     ax.legend(fontsize=7, loc="lower right")
-    ax.set_title("Electra-Glide, Calspan variations: 80 mph, hands off, 100 lbf 2 Hz saddle pulse", fontsize=9)
+    label = df.attrs.get("label")
+    ax.set_title("Electra-Glide, Calspan variations: 80 mph, hands off, 100 lbf 2 Hz saddle pulse"
+                 + (f"; {label}" if label else ""), fontsize=9)  # fmt: skip
     fig.tight_layout()
     fig.subplots_adjust(left=0.27)  # the longest labels
     return fig
