@@ -225,6 +225,6 @@ def register(sub: Any) -> None:
     m.add_argument("--laws", default="linear,saturating,cubic",
                    help="with --variations: time-domain tyre laws, comma-separated")  # fmt: skip
     m.add_argument("--config", default="relaxation",
-                   help="with --variations: the model, 'relaxation', 'relaxation + aero', 'no lag' or "
-                        "'no lag + aero' (tyre lag and aerodynamics; default: the bundled vehicle's)")  # fmt: skip
+                   help="with --variations: the model's tyre lag and aerodynamics, 'relaxation' (the bundled "
+                        "vehicle's), 'relaxation + aero', 'no lag' or 'no lag + aero'")  # fmt: skip
     m.set_defaults(func=_motorcycle)

@@ -545,7 +545,11 @@ def plot_variations(df: pd.DataFrame) -> Any:
 
     Examples
     --------
-    >>> fig = plot_variations(run(only=["trail"], laws=["linear"]))  # doctest: +SKIP
+    >>> import matplotlib.pyplot as plt
+    >>> fig = plot_variations(run(only=["trail:+1in"], laws=["linear"]))
+    >>> len(fig.axes[0].get_yticklabels())  # the 80 mph standard and the two readings
+    3
+    >>> plt.close(fig)
     """
     from bikestab.plots import _pyplot
     from bikestab.studies.motorcycle import CALSPAN
