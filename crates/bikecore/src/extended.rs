@@ -150,6 +150,32 @@ pub const LOAD_NAMES: [&str; N_LOADS] = [
     "Fy_r", "Fy_f", "Mz_r", "Mz_f", "Mx_r", "Mx_f", "T_delta", "T_beta",
 ];
 
+/// Validate the inputs of the extended model in the order its errors name them: the
+/// bicycle, the front and rear tyre (errors prefixed `front tyre` / `rear tyre`), the
+/// compliance and the steering damper (`c_delta >= 0`, finite).
+fn validate_inputs(
+    bike: &Bicycle,
+    front: &Tyre,
+    rear: &Tyre,
+    compliance: Option<&Compliance>,
+    c_delta: f64,
+) -> Result<()> {
+    bike.validate()?;
+    front.validate().map_err(|e| e.prefixed("front tyre"))?;
+    rear.validate().map_err(|e| e.prefixed("rear tyre"))?;
+    if let Some(k) = compliance {
+        k.validate()?;
+    }
+    if !(c_delta.is_finite() && c_delta >= 0.0) {
+        return Err(BikestabError::invalid(
+            "c_delta",
+            c_delta,
+            "steering damping must be a finite number >= 0",
+        ));
+    }
+    Ok(())
+}
+
 impl Extended {
     /// Build the model for a bicycle, front and rear tyres, an optional front-frame
     /// compliance (`None`: rigid front frame, 10 states) and a steering damper
@@ -164,19 +190,7 @@ impl Extended {
         compliance: Option<&Compliance>,
         c_delta: f64,
     ) -> Result<Self> {
-        bike.validate()?;
-        front.validate().map_err(|e| e.prefixed("front tyre"))?;
-        rear.validate().map_err(|e| e.prefixed("rear tyre"))?;
-        if let Some(k) = compliance {
-            k.validate()?;
-        }
-        if !(c_delta.is_finite() && c_delta >= 0.0) {
-            return Err(BikestabError::invalid(
-                "c_delta",
-                c_delta,
-                "steering damping must be a finite number >= 0",
-            ));
-        }
+        validate_inputs(bike, front, rear, compliance, c_delta)?;
         let h_beta = compliance.map_or(0.0, |k| k.h_beta);
         let mech = mechanics(bike, h_beta);
         Self::assemble(bike, &mech, front, rear, compliance, c_delta)
@@ -200,7 +214,6 @@ impl Extended {
         if lags == [Lag::Relaxation; 2] {
             return Self::new(bike, front, rear, compliance, c_delta);
         }
-        bike.validate()?;
         // A no-lag tyre's relaxation lengths are not part of it: validated as 1 m.
         let checked = |t: &Tyre, lag: Lag| match lag {
             Lag::Relaxation => *t,
@@ -210,22 +223,13 @@ impl Extended {
                 ..*t
             },
         };
-        checked(front, lags[1])
-            .validate()
-            .map_err(|e| e.prefixed("front tyre"))?;
-        checked(rear, lags[0])
-            .validate()
-            .map_err(|e| e.prefixed("rear tyre"))?;
-        if let Some(k) = compliance {
-            k.validate()?;
-        }
-        if !(c_delta.is_finite() && c_delta >= 0.0) {
-            return Err(BikestabError::invalid(
-                "c_delta",
-                c_delta,
-                "steering damping must be a finite number >= 0",
-            ));
-        }
+        validate_inputs(
+            bike,
+            &checked(front, lags[1]),
+            &checked(rear, lags[0]),
+            compliance,
+            c_delta,
+        )?;
         let h_beta = compliance.map_or(0.0, |k| k.h_beta);
         let mech = mechanics(bike, h_beta);
         nolag::assemble(bike, &mech, front, rear, lags, compliance, c_delta)
