@@ -133,17 +133,17 @@ def nonlinear_linearized(aero=False):
         (T, Tbet * twist), (H, -Tbet * twist),
     ]
     if aero:
-        a = {k: sm.Float(x) for k, x in AERO.items()}
-        Ap = Ro.locatenew("Ap", a["x_a"] * B.x + (a["z_a"] + p["rR"]) * B.z)
+        ae = {k: sm.Float(x) for k, x in AERO.items()}
+        Ap = Ro.locatenew("Ap", ae["x_a"] * B.x + (ae["z_a"] + p["rR"]) * B.z)
         Ap.v2pt_theory(Ro, N, B)
-        Wp = S.locatenew("Wp", (a["x_w"] - p["w"] - p["c"]) * H.x + a["z_w"] * H.z)
+        Wp = S.locatenew("Wp", (ae["x_w"] - p["w"] - p["c"]) * H.x + ae["z_w"] * H.z)
         Wp.v2pt_theory(S, N, H)
-        t0 = (a["k_a"] + a["k_w"]) * v**2
-        for pt, k in ((Ap, a["k_a"]), (Wp, a["k_w"])):
+        t0 = (ae["k_a"] + ae["k_w"]) * v**2
+        for pt, k in ((Ap, ae["k_a"]), (Wp, ae["k_w"])):
             V = pt.vel(N)
             loads.append((pt, -k * sm.sqrt(V.dot(V)) * V))
         loads += [
-            (Ap, -a["k_l"] * v**2 * N.z), (B, a["c_m"] * v**2 * B.y),
+            (Ap, -ae["k_l"] * v**2 * N.z), (B, ae["c_m"] * v**2 * B.y),
             (P0m, t0 * Y.x), (Rw, -p["rR"] * t0 * B.y), (B, p["rR"] * t0 * B.y),
         ]
     kane = me.KanesMethod(N, q_ind, u_ind, kd, q_dependent=[theta],
