@@ -230,6 +230,10 @@ def second_peak(t: np.ndarray, y: np.ndarray, f_weave: float, t_after: float) ->
 def pulse(model: Any, v: float, saddle: tuple[float, float], law: str, t_end: float = T_END, **kw: Any) -> Any:
     """The response to one cycle of a 2 Hz, 100 lbf lateral force at the saddle.
 
+    A response that overflows (a nonlinear law whose weave saturates and diverges) is
+    simulated again up to 95 % of the time at which it left the linear range (if that is
+    after two force periods); the measurement stops at :data:`PHI_LIMIT` anyway.
+
     Parameters
     ----------
     model : Extended
@@ -244,10 +248,6 @@ def pulse(model: Any, v: float, saddle: tuple[float, float], law: str, t_end: fl
         Simulated time [s] (output every :data:`DT`).
     **kw
         Further keywords of :func:`bikestab.sim.simulate`.
-
-    A response that overflows (a nonlinear law whose weave saturates and diverges) is
-    simulated again up to 95 % of the time at which it left the linear range (if that is
-    after two force periods); the measurement stops at :data:`PHI_LIMIT` anyway.
 
     Returns
     -------
