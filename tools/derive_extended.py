@@ -91,7 +91,9 @@ inertia dyadics, linearized exactly about upright straight running at speed v):
 Aerodynamic loads (drag of body and windshield, lift, pitching moment, drive thrust) do
 not vanish in the reference motion; tools/derive_aero.py derives them on these
 kinematics, by the same linearization, into separate matrices (aero_generated.rs) that
-add v C1a and v^2 K2a to the equations below; main() runs it.
+add v C1a and v^2 K2a to the equations below; main() runs it. The rider's lean relative to
+the rear frame (an eighth degree of freedom, locked by default) is tools/derive_rider.py
+(rider_generated.rs), also run by main(): it adds a row and a column to these equations.
 Result, for the speeds u = [v_y, r, phidot, deltadot, betadot] and q = [phi, delta, beta]:
   M du/dt + v C1 u + (g K0 + v^2 K2) q = B [Fy_r, Fy_f, Mz_r, Mz_f, Mx_r, Mx_f, T_delta, T_beta]
   s = (S0 + v S1) u + (Q0 + v Q1) q,   g = G q,   dq/dt = [phidot, deltadot, betadot].
@@ -600,8 +602,10 @@ def main() -> None:
     log(f"wrote {OUT.relative_to(ROOT)}")
     sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
     import derive_aero  # the aerodynamic loads, on this module's kinematics
+    import derive_rider  # the rider-lean degree of freedom, on the same kinematics
 
     derive_aero.main(sys.modules[__name__], check="--check" in sys.argv)
+    derive_rider.main(sys.modules[__name__], check="--check" in sys.argv)
 
 
 if __name__ == "__main__":

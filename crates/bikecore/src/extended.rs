@@ -34,24 +34,32 @@
 //! coefficients are computed once per parameter set, so a new speed costs one assembly.
 //!
 //! Either tyre may instead be a no-lag (quasi-static) tyre ([`Lag::None`], built by
-//! [`Extended::with_lags`]; the closure is in the `nolag` submodule): its slip and camber
+//! [`Extended::with_lags`]; the `nolag` submodule): its slip and camber
 //! states are eliminated, `alpha = -s / v` and `gamma = G q`, and the state matrix gains a
 //! term `A_{-1} / v` (defined for `v >=` [`NO_LAG_MIN_SPEED`]).
 //! Optional aerodynamics ([`aero`], [`Extended::with_aero`]: drag of body and windshield,
 //! lift, pitching moment, drive thrust; `tools/derive_aero.py`) add `v C1a u + v^2 K2a q`
 //! to the mechanics and make the normal loads `Fz0 + v^2 Fz2`, so `A1` and `A2` change.
+//! The rider may lean relative to the rear frame ([`rider`], [`ExtendedOptions::rider`];
+//! `tools/derive_rider.py`): the state gains `phi_rider` and `phi_riderdot`.
+//! Every option goes through one closure (the `closure` submodule, [`Extended::with_options`]).
 
 use nalgebra::DMatrix;
 
 use crate::error::{BikestabError, Result};
-use crate::extended_generated::{mechanics, Mechanics};
+use crate::extended_generated::mechanics;
 use crate::model::StateSpace;
 use crate::params::{Bicycle, Compliance, Tyre};
+use crate::rider_generated::rider_mechanics;
 
+mod closure;
 mod nolag;
 pub use nolag::{Lag, NO_LAG_MIN_SPEED};
 pub mod aero;
 use aero::Aero;
+pub mod rider;
+use closure::{Layout, Mech};
+use rider::RiderLean;
 
 /// SHA-256 of `tools/derive_extended.py`, the derivation that generated the mechanics.
 pub use crate::extended_generated::SCRIPT_SHA256 as DERIVATION_SHA256;
@@ -100,6 +108,24 @@ pub struct Extended {
     split: LoadSplit,
     /// The aerodynamics, if any ([`Extended::with_aero`]).
     aero: Option<Aero>,
+    /// The rider's lean hinge, if any ([`ExtendedOptions::rider`]).
+    rider: Option<RiderLean>,
+    /// The coordinates, speeds and tyre states kept.
+    layout: Layout,
+}
+
+/// The options of the extended model beyond the bicycle, tyres, compliance and damper:
+/// the lag of each tyre, aerodynamics with load transfer and the rider's lean hinge.
+/// `ExtendedOptions::default()` (two relaxed tyres, no aerodynamics, a rigid rider) is
+/// [`Extended::new`]'s model.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ExtendedOptions {
+    /// `[rear, front]` lag of the tyres ([`Extended::with_lags`]).
+    pub lags: [Lag; 2],
+    /// Aerodynamics and load transfer ([`Extended::with_aero`]).
+    pub aero: Option<Aero>,
+    /// The rider's lean relative to the rear frame ([`rider`]); None: a rigid rider.
+    pub rider: Option<RiderLean>,
 }
 
 /// The state matrix split into mechanics and loads: `A(v) = A_m(v) + Bl Lx`.
@@ -190,10 +216,14 @@ impl Extended {
         compliance: Option<&Compliance>,
         c_delta: f64,
     ) -> Result<Self> {
-        validate_inputs(bike, front, rear, compliance, c_delta)?;
-        let h_beta = compliance.map_or(0.0, |k| k.h_beta);
-        let mech = mechanics(bike, h_beta);
-        Self::assemble(bike, &mech, front, rear, compliance, c_delta)
+        Self::with_options(
+            bike,
+            front,
+            rear,
+            compliance,
+            c_delta,
+            &ExtendedOptions::default(),
+        )
     }
 
     /// As [`Extended::new`], with the lag of each tyre chosen: `lags = [rear, front]`.
@@ -211,9 +241,27 @@ impl Extended {
         c_delta: f64,
         lags: [Lag; 2],
     ) -> Result<Self> {
-        if lags == [Lag::Relaxation; 2] {
-            return Self::new(bike, front, rear, compliance, c_delta);
-        }
+        let options = ExtendedOptions {
+            lags,
+            ..ExtendedOptions::default()
+        };
+        Self::with_options(bike, front, rear, compliance, c_delta, &options)
+    }
+
+    /// The extended model with every option ([`ExtendedOptions`]): the inputs are
+    /// validated first (a no-lag tyre's relaxation lengths are not used and not
+    /// validated; the aerodynamics; the rider's lean hinge against the rear frame that
+    /// holds it), then the mechanics (with the rider's row and column when it leans) are
+    /// closed by the load law (`closure`), and the aerodynamics added.
+    pub fn with_options(
+        bike: &Bicycle,
+        front: &Tyre,
+        rear: &Tyre,
+        compliance: Option<&Compliance>,
+        c_delta: f64,
+        options: &ExtendedOptions,
+    ) -> Result<Self> {
+        let lags = options.lags;
         // A no-lag tyre's relaxation lengths are not part of it: validated as 1 m.
         let checked = |t: &Tyre, lag: Lag| match lag {
             Lag::Relaxation => *t,
@@ -223,6 +271,9 @@ impl Extended {
                 ..*t
             },
         };
+        if let Some(a) = &options.aero {
+            a.validate()?;
+        }
         validate_inputs(
             bike,
             &checked(front, lags[1]),
@@ -230,9 +281,21 @@ impl Extended {
             compliance,
             c_delta,
         )?;
+        if let Some(r) = &options.rider {
+            r.validate(bike)?;
+        }
         let h_beta = compliance.map_or(0.0, |k| k.h_beta);
-        let mech = mechanics(bike, h_beta);
-        nolag::assemble(bike, &mech, front, rear, lags, compliance, c_delta)
+        let mut mech = Mech::new(&mechanics(bike, h_beta));
+        if let Some(r) = &options.rider {
+            mech.add_rider(&rider_mechanics(bike, h_beta, &r.body()));
+        }
+        let rider = options.rider.as_ref();
+        let mut model =
+            closure::assemble(bike, &mech, [rear, front], lags, compliance, c_delta, rider)?;
+        if let Some(a) = &options.aero {
+            aero::apply(&mut model, bike, h_beta, a);
+        }
+        Ok(model)
     }
 
     /// `[rear, front]` lag of the tyres.
@@ -288,15 +351,17 @@ impl Extended {
         lags: [Lag; 2],
         aero: Option<&Aero>,
     ) -> Result<Self> {
-        if let Some(a) = aero {
-            a.validate()?;
-        }
-        let mut model = Self::with_lags(bike, front, rear, compliance, c_delta, lags)?;
-        if let Some(a) = aero {
-            let h_beta = compliance.map_or(0.0, |k| k.h_beta);
-            aero::apply(&mut model, bike, h_beta, a);
-        }
-        Ok(model)
+        let options = ExtendedOptions {
+            lags,
+            aero: aero.copied(),
+            rider: None,
+        };
+        Self::with_options(bike, front, rear, compliance, c_delta, &options)
+    }
+
+    /// The rider's lean hinge of the model, if any (None: a rigid rider).
+    pub fn rider(&self) -> Option<&RiderLean> {
+        self.rider.as_ref()
     }
 
     /// The aerodynamics of the model, if any.
@@ -314,169 +379,6 @@ impl Extended {
     /// static loads without aerodynamics); an error naming the speed when one is <= 0.
     pub fn normal_loads(&self, v: f64) -> Result<[f64; 2]> {
         aero::normal_loads(self.split.fz, self.split.fz2, v)
-    }
-
-    fn assemble(
-        bike: &Bicycle,
-        mech: &Mechanics,
-        front: &Tyre,
-        rear: &Tyre,
-        compliance: Option<&Compliance>,
-        c_delta: f64,
-    ) -> Result<Self> {
-        let rigid = compliance.is_none();
-        // indices into the generated q (3) and u (5)
-        let qi: &[usize] = if rigid { &[0, 1] } else { &[0, 1, 2] };
-        let ui: &[usize] = if rigid {
-            &[0, 1, 2, 3]
-        } else {
-            &[0, 1, 2, 3, 4]
-        };
-        let (nq, nu) = (qi.len(), ui.len());
-        let n = nq + nu + 4;
-        let ia = nq + nu; // alpha_r, alpha_f, gamma_r, gamma_f follow
-        let at = |m: &[f64], cols: usize, i: usize, j: usize| m[i * cols + j];
-
-        let mass = DMatrix::from_fn(nu, nu, |i, j| at(&mech.m, 5, ui[i], ui[j]));
-        let minv = mass
-            .clone()
-            .cholesky()
-            .map(|ch| ch.inverse())
-            .ok_or_else(|| {
-                BikestabError::invalid(
-                    "mass matrix",
-                    mass.determinant(),
-                    "the extended model's mechanical mass matrix must be positive definite \
-                     (Cholesky failed; value shown: its determinant): the inertias give no \
-                     kinetic energy to some motion",
-                )
-            })?;
-        let g = bike.g;
-        // gravity stiffness g K0 on the rows (phidot, deltadot[, betadot]) = u indices 2..
-        let gravity = DMatrix::from_fn(nq, nq, |i, j| g * at(&mech.k0, 3, ui[2 + i], qi[j]));
-
-        // loads as linear functions of the state: f = L x
-        let (fz_r, fz_f) = bike.static_loads();
-        let mut lx = DMatrix::<f64>::zeros(N_LOADS, n);
-        for (t, (tyre, fz)) in [(rear, fz_r), (front, fz_f)].into_iter().enumerate() {
-            lx[(FY + t, ia + t)] = fz * tyre.C_alpha;
-            lx[(FY + t, ia + 2 + t)] = fz * tyre.C_gamma;
-            lx[(MZ + t, ia + t)] = -fz * tyre.C_Malpha;
-            lx[(MZ + t, ia + 2 + t)] = fz * tyre.C_Mgamma;
-            for (j, &q) in qi.iter().enumerate() {
-                lx[(MX + t, j)] = -fz * tyre.C_Mx * at(&mech.camber, 3, t, q);
-            }
-        }
-        lx[(T_DELTA, nq + 3)] = -c_delta;
-        if let Some(k) = compliance {
-            lx[(T_BETA, 2)] = -k.k_beta;
-            lx[(T_BETA, nq + 4)] = -k.c_beta;
-        }
-        let bred = DMatrix::from_fn(nu, N_LOADS, |i, j| at(&mech.b, N_LOADS, ui[i], j));
-        let minv_b = &minv * bred; // nu x 8
-        let load_rows = &minv_b * &lx; // nu x n
-        let mut bl = DMatrix::<f64>::zeros(n, N_LOADS);
-        bl.rows_mut(nq, nu).copy_from(&minv_b);
-
-        let mut a0 = DMatrix::<f64>::zeros(n, n);
-        let mut a1 = DMatrix::<f64>::zeros(n, n);
-        let mut a2 = DMatrix::<f64>::zeros(n, n);
-        // the same without loads: only the v^0 coefficient differs
-        let mut a0m = DMatrix::<f64>::zeros(n, n);
-        // kinematics: dq/dt = (phidot, deltadot[, betadot]) = u[2..]
-        for j in 0..nq {
-            a0[(j, nq + 2 + j)] = 1.0;
-            a0m[(j, nq + 2 + j)] = 1.0;
-        }
-        // mechanics: du/dt = Minv (B L x - v C1 u - (g K0 + v^2 K2) q)
-        for i in 0..nu {
-            for j in 0..n {
-                a0[(nq + i, j)] = load_rows[(i, j)];
-            }
-            for k in 0..nu {
-                let mut s1 = 0.0;
-                for l in 0..nu {
-                    s1 += minv[(i, l)] * at(&mech.c1, 5, ui[l], ui[k]);
-                }
-                a1[(nq + i, nq + k)] -= s1;
-            }
-            for (j, &q) in qi.iter().enumerate() {
-                let (mut s0, mut s2) = (0.0, 0.0);
-                for l in 0..nu {
-                    s0 += minv[(i, l)] * g * at(&mech.k0, 3, ui[l], q);
-                    s2 += minv[(i, l)] * at(&mech.k2, 3, ui[l], q);
-                }
-                a0[(nq + i, j)] -= s0;
-                a0m[(nq + i, j)] -= s0;
-                a2[(nq + i, j)] -= s2;
-            }
-        }
-        // relaxation of slip and camber, rows alpha_t, gamma_t
-        for (t, tyre) in [rear, front].into_iter().enumerate() {
-            let (sa, sg) = (tyre.sigma_alpha, tyre.sigma_gamma);
-            let ra = ia + t;
-            let rg = ia + 2 + t;
-            for (k, &u) in ui.iter().enumerate() {
-                a0m[(ra, nq + k)] = -at(&mech.s0, 5, t, u) / sa;
-                a0[(ra, nq + k)] = -at(&mech.s0, 5, t, u) / sa;
-                a1[(ra, nq + k)] = -at(&mech.s1, 5, t, u) / sa;
-            }
-            for (j, &q) in qi.iter().enumerate() {
-                a0[(ra, j)] = -at(&mech.q0, 3, t, q) / sa;
-                a0m[(ra, j)] = -at(&mech.q0, 3, t, q) / sa;
-                a1[(ra, j)] = -at(&mech.q1, 3, t, q) / sa;
-                a1[(rg, j)] = at(&mech.camber, 3, t, q) / sg;
-            }
-            a1[(ra, ra)] = -1.0 / sa;
-            a1[(rg, rg)] = -1.0 / sg;
-        }
-        let row_major = |m: &DMatrix<f64>| m.transpose().as_slice().to_vec();
-        let out = Self {
-            n,
-            rigid,
-            a0: row_major(&a0),
-            a1: row_major(&a1),
-            a2: row_major(&a2),
-            mass,
-            gravity,
-            minv,
-            a_inv: None,
-            names: if rigid {
-                STATE_NAMES_RIGID.to_vec()
-            } else {
-                STATE_NAMES.to_vec()
-            },
-            lags: [Lag::Relaxation; 2],
-            split: LoadSplit {
-                n,
-                a0_mechanics: row_major(&a0m),
-                bl: row_major(&bl),
-                lx: row_major(&lx),
-                fz: [fz_r, fz_f],
-                lx_inv: None,
-                slip: std::array::from_fn(|t| {
-                    let mut row = vec![0.0; n];
-                    row[ia + t] = 1.0;
-                    row
-                }),
-                slip_inv: None,
-                fz2: [0.0; 2],
-            },
-            aero: None,
-        };
-        if out
-            .a0
-            .iter()
-            .chain(&out.a1)
-            .chain(&out.a2)
-            .all(|x| x.is_finite())
-        {
-            Ok(out)
-        } else {
-            Err(BikestabError::Numerical(
-                "state matrix has non-finite entries".to_string(),
-            ))
-        }
     }
 
     /// Number of states: 12, or 10 with a rigid front frame (two fewer per no-lag tyre).
@@ -569,13 +471,9 @@ impl Extended {
 }
 
 impl Extended {
-    /// Number of generalized coordinates (`phi, delta[, beta]`).
+    /// Number of generalized coordinates (`phi, delta[, beta][, phi_rider]`).
     fn nq(&self) -> usize {
-        if self.rigid {
-            2
-        } else {
-            3
-        }
+        self.layout.qi.len()
     }
 
     /// State-matrix column of a generalized force `Q` on the speeds

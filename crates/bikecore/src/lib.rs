@@ -50,6 +50,7 @@ pub mod model;
 pub mod modes;
 pub mod parallel;
 pub mod params;
+mod rider_generated;
 pub mod roots;
 pub mod sim;
 pub mod study;

@@ -34,6 +34,7 @@ use crate::aero_generated::{aero_mechanics, AeroLoads};
 use crate::error::{BikestabError, Result};
 use crate::params::Bicycle;
 
+use super::closure::{embed, NQ, NU};
 use super::{Extended, FY, MX, MZ, N_LOADS};
 
 /// SHA-256 of `tools/derive_aero.py`, the derivation that generated the aerodynamic parts.
@@ -185,24 +186,20 @@ pub(super) fn normal_loads(f0: [f64; 2], f2: [f64; 2], v: f64) -> Result<[f64; 2
 /// `v^2 Bl Lx2` to a built model (A0 untouched; without aero this is never called).
 pub(super) fn apply(model: &mut Extended, bike: &Bicycle, h_beta: f64, aero: &Aero) {
     let mech = aero_mechanics(bike, h_beta, &aero.loads());
+    // on the closure's speeds and coordinates (the aero loads do not act on the rider)
+    let c1 = embed(&mech.c1, 5, 5, NU, NU);
+    let k2 = embed(&mech.k2, 5, 3, NU, NQ);
     let n = model.n;
-    let qi: &[usize] = if model.rigid { &[0, 1] } else { &[0, 1, 2] };
-    let ui: &[usize] = if model.rigid {
-        &[0, 1, 2, 3]
-    } else {
-        &[0, 1, 2, 3, 4]
-    };
+    let (qi, ui) = (&model.layout.qi, &model.layout.ui);
     let (nq, nu) = (qi.len(), ui.len());
     let minv = &model.minv;
     for i in 0..nu {
         for k in 0..nu {
-            let s: f64 = (0..nu)
-                .map(|l| minv[(i, l)] * mech.c1[ui[l] * 5 + ui[k]])
-                .sum();
+            let s: f64 = (0..nu).map(|l| minv[(i, l)] * c1[ui[l] * NU + ui[k]]).sum();
             model.a1[(nq + i) * n + nq + k] -= s;
         }
         for (j, &q) in qi.iter().enumerate() {
-            let s: f64 = (0..nu).map(|l| minv[(i, l)] * mech.k2[ui[l] * 3 + q]).sum();
+            let s: f64 = (0..nu).map(|l| minv[(i, l)] * k2[ui[l] * NQ + q]).sum();
             model.a2[(nq + i) * n + j] -= s;
         }
     }

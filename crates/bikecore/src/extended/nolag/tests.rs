@@ -1,5 +1,4 @@
-//! Tests of the no-lag closure against independent references: the relaxation closure of
-//! `Extended::new` (same model, other code), the relaxation model in the limit
+//! Tests of the no-lag closure against independent references: the relaxation model in the limit
 //! `sigma -> 0` (error O(sigma)), the Whipple benchmark in the nonholonomic limit, and the
 //! structural identities (trace, finite-difference `dA/dv`).
 
@@ -31,35 +30,6 @@ fn nearest(got: &[C64], want: &[C64]) -> f64 {
 }
 
 const NONE2: [Lag; 2] = [Lag::None, Lag::None];
-
-#[test]
-fn general_closure_with_relaxed_tyres_is_the_relaxation_closure() {
-    // `assemble` with two relaxed tyres against `Extended::new`'s own closure.
-    let bike = Bicycle::benchmark();
-    let t = Tyre::nominal();
-    for comp in [Some(Compliance::nominal()), None] {
-        let old = Extended::new(&bike, &t, &t, comp.as_ref(), 0.3).unwrap();
-        let mech = mechanics(&bike, comp.map_or(0.0, |k| k.h_beta));
-        let new = assemble(
-            &bike,
-            &mech,
-            &t,
-            &t,
-            [Lag::Relaxation; 2],
-            comp.as_ref(),
-            0.3,
-        )
-        .unwrap();
-        assert_eq!(new.state_names(), old.state_names());
-        assert!(new.inverse_term().is_none());
-        for v in [0.0, 3.0, 12.0] {
-            let (a, b) = (old.state_matrix(v), new.state_matrix(v));
-            let d = (&a - &b).abs().max();
-            assert!(d <= 1e-12 * a.abs().max(), "v = {v}: {d:e}");
-        }
-        assert_eq!(new.load_split().slip, old.load_split().slip);
-    }
-}
 
 #[test]
 fn with_lags_of_relaxed_tyres_is_bit_identical_to_new() {
