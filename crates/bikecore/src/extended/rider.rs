@@ -177,3 +177,6 @@ impl RiderLean {
         }
     }
 }
+
+#[cfg(test)]
+mod tests;

@@ -33,15 +33,16 @@ pub struct Mode {
 
 /// Coordinate group of a state name and whether it is a speed (whose displacement is
 /// `x / max(|lambda|, 1 1/s)`): 0 roll, 1 steer, 2 twist, 3 tyre, 4 lateral (`v_y`, yaw
-/// rate `r`), 5 any other state (e.g. an ignorable yaw angle); None for the velocity
-/// states of roll, steer and twist (they are `lambda` times the angles).
+/// rate `r`), 5 any other state (e.g. an ignorable yaw angle, the rider's lean
+/// `phi_rider`); None for the velocity states of roll, steer, twist and rider lean (they
+/// are `lambda` times the angles).
 fn coordinate_group(name: &str) -> Option<(usize, bool)> {
     match name {
         "phi" => Some((0, false)),
         "delta" => Some((1, false)),
         "beta" => Some((2, false)),
         "v_y" | "r" => Some((4, true)),
-        "phidot" | "deltadot" | "betadot" => None,
+        "phidot" | "deltadot" | "betadot" | "phi_riderdot" => None,
         _ if name.starts_with("alpha") || name.starts_with("gamma") => Some((3, false)),
         _ => Some((5, false)),
     }
