@@ -6,6 +6,8 @@
 //! [`ModelKind`] here.
 
 use crate::options::Wrap;
+use bikecore::extended::rider::RiderLean;
+use bikecore::extended::ExtendedOptions;
 use bikecore::model::StateSpace;
 use bikecore::study::ModelKind;
 use bikecore::whipple::Canonical;
@@ -56,8 +58,9 @@ pub fn mat<const R: usize, const C: usize>(m: &[[f64; C]; R]) -> Array2<f64> {
 
 /// The extended model of a validated bicycle, front and rear tyre values (order
 /// `Tyre::NAMES`), compliance values (order `Compliance::NAMES`, None: rigid front), a
-/// steering damper, the lag of each tyre (`[rear, front]`) and optional aerodynamics
-/// ([`Extended::with_lags_and_aero`]); tyre errors are prefixed `front tyre` / `rear tyre`.
+/// steering damper, the lag of each tyre (`[rear, front]`), optional aerodynamics and an
+/// optional rider-lean hinge ([`Extended::with_options`]); tyre errors are prefixed
+/// `front tyre` / `rear tyre`.
 /// A no-lag tyre's relaxation lengths are not used (any finite or NaN value is accepted
 /// there).
 pub fn extended_model(
@@ -68,6 +71,7 @@ pub fn extended_model(
     c_delta: f64,
     lags: [bikecore::extended::Lag; 2],
     aero: Option<&Aero>,
+    rider: Option<&RiderLean>,
 ) -> bikecore::Result<Extended> {
     let tyre = |v: &[f64], lag, which: &str| {
         let mut v = v.to_vec();
@@ -82,7 +86,50 @@ pub fn extended_model(
     let front = tyre(front, lags[1], "front tyre")?;
     let rear = tyre(rear, lags[0], "rear tyre")?;
     let comp = compliance.map(Compliance::from_slice).transpose()?;
-    Extended::with_lags_and_aero(bike, &front, &rear, comp.as_ref(), c_delta, lags, aero)
+    let options = ExtendedOptions {
+        lags,
+        aero: aero.copied(),
+        rider: rider.copied(),
+    };
+    Extended::with_options(bike, &front, &rear, comp.as_ref(), c_delta, &options)
+}
+
+/// The names of the rider-lean values in the order [`rider_row`] reads them.
+pub const RIDER_NAMES: [&str; 10] = [
+    "mass",
+    "x",
+    "z",
+    "ixx",
+    "iyy",
+    "izz",
+    "ixz",
+    "hinge_height",
+    "stiffness",
+    "damping",
+];
+
+/// A [`RiderLean`] from its 10 values in the order [`RIDER_NAMES`] (validated by the model).
+pub fn rider_row(row: &[f64]) -> bikecore::Result<RiderLean> {
+    match *row {
+        [mass, x, z, ixx, iyy, izz, ixz, hinge_height, stiffness, damping] => Ok(RiderLean {
+            mass,
+            x,
+            z,
+            ixx,
+            iyy,
+            izz,
+            ixz,
+            hinge_height,
+            stiffness,
+            damping,
+        }),
+        _ => Err(BikestabError::Shape(format!(
+            "rider_lean needs {} values ({}), got {}",
+            RIDER_NAMES.len(),
+            RIDER_NAMES.join(", "),
+            row.len()
+        ))),
+    }
 }
 
 /// The names of the aerodynamic values in the order [`aero_row`] reads them.
@@ -139,7 +186,7 @@ pub fn one_bicycle(params: &PyReadonlyArray2<'_, f64>) -> bikecore::Result<Bicyc
 }
 
 /// The keys of a [`ParameterSets`] dict.
-pub const PARAMETER_SET_KEYS: [&str; 7] = [
+pub const PARAMETER_SET_KEYS: [&str; 8] = [
     "bikes",
     "front",
     "rear",
@@ -147,6 +194,7 @@ pub const PARAMETER_SET_KEYS: [&str; 7] = [
     "c_delta",
     "lags",
     "aero",
+    "rider",
 ];
 
 /// Stacked parameter sets, row `i` of every array being set `i`: a dict with `bikes`
@@ -155,7 +203,8 @@ pub const PARAMETER_SET_KEYS: [&str; 7] = [
 /// `bikestab.studies.parameter_arrays`), `lags`, the `(front, rear)` lag of the tyres
 /// of every set (`"relaxation"` or `"none"`; None: both relaxation), and `aero`, `(1, 9)`
 /// (the same for every set) or `(n, 9)` aerodynamic values ([`AERO_NAMES`]; None: no
-/// aerodynamics). Absent keys count as None.
+/// aerodynamics), and `rider`, `(1, 10)` or `(n, 10)` rider-lean values ([`RIDER_NAMES`];
+/// None: a rigid rider). Absent keys count as None.
 pub struct ParameterSets<'py> {
     bikes: PyReadonlyArray2<'py, f64>,
     front: Option<PyReadonlyArray2<'py, f64>>,
@@ -167,6 +216,9 @@ pub struct ParameterSets<'py> {
     /// The aerodynamics of every set: `(1, 9)` or `(n, 9)` values in the order
     /// [`AERO_NAMES`], or None.
     aero: Option<PyReadonlyArray2<'py, f64>>,
+    /// The rider's lean hinge of every set: `(1, 10)` or `(n, 10)` values in the order
+    /// [`RIDER_NAMES`], or None.
+    rider: Option<PyReadonlyArray2<'py, f64>>,
 }
 
 fn item<'py, T: for<'a> FromPyObject<'a, 'py, Error = PyErr>>(
@@ -215,6 +267,7 @@ impl<'a, 'py> FromPyObject<'a, 'py> for ParameterSets<'py> {
                 None => [bikecore::extended::Lag::Relaxation; 2],
             },
             aero: item(&d, "aero")?,
+            rider: item(&d, "rider")?,
         })
     }
 }
@@ -256,24 +309,32 @@ impl ParameterSets<'_> {
         if !rows_ok || f.ncols() != Tyre::NAMES.len() || r.ncols() != Tyre::NAMES.len() {
             return Err(shape_error());
         }
-        let aero: Vec<Aero> = match &self.aero {
-            None => Vec::new(),
-            Some(a) => {
-                let a = a.as_array();
-                if a.ncols() != AERO_NAMES.len() || !(a.nrows() == 1 || a.nrows() == n) {
-                    return Err(BikestabError::Shape(format!(
-                        "extended model batch of {n} sets needs aero (1, {m}) or ({n}, {m}), got ({}, {})",
-                        a.nrows(),
-                        a.ncols(),
-                        m = AERO_NAMES.len()
-                    )));
-                }
-                a.rows()
-                    .into_iter()
-                    .map(|r| aero_row(&r.to_vec()))
-                    .collect::<bikecore::Result<_>>()?
+        let rows = |a: &Option<PyReadonlyArray2<'_, f64>>, what: &str, m: usize| {
+            let Some(a) = a else {
+                return Ok(None);
+            };
+            let a = a.as_array();
+            if a.ncols() != m || !(a.nrows() == 1 || a.nrows() == n) {
+                return Err(BikestabError::Shape(format!(
+                    "extended model batch of {n} sets needs {what} (1, {m}) or ({n}, {m}), got ({}, {})",
+                    a.nrows(),
+                    a.ncols(),
+                )));
             }
+            Ok(Some(
+                a.rows().into_iter().map(|r| r.to_vec()).collect::<Vec<_>>(),
+            ))
         };
+        let aero: Vec<Aero> = rows(&self.aero, "aero", AERO_NAMES.len())?
+            .unwrap_or_default()
+            .iter()
+            .map(|r| aero_row(r))
+            .collect::<bikecore::Result<_>>()?;
+        let rider: Vec<RiderLean> = rows(&self.rider, "rider", RIDER_NAMES.len())?
+            .unwrap_or_default()
+            .iter()
+            .map(|r| rider_row(r))
+            .collect::<bikecore::Result<_>>()?;
         (0..n)
             .map(|i| {
                 let comp = k.as_ref().map(|k| k.row(i).to_vec());
@@ -285,6 +346,7 @@ impl ParameterSets<'_> {
                     c[i],
                     self.lags,
                     aero.get(i).or(aero.first()),
+                    rider.get(i).or(rider.first()),
                 )
             })
             .collect()

@@ -66,7 +66,7 @@ pub struct PyExtendedModel {
 #[pymethods]
 impl PyExtendedModel {
     #[new]
-    #[pyo3(signature = (bike, front, rear, compliance, c_delta, front_lag=Wrap(Lag::Relaxation), rear_lag=Wrap(Lag::Relaxation), aero=None))]
+    #[pyo3(signature = (bike, front, rear, compliance, c_delta, front_lag=Wrap(Lag::Relaxation), rear_lag=Wrap(Lag::Relaxation), aero=None, rider=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         bike: PyReadonlyArray1<'_, f64>,
@@ -77,15 +77,21 @@ impl PyExtendedModel {
         front_lag: Wrap<Lag>,
         rear_lag: Wrap<Lag>,
         aero: Option<PyReadonlyArray1<'_, f64>>,
+        rider: Option<PyReadonlyArray1<'_, f64>>,
     ) -> PyResult<Self> {
         let vec = |a: &PyReadonlyArray1<'_, f64>| a.as_array().to_vec();
         let (bike, front, rear) = (vec(&bike), vec(&front), vec(&rear));
         let compliance = compliance.as_ref().map(vec);
         let aero = aero.as_ref().map(vec);
+        let rider = rider.as_ref().map(vec);
         attached(|| {
             let b = crate::convert::bicycle_row(&bike)?;
             let lags = [rear_lag.0, front_lag.0];
             let a = aero.as_deref().map(crate::convert::aero_row).transpose()?;
+            let r = rider
+                .as_deref()
+                .map(crate::convert::rider_row)
+                .transpose()?;
             let inner = extended_model(
                 &b,
                 &front,
@@ -94,6 +100,7 @@ impl PyExtendedModel {
                 c_delta,
                 lags,
                 a.as_ref(),
+                r.as_ref(),
             )?;
             Ok(Self { inner })
         })
@@ -301,10 +308,44 @@ fn validate_aero(values: Vec<f64>) -> PyResult<()> {
     attached(|| crate::convert::aero_row(&values)?.validate())
 }
 
+/// Names of the rider-lean values, in the order `ExtendedModel(..., rider=...)` reads them.
+#[pyfunction]
+fn rider_names() -> Vec<&'static str> {
+    crate::convert::RIDER_NAMES.to_vec()
+}
+
+/// Validate rider-lean values (order `rider_names()`), alone (`bike` None) or against the
+/// bicycle (26 values, order `bicycle_names()`) whose rear frame holds the leaning body;
+/// ValueError naming the field.
+#[pyfunction]
+#[pyo3(signature = (values, bike=None))]
+fn validate_rider(values: Vec<f64>, bike: Option<Vec<f64>>) -> PyResult<()> {
+    attached(|| {
+        let r = crate::convert::rider_row(&values)?;
+        match bike {
+            None => r.validate_body(),
+            Some(b) => r.validate(&crate::convert::bicycle_row(&b)?),
+        }
+    })
+}
+
+/// The remainder of the rear frame without the leaning body: `[Ixx, Iyy, Izz, Ixz]`
+/// [kg m^2] about its own mass centre (values as for `validate_rider`).
+#[pyfunction]
+fn rider_remainder_inertia(values: Vec<f64>, bike: Vec<f64>) -> PyResult<[f64; 4]> {
+    attached(|| {
+        let b = crate::convert::bicycle_row(&bike)?;
+        Ok(crate::convert::rider_row(&values)?.remainder_inertia(&b))
+    })
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyExtendedModel>()?;
     m.add_function(wrap_pyfunction!(aero_names, m)?)?;
     m.add_function(wrap_pyfunction!(validate_aero, m)?)?;
+    m.add_function(wrap_pyfunction!(rider_names, m)?)?;
+    m.add_function(wrap_pyfunction!(validate_rider, m)?)?;
+    m.add_function(wrap_pyfunction!(rider_remainder_inertia, m)?)?;
     m.add_function(wrap_pyfunction!(extended_state_names, m)?)?;
     m.add_function(wrap_pyfunction!(extended_eigenvalues, m)?)?;
     Ok(())

@@ -39,7 +39,7 @@ def test_every_bundled_vehicle_carries_its_parts(name: str) -> None:
     v = Vehicle.load(name)
     assert v == Vehicle.named(name) == bikestab.vehicle(name)
     assert v.bike == Bicycle.named(name)
-    assert set(v.sources) == {"bike", "tyres", "compliance", "c_delta", "saddle", "aero"}
+    assert set(v.sources) == {"bike", "tyres", "compliance", "c_delta", "saddle", "aero", "rider_lean"}
     if name == "electra_glide":
         assert v.sources["tyres"] == v.sources["compliance"] == v.sources["c_delta"] == "from electra_glide"
         assert v.tyre.C_alpha == pytest.approx(5.7868737308213145, rel=1e-15) and v.c_delta > 3.8

@@ -10,6 +10,7 @@ from bikestab.bicycle import PARAMETER_NAMES, Bicycle, bundled_names
 from bikestab.errors import InvalidParameterError
 from bikestab.extended import Extended
 from bikestab.modes import FrequencyResponse, Indexes, ModalAnalysis, ModeShape, Sweep
+from bikestab.rider_lean import RiderLean
 from bikestab.sim import Cubic, Disturbance, Response, Saturation, response_metrics, simulate
 from bikestab.speeds import parse_speeds, speed_range
 from bikestab.tyres import Compliance, Tyre
@@ -24,6 +25,7 @@ __all__ = [
     "Compliance",
     "Disturbance",
     "Response",
+    "RiderLean",
     "Saturation",
     "Cubic",
     "CriticalSpeeds",

@@ -41,6 +41,8 @@ __all__ = [
     "InvalidParameterError",
     "MODEL_KINDS",
     "parameter_names",
+    "rider_names",
+    "rider_remainder_inertia",
     "sim_envelope_metrics",
     "sim_metric_names",
     "sim_saturation_defaults",
@@ -52,6 +54,7 @@ __all__ = [
     "validate_aero",
     "validate_bicycles",
     "validate_compliances",
+    "validate_rider",
     "validate_tyres",
     "whipple_canonical",
     "whipple_char_poly",
@@ -136,6 +139,17 @@ def aero_names() -> list[str]:
 def validate_aero(values: list[float]) -> None:
     """Validate aerodynamic values (order ``aero_names()``); ValueError naming the field."""
 
+def rider_names() -> list[str]:
+    """Names of the rider-lean values, in the order ``ExtendedModel(..., rider=...)`` reads them."""
+
+def validate_rider(values: list[float], bike: list[float] | None = None) -> None:
+    """Validate rider-lean values (order ``rider_names()``), alone or against the bicycle's 26
+    values (the rear frame holds the leaning body); ValueError naming the field."""
+
+def rider_remainder_inertia(values: list[float], bike: list[float]) -> list[float]:
+    """``(Ixx, Iyy, Izz, Ixz)`` [kg m^2] of the rear frame without the leaning body, about its
+    own mass centre."""
+
 @final
 class ExtendedModel:
     """The extended model of one parameter set, built and validated once."""
@@ -150,10 +164,12 @@ class ExtendedModel:
         front_lag: str = ...,
         rear_lag: str = ...,
         aero: _F | None = None,
+        rider: _F | None = None,
     ) -> ExtendedModel:
         """From the bicycle's 26 values, each tyre's 7, the compliance's 3 (or None), ``c_delta``,
-        each tyre's lag (``"relaxation"`` or ``"none"``) and the aerodynamics' 9 (order
-        ``aero_names()``, or None)."""
+        each tyre's lag (``"relaxation"`` or ``"none"``), the aerodynamics' 9 (order
+        ``aero_names()``, or None) and the rider-lean hinge's 10 (order ``rider_names()``, or
+        None)."""
     @property
     def speed_limit(self) -> float:
         """Speed [m/s] at which a normal load reaches zero (inf without aerodynamics)."""

@@ -17,7 +17,9 @@ only, and every call refuses lower or negative speeds with a ValueError). With `
 (:class:`bikestab.aero.Aero`) drag, lift, pitching moment and the load transfer of the
 normal loads enter ``A1`` and ``A2`` (``tools/derive_aero.py``; with a no-lag tyre ``A1``
 also gets the load transfer of its ``1/v`` term); without it the model is bit-identical to
-the one without the argument.
+the one without the argument. With ``rider_lean`` (:class:`bikestab.rider_lean.RiderLean`)
+part of the rear frame leans on a hinge: the states gain ``phi_rider`` (after the other
+angles) and ``phi_riderdot`` (after the other rates), ``tools/derive_rider.py``.
 """
 
 from __future__ import annotations
@@ -32,6 +34,7 @@ from bikestab.arguments import speeds_array, threads_value
 from bikestab.bicycle import Bicycle
 from bikestab.errors import not_a_bicycle
 from bikestab.modes import ModalAnalysis
+from bikestab.rider_lean import RiderLean
 from bikestab.tyres import Compliance, Tyre
 
 
@@ -66,6 +69,10 @@ class Extended(ModalAnalysis):
         Aerodynamics and load transfer (:mod:`bikestab.aero`); None (default): none. With
         it the model holds for ``0 <= v <`` :attr:`speed_limit` (speeds outside are refused
         by :meth:`state_matrix` and :meth:`eigenvalues`).
+    rider_lean : RiderLean or None, optional
+        The rider's lean hinge (:mod:`bikestab.rider_lean`): a part of the rear frame leans
+        about a longitudinal axis (states ``phi_rider``, ``phi_riderdot``); None (default):
+        a rigid rider.
 
     Raises
     ------
@@ -94,9 +101,12 @@ class Extended(ModalAnalysis):
         rigid_front: bool = False,
         c_delta: float = 0.0,
         aero: Aero | None = None,
+        rider_lean: RiderLean | None = None,
     ) -> None:
         if aero is not None and not isinstance(aero, Aero):
             raise TypeError(f"aero must be an Aero or None, got {type(aero).__name__}")
+        if rider_lean is not None and not isinstance(rider_lean, RiderLean):
+            raise TypeError(f"rider_lean must be a RiderLean or None, got {type(rider_lean).__name__}")
         if not isinstance(bike, Bicycle):
             raise not_a_bicycle("Extended", bike)
         if tyre is None:
@@ -125,6 +135,7 @@ class Extended(ModalAnalysis):
         self.rigid_front = bool(rigid_front)
         self.c_delta = float(c_delta)
         self.aero = aero
+        self.rider_lean = rider_lean
         # Built and validated once (ValueError naming the field), before any computation.
         self._model = _core.ExtendedModel(
             bike.core_row[0],
@@ -135,6 +146,7 @@ class Extended(ModalAnalysis):
             front.lag,
             rear.lag,
             None if aero is None else aero.values,
+            None if rider_lean is None else rider_lean.values,
         )
         self.state_names: tuple[str, ...] = tuple(self._model.state_names)
 
@@ -360,4 +372,5 @@ class Extended(ModalAnalysis):
     def __repr__(self) -> str:
         front = "rigid front" if self.rigid_front else f"{self.compliance}"
         aero = "" if self.aero is None else f", {self.aero}"
-        return f"Extended({self.bike.name!r}, {front}, c_delta={self.c_delta}{aero})"
+        lean = "" if self.rider_lean is None else f", {self.rider_lean}"
+        return f"Extended({self.bike.name!r}, {front}, c_delta={self.c_delta}{aero}{lean})"

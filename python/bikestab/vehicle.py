@@ -18,11 +18,13 @@ optional extra tables::
     [saddle]      x, z               # where a saddle force acts [m]
     [aero]        cd_area, x, z[, windshield_cd_area, windshield_x, windshield_z, cl_area,
                   cm_volume, rho]    # aerodynamics (bikestab.aero.Aero), SI units
+    [rider_lean]  mass, x, z, ixx, iyy, izz, hinge_height[, ixz, stiffness, damping]
+                                     # the rider's lean hinge (bikestab.rider_lean.RiderLean)
 
 Any other table, and unknown keys inside these, raise ValueError. What a file does not
 give is nominal: the tyre and compliance of Doria & Roa (2017, Table 4,
 doi:10.1080/00423114.2017.1403032; ``Tyre.nominal()``, ``Compliance.nominal()``), no
-steering damper (``c_delta = 0``), no saddle point, no aerodynamics; :attr:`Vehicle.sources` then says
+steering damper (``c_delta = 0``), no saddle point, no aerodynamics, a rigid rider; :attr:`Vehicle.sources` then says
 ``"nominal (Doria & Roa 2017)"``. YAML and ``*Benchmark.txt`` files hold a bicycle only.
 """
 
@@ -44,13 +46,14 @@ from bikestab.errors import not_a_bicycle, shorten
 from bikestab.extended import Extended
 from bikestab.kinds import check_kind
 from bikestab.loading import parse_toml, read_text, real_number
+from bikestab.rider_lean import RiderLean
 from bikestab.tyres import Compliance, Tyre
 from bikestab.whipple import Whipple
 
 #: What :attr:`Vehicle.sources` says of a part the file does not give.
 NOMINAL = "nominal (Doria & Roa 2017)"
 #: The parts :attr:`Vehicle.sources` names.
-PARTS = ("bike", "tyres", "compliance", "c_delta", "saddle", "aero")
+PARTS = ("bike", "tyres", "compliance", "c_delta", "saddle", "aero", "rider_lean")
 
 
 @dataclass(frozen=True)
@@ -81,11 +84,14 @@ class Vehicle:
         :data:`bikestab.kinds.MODEL_KINDS`.
     sources : mapping of str to str, default {}
         Where each part came from, for the parts ``bike``, ``tyres``, ``compliance``,
-        ``c_delta``, ``saddle``, ``aero`` (missing ones: ``"given"``); e.g. ``"from
+        ``c_delta``, ``saddle``, ``aero``, ``rider_lean`` (missing ones: ``"given"``); e.g. ``"from
         electra_glide"``, ``"nominal (Doria & Roa 2017)"``. Not compared by ``==``.
     aero : Aero or None, default None
         Aerodynamics and load transfer (:class:`bikestab.aero.Aero`) of the extended
         models; None: none.
+    rider_lean : RiderLean or None, default None
+        The rider's lean hinge (:class:`bikestab.rider_lean.RiderLean`) of the extended
+        models; None: a rigid rider.
 
     Raises
     ------
@@ -118,10 +124,13 @@ class Vehicle:
     kind: str = "whipple"
     sources: Mapping[str, str] = field(default_factory=dict, compare=False)
     aero: Aero | None = None
+    rider_lean: RiderLean | None = None
 
     def __post_init__(self) -> None:
         if self.aero is not None and not isinstance(self.aero, Aero):
             raise TypeError(f"aero must be an Aero or None, got {type(self.aero).__name__}")
+        if self.rider_lean is not None and not isinstance(self.rider_lean, RiderLean):
+            raise TypeError(f"rider_lean must be a RiderLean or None, got {type(self.rider_lean).__name__}")
         if not isinstance(self.bike, Bicycle):
             raise not_a_bicycle("Vehicle.bike", self.bike)
         for name in ("front_tyre", "rear_tyre"):
@@ -140,7 +149,7 @@ class Vehicle:
 
     def __reduce__(self) -> tuple[Any, ...]:  # pickle / copy (the read-only sources mapping cannot be pickled)
         args = (self.bike, self.front_tyre, self.rear_tyre, self.compliance, self.c_delta, self.saddle, self.kind)
-        return (type(self), (*args, dict(self.sources), self.aero))
+        return (type(self), (*args, dict(self.sources), self.aero, self.rider_lean))
 
     # -- the legacy tuple view -----------------------------------------------------------
     @property
@@ -306,7 +315,7 @@ class Vehicle:
         tyre = Tyre.nominal()
         return cls(bike, tyre, tyre, Compliance.nominal(), 0.0, None, "whipple",
                    {"bike": source, "tyres": NOMINAL, "compliance": NOMINAL, "c_delta": "none",
-                    "saddle": "none", "aero": "none"})  # fmt: skip
+                    "saddle": "none", "aero": "none", "rider_lean": "none"})  # fmt: skip
 
     @classmethod
     def _from_text(
@@ -349,11 +358,13 @@ class Vehicle:
                 sources["saddle"] = source
             aero = Aero.from_dict(_table(doc, "aero")) if "aero" in doc else None
             sources["aero"] = source if aero is not None else "none"
+            lean = RiderLean.from_dict(_table(doc, "rider_lean")) if "rider_lean" in doc else None
+            sources["rider_lean"] = source if lean is not None else "none"
         except (ValueError, TypeError, KeyError) as e:
             raise ValueError(f"{where}: {e}") from None
         if c_delta < 0:
             raise ValueError(f"{where}: steering.c_delta = {c_delta} must be >= 0 N m s/rad")
-        return cls(bike, front, rear, compliance, float(c_delta), saddle, "whipple", sources, aero)
+        return cls(bike, front, rear, compliance, float(c_delta), saddle, "whipple", sources, aero, lean)
 
     # -- overrides -------------------------------------------------------------------
     def replace(self, **changes: Any) -> Vehicle:
@@ -363,7 +374,7 @@ class Vehicle:
         ----------
         **changes
             New values of fields (``bike``, ``front_tyre``, ``rear_tyre``, ``compliance``,
-            ``c_delta``, ``saddle``, ``kind``, ``aero``); the :attr:`sources` of the changed parts
+            ``c_delta``, ``saddle``, ``kind``, ``aero``, ``rider_lean``); the :attr:`sources` of the changed parts
             become ``"given"`` unless ``sources`` (a mapping of parts) is passed too.
 
         Returns
@@ -377,7 +388,7 @@ class Vehicle:
         ((0.3, -1.0), 'given')
         """
         part = {"bike": "bike", "front_tyre": "tyres", "rear_tyre": "tyres", "compliance": "compliance",
-                "c_delta": "c_delta", "saddle": "saddle", "aero": "aero"}  # fmt: skip
+                "c_delta": "c_delta", "saddle": "saddle", "aero": "aero", "rider_lean": "rider_lean"}  # fmt: skip
         sources = dict(self.sources)
         for k in changes:
             if k in part:
@@ -477,6 +488,33 @@ class Vehicle:
         """
         return self.replace(aero=aero, sources={"aero": source if aero is not None else "none"})
 
+    def with_rider_lean(self, rider_lean: RiderLean | None, source: str = "given") -> Vehicle:
+        """The same vehicle with the rider leaning on a hinge (or rigid).
+
+        Parameters
+        ----------
+        rider_lean : RiderLean or None
+            The leaning part of the rear frame and its hinge (:mod:`bikestab.rider_lean`);
+            None: a rigid rider.
+        source : str, default "given"
+            What :attr:`sources` says of the rider's lean.
+
+        Returns
+        -------
+        Vehicle
+
+        Examples
+        --------
+        >>> from bikestab import RiderLean
+        >>> torso = RiderLean(mass=40.0, x=0.3, z=-1.1, ixx=1.5, iyy=1.4, izz=0.5,
+        ...                   hinge_height=0.9, stiffness=800.0, damping=40.0)
+        >>> v = Vehicle.named("benchmark").with_rider_lean(torso)
+        >>> v.model("extended").state_names[3], v.sources["rider_lean"]
+        ('phi_rider', 'given')
+        """
+        return self.replace(rider_lean=rider_lean,
+                            sources={"rider_lean": source if rider_lean is not None else "none"})
+
     def with_kind(self, kind: str) -> Vehicle:
         """The same vehicle whose :meth:`model` builds another kind by default.
 
@@ -516,7 +554,8 @@ class Vehicle:
         -------
         Whipple or Extended
             ``Whipple(bike)``, or ``Extended(bike, tyre=(front_tyre, rear_tyre),
-            compliance=..., rigid_front=..., c_delta=c_delta, aero=aero)``.
+            compliance=..., rigid_front=..., c_delta=c_delta, aero=aero,
+            rider_lean=rider_lean)``.
 
         Raises
         ------
@@ -542,6 +581,7 @@ class Vehicle:
             rigid_front=rigid,
             c_delta=self.c_delta,
             aero=self.aero,
+            rider_lean=self.rider_lean,
         )
 
     def extended(self, rigid_front: bool = False) -> Extended:
@@ -594,14 +634,18 @@ class Vehicle:
         lags = (self.front_tyre.lag, self.rear_tyre.lag)
         lag = "" if lags == ("relaxation", "relaxation") else f" (lag: front {lags[0]}, rear {lags[1]})"
         out = f"tyres: {s['tyres']}{lag}; compliance: {comp}; c_delta: {self.c_delta:.5g} N m s/rad ({s['c_delta']})"
-        return out if self.aero is None else f"{out}; aero: {s['aero']}"
+        if self.aero is not None:
+            out += f"; aero: {s['aero']}"
+        if self.rider_lean is not None:
+            out += f"; rider lean: {s['rider_lean']}"
+        return out
 
     def to_toml(self) -> str:
         """This vehicle as a vehicle file that :meth:`from_file` reads back.
 
         The bicycle (:meth:`Bicycle.to_toml`) followed by ``[tyre]`` (or ``[front_tyre]``
         and ``[rear_tyre]`` when they differ), ``[compliance]``, ``[steering]``,
-        ``[saddle]`` and ``[aero]``. A rigid front (compliance None) has no ``[compliance]`` table, so it
+        ``[saddle]``, ``[aero]`` and ``[rider_lean]``. A rigid front (compliance None) has no ``[compliance]`` table, so it
         reads back with the nominal one; the model kind is not stored.
 
         Returns
@@ -636,6 +680,8 @@ class Vehicle:
             parts.append(table("saddle", {"x": self.saddle[0], "z": self.saddle[1]}))
         if self.aero is not None:
             parts.append(table("aero", self.aero.to_dict()))
+        if self.rider_lean is not None:
+            parts.append(table("rider_lean", self.rider_lean.to_dict()))
         return "".join(parts)
 
     def __repr__(self) -> str:
