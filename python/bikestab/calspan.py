@@ -5,7 +5,8 @@ The sheet (``bikestab/data/calspan/electra_glide.toml``, bundled) is the standar
 configuration as measured for the Calspan study: Roland, "Simulation study of motorcycle
 stability at high speed", 1973, Figure 3. It gives whole-vehicle data in US units; the
 benchmark model (Meijaard et al. 2007, doi:10.1098/rspa.2007.1857) needs four bodies in SI
-units. Every assumption is listed here (A13-A15: the aerodynamics, :func:`convert_aero`);
+units. Every assumption is listed here (A13-A15: the aerodynamics, :func:`convert_aero`; A16: the
+rider's lean, :func:`electra_glide_rider_lean`);
 ``tools/electra_glide.py`` writes the bundled vehicle file ``electra_glide`` from
 :func:`convert` and repeats them in it as comments.
 
@@ -16,7 +17,7 @@ pi/180.
 Axes: benchmark axes x forward, y right, z down, origin at the rear contact point. The
 benchmark's products of inertia are *tensor entries*, ``Ixz = -int x z dm``.
 
-Assumptions (A1-A15)
+Assumptions (A1-A16)
 --------------------
 A1  Geometry. w = wheelbase; lam = caster angle (the caster angle is the steer-axis tilt
     from vertical); c = trail; rR, rF = rolling radii.
@@ -114,6 +115,12 @@ A15 No lift and no pitching moment (cl_area = cm_volume = 0): the data gives non
     bundled vehicle file carries no [aero] table (its results stay those of the model
     without aerodynamics); :func:`electra_glide_aero` gives these values for
     ``Vehicle.with_aero``.
+A16 Rider lean (:func:`electra_glide_rider_lean`; off in the bundled vehicle, as in
+    Calspan's weave runs, which locked it): the leaning body is the whole rider of A4 (the
+    third of Calspan's three rigid masses; mass, centre of mass and inertias as A4). The
+    sheet gives no hinge height, lean stiffness or lean damping: the caller must choose
+    them (the function has no defaults for them), and a study that uses them labels them
+    as its own assumptions.
 
 Sources checked (issue #7, in stored copies of public pages and code; nothing was read in
 the original books or reports)
@@ -157,6 +164,7 @@ from bikestab.loading import parse_toml
 
 if TYPE_CHECKING:
     from bikestab.aero import Aero
+    from bikestab.rider_lean import RiderLean
 
 #: The bundled data sheet (US units, as printed).
 SHEET = resources.files("bikestab") / "data" / "calspan" / "electra_glide.toml"
@@ -461,3 +469,46 @@ def electra_glide_aero() -> Aero:
     from bikestab.aero import Aero
 
     return Aero.from_dict(convert_aero(load_sheet()))
+
+
+def electra_glide_rider_lean(hinge_height: float, stiffness: float, damping: float) -> RiderLean:
+    """The Electra-Glide's rider as a leaning body (A16): the sheet's rider on a hinge.
+
+    Parameters
+    ----------
+    hinge_height : float
+        Height of the hinge axis above the ground [m] (not in the sheet: the caller's
+        assumption).
+    stiffness : float
+        Lean stiffness of the hinge [N m/rad], >= 0 (not in the sheet).
+    damping : float
+        Lean damping of the hinge [N m s/rad], >= 0 (not in the sheet).
+
+    Returns
+    -------
+    RiderLean
+        The 220 lb rider of A4 (mass, centre of mass ``x = 0.26 w``, ``z = -40 in``,
+        inertias about it), for ``Vehicle.named("electra_glide").with_rider_lean(...)``.
+
+    Examples
+    --------
+    >>> r = electra_glide_rider_lean(0.7, 2000.0, 100.0)
+    >>> round(r.mass, 2), round(-r.z, 3), round(r.ixx, 3)
+    (99.79, 1.016, 5.649)
+    """
+    from bikestab.rider_lean import RiderLean
+
+    d = load_sheet()
+    w = d["wheelbase_in"] * IN
+    return RiderLean(
+        mass=d["rider_weight_lb"] * LB,
+        x=d["rider_weight_portion_front_percent"] / 100 * w,
+        z=-d["rider_cg_height_in"] * IN,
+        ixx=d["rider_roll_inertia"] * LBIN2,
+        iyy=d["rider_pitch_inertia"] * LBIN2,
+        izz=d["rider_yaw_inertia"] * LBIN2,
+        ixz=-d["rider_roll_yaw_product"] * LBIN2,
+        hinge_height=hinge_height,
+        stiffness=stiffness,
+        damping=damping,
+    )

@@ -57,6 +57,43 @@ impl RiderLean {
     /// remainder whose inertia about its own mass centre is positive semi-definite
     /// (parallel-axis theorem). Errors name the field, `rider_lean.<field>`.
     pub fn validate(&self, bike: &Bicycle) -> Result<()> {
+        self.validate_body()?;
+        let bad = |name: &str, value: f64, allowed: &str| {
+            Err(BikestabError::invalid(
+                format!("rider_lean.{name}"),
+                value,
+                allowed,
+            ))
+        };
+        if self.mass >= bike.mB {
+            return bad(
+                "mass",
+                self.mass,
+                &format!(
+                    "must be > 0 and below the rear frame's mass mB = {} kg, which holds it",
+                    bike.mB
+                ),
+            );
+        }
+        let [ixx, iyy, izz, ixz] = self.remainder_inertia(bike);
+        let tol = 1e-9 * (bike.IBxx + bike.IByy + bike.IBzz).max(1.0);
+        if ixx < -tol || iyy < -tol || izz < -tol || ixz * ixz > ixx.max(0.0) * izz.max(0.0) + tol {
+            return bad(
+                "mass",
+                self.mass,
+                &format!(
+                    "the rear frame without the leaning body would have an impossible \
+                     inertia (Ixx {ixx:.6}, Iyy {iyy:.6}, Izz {izz:.6}, Ixz {ixz:.6} kg m^2 about \
+                     its mass centre): the leaning body must be a part of the rear frame"
+                ),
+            );
+        }
+        Ok(())
+    }
+
+    /// The checks of the body and hinge alone (every check of [`RiderLean::validate`]
+    /// except those against the rear frame).
+    pub fn validate_body(&self) -> Result<()> {
         let fields = [
             ("mass", self.mass),
             ("x", self.x),
@@ -85,15 +122,8 @@ impl RiderLean {
                 allowed,
             ))
         };
-        if self.mass <= 0.0 || self.mass >= bike.mB {
-            return bad(
-                "mass",
-                self.mass,
-                &format!(
-                    "must be > 0 and below the rear frame's mass mB = {} kg, which holds it",
-                    bike.mB
-                ),
-            );
+        if self.mass <= 0.0 {
+            return bad("mass", self.mass, "must be > 0 kg");
         }
         for (name, value) in [("ixx", self.ixx), ("iyy", self.iyy), ("izz", self.izz)] {
             if value < 0.0 {
@@ -118,19 +148,6 @@ impl RiderLean {
             if value < 0.0 {
                 return bad(name, value, "must be >= 0");
             }
-        }
-        let [ixx, iyy, izz, ixz] = self.remainder_inertia(bike);
-        let tol = 1e-9 * (bike.IBxx + bike.IByy + bike.IBzz).max(1.0);
-        if ixx < -tol || iyy < -tol || izz < -tol || ixz * ixz > ixx.max(0.0) * izz.max(0.0) + tol {
-            return bad(
-                "mass",
-                self.mass,
-                &format!(
-                    "the rear frame without the leaning body would have an impossible \
-                     inertia (Ixx {ixx:.6}, Iyy {iyy:.6}, Izz {izz:.6}, Ixz {ixz:.6} kg m^2 about \
-                     its mass centre): the leaning body must be a part of the rear frame"
-                ),
-            );
         }
         Ok(())
     }
