@@ -7,7 +7,7 @@ Regenerate (from the repository root)::
     python3 tools/electra_glide.py --check    # exit 1 if the committed file differs
 
 Input: the data sheet bundled with the package, ``python/bikestab/data/calspan/electra_glide.toml``
-(Roland 1973, Figure 3). The conversion and its assumptions A1-A15 are in
+(Roland 1973, Figure 3). The conversion and its assumptions A1-A16 are in
 :mod:`bikestab.calspan` (the package needs them for the motorcycle study's sign
 sensitivity); this script only renders the vehicle file, repeating the assumptions in it.
 """
@@ -48,7 +48,7 @@ def render(conv: dict, sheet: dict | None = None) -> str:
     tables [tyre], [compliance], [steering], [saddle])."""
     from bikestab import Bicycle
 
-    doc = calspan.__doc__.split("Assumptions (A1-A15)")[1].strip("\n-")
+    doc = calspan.__doc__.split("Assumptions (A1-A16)")[1].strip("\n-")
     head = [
         "# Harley-Davidson Electra-Glide, standard configuration, with a 220 lb rider, converted",
         "# from the Calspan data (Roland 1973, Figure 3; bikestab/data/calspan/electra_glide.toml)",

@@ -65,7 +65,7 @@ _K = _bp.TRIANGLE_K  # the default strict: triangle violations within 3 standard
 _IGNORED_KEYS = {"name", "v", "units", "description", "source"}
 #: Tables of a vehicle file that describe more than the bicycle (read by
 #: :class:`bikestab.vehicle.Vehicle`, skipped here); any other table still raises.
-VEHICLE_TABLES = ("tyre", "front_tyre", "rear_tyre", "compliance", "steering", "saddle", "aero")
+VEHICLE_TABLES = ("tyre", "front_tyre", "rear_tyre", "compliance", "steering", "saddle", "aero", "rider_lean")
 
 
 def _unknown(unknown: list[str], given: Mapping[str, Any], allowed: tuple[str, ...]) -> ValueError:

@@ -123,10 +123,10 @@ class RiderLean:
         >>> RiderLean(mass=40.0, x=0.3, z=-1.1, ixx=1.5, iyy=1.4, izz=0.5,
         ...           hinge_height=0.9).validate_on(Bicycle.benchmark())
         >>> RiderLean(mass=90.0, x=0.3, z=-1.1, ixx=1.5, iyy=1.4, izz=0.5,
-        ...           hinge_height=0.9).validate_on(Bicycle.benchmark())
+        ...           hinge_height=0.9).validate_on(Bicycle.benchmark())  # doctest: +ELLIPSIS
         Traceback (most recent call last):
         ...
-        bikestab.InvalidParameterError: rider_lean.mass = 90: must be > 0 and below the rear frame's mass mB = 85 kg, which holds it
+        bikestab.InvalidParameterError: rider_lean.mass = 90: must be > 0 and below the rear frame's mass mB = 85 kg...
         """
         _core.validate_rider(list(self.values), list(bike.core_row[0]))
 

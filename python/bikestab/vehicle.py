@@ -645,8 +645,8 @@ class Vehicle:
 
         The bicycle (:meth:`Bicycle.to_toml`) followed by ``[tyre]`` (or ``[front_tyre]``
         and ``[rear_tyre]`` when they differ), ``[compliance]``, ``[steering]``,
-        ``[saddle]``, ``[aero]`` and ``[rider_lean]``. A rigid front (compliance None) has no ``[compliance]`` table, so it
-        reads back with the nominal one; the model kind is not stored.
+        ``[saddle]``, ``[aero]`` and ``[rider_lean]``. A rigid front (compliance None) has no
+        ``[compliance]`` table, so it reads back with the nominal one; the model kind is not stored.
 
         Returns
         -------

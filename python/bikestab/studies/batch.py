@@ -25,6 +25,7 @@ def parameter_arrays(
     n: int,
     sigma_gamma_follows: bool | tuple[bool, bool] = True,
     aero: Mapping[str, float] | None = None,
+    rider_lean: Mapping[str, float] | None = None,
 ) -> dict[str, np.ndarray | None]:
     """Stacked arguments of :func:`evaluate_points` for ``n`` parameter sets.
 
@@ -62,6 +63,10 @@ def parameter_arrays(
     aero : Mapping[str, float] or None, default None
         Aerodynamics of every set by name (:data:`bikestab.aero.AERO_NAMES`, SI units), e.g.
         ``Aero.to_dict()``; None: none. Read by the tyre models only.
+    rider_lean : Mapping[str, float] or None, default None
+        The rider's lean hinge of every set by name
+        (:data:`bikestab.rider_lean.RIDER_LEAN_NAMES`, SI units), e.g. ``RiderLean.to_dict()``;
+        None: a rigid rider. Read by the tyre models only.
 
     Returns
     -------
@@ -70,7 +75,8 @@ def parameter_arrays(
         ``(n, 3)`` (``None`` unless ``model == "extended"``) and ``c_delta`` ``(n,)``,
         columns in the order of the name lists, and ``lags``, the ``(front, rear)`` tyre
         lag of every set (``"relaxation"`` or ``"none"``, from the tyres' ``lag``): the
-        keyword arguments of :func:`evaluate_points`, with ``aero`` ``(1, 9)`` or None.
+        keyword arguments of :func:`evaluate_points`, with ``aero`` ``(1, 9)`` and ``rider``
+        ``(1, 10)``, or None.
 
     Raises
     ------
@@ -119,6 +125,7 @@ def parameter_arrays(
         "c_delta": np.ascontiguousarray(c, dtype=float),
         "lags": (str(front.get("lag", "relaxation")), str(rear.get("lag", "relaxation"))),
         "aero": None if aero is None or model == "whipple" else _aero_row(aero),
+        "rider": None if rider_lean is None or model == "whipple" else _rider_row(rider_lean),
     }
 
 
@@ -127,6 +134,13 @@ def _aero_row(aero: Mapping[str, float]) -> np.ndarray:
     from bikestab.aero import AERO_NAMES, Aero
 
     return Aero.from_dict(aero).values.reshape(1, len(AERO_NAMES))
+
+
+def _rider_row(rider_lean: Mapping[str, float]) -> np.ndarray:
+    """The one ``(1, 10)`` row of a rider-lean mapping, in the order of ``RIDER_LEAN_NAMES``."""
+    from bikestab.rider_lean import RIDER_LEAN_NAMES, RiderLean
+
+    return RiderLean.from_dict(rider_lean).values.reshape(1, len(RIDER_LEAN_NAMES))
 
 
 def evaluate_points(
@@ -144,6 +158,7 @@ def evaluate_points(
     strict: bool = True,
     lags: tuple[str, str] | None = None,
     aero: np.ndarray | None = None,
+    rider: np.ndarray | None = None,
 ) -> dict[str, np.ndarray]:
     """Indexes and critical speeds of every parameter set (rows of the arrays).
 
@@ -188,6 +203,10 @@ def evaluate_points(
     aero : numpy.ndarray or None, default None
         Aerodynamics, shape ``(1, 9)`` (every set) or ``(n, 9)``, columns of
         :data:`bikestab.aero.AERO_NAMES`; None: none. Not read by the Whipple model.
+    rider : numpy.ndarray or None, default None
+        The rider's lean hinge, shape ``(1, 10)`` (every set) or ``(n, 10)``, columns of
+        :data:`bikestab.rider_lean.RIDER_LEAN_NAMES`; None: a rigid rider. Not read by the
+        Whipple model.
 
     Returns
     -------
@@ -234,6 +253,8 @@ def evaluate_points(
         sets["lags"] = (str(lags[0]), str(lags[1]))
     if aero is not None:
         sets["aero"] = np.ascontiguousarray(np.atleast_2d(aero), dtype=float)
+    if rider is not None:
+        sets["rider"] = np.ascontiguousarray(np.atleast_2d(rider), dtype=float)
     raw = _core.study_indexes(model, sets, float(v_min), float(v_max), float(rtol), threads)
     out = {k: (np.asarray(v, dtype=str) if isinstance(v, list) else np.asarray(v)) for k, v in raw.items()}
     failed = [(i, e) for i, e in enumerate(raw["error"]) if e]

@@ -72,6 +72,9 @@ class GridSpec:
         Further settings that change the results (part of the digest).
     aero : dict of str to float or None, default None
         The base vehicle's aerodynamics (:data:`bikestab.aero.AERO_NAMES`), or None.
+    rider_lean : dict of str to float or None, default None
+        The base vehicle's rider-lean hinge (:data:`bikestab.rider_lean.RIDER_LEAN_NAMES`),
+        or None (a rigid rider).
 
     Examples
     --------
@@ -94,6 +97,7 @@ class GridSpec:
     chunk_size: int
     extra: tuple[tuple[str, Any], ...] = field(default=())
     aero: dict[str, float] | None = None
+    rider_lean: dict[str, float] | None = None
 
     @property
     def shape(self) -> tuple[int, ...]:
@@ -221,7 +225,8 @@ def evaluate_chunk(spec: GridSpec, i: int, threads: int | None = None) -> dict[s
     flat, values = spec.chunk_points(i)
     follows = tuple(bool(t.get("_sigma_gamma_default")) for t in (spec.front_tyre, spec.rear_tyre))
     arrays = parameter_arrays(spec.model, spec.bike, spec.front_tyre, spec.rear_tyre, spec.compliance, spec.c_delta,
-                              values, len(flat), sigma_gamma_follows=follows, aero=spec.aero)  # fmt: skip
+                              values, len(flat), sigma_gamma_follows=follows, aero=spec.aero,
+                              rider_lean=spec.rider_lean)  # fmt: skip
     out = evaluate_points(spec.model, **arrays, v_min=spec.v_min, v_max=spec.v_max, rtol=spec.rtol,
                           threads=threads)  # fmt: skip
     out = {k: v for k, v in out.items() if not k.startswith("event_")}  # per point only
@@ -418,6 +423,7 @@ def make_spec(
         rtol=float(rtol),
         chunk_size=int(chunk_size),
         aero=None if veh.aero is None else veh.aero.to_dict(),
+        rider_lean=None if veh.rider_lean is None else veh.rider_lean.to_dict(),
     )
 
 

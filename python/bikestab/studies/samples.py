@@ -89,6 +89,9 @@ class SampleSpec:
         Further settings recorded in the checkpoint (e.g. the sampling method and seed).
     aero : dict of str to float or None, default None
         The base vehicle's aerodynamics (:data:`bikestab.aero.AERO_NAMES`), or None.
+    rider_lean : dict of str to float or None, default None
+        The base vehicle's rider-lean hinge (:data:`bikestab.rider_lean.RIDER_LEAN_NAMES`),
+        or None (a rigid rider).
 
     Examples
     --------
@@ -112,6 +115,7 @@ class SampleSpec:
     chunk_size: int
     extra: tuple[tuple[str, Any], ...] = field(default=())
     aero: dict[str, float] | None = None
+    rider_lean: dict[str, float] | None = None
 
     @property
     def size(self) -> int:
@@ -271,6 +275,7 @@ def sample_spec(
         rear_tyre=_tyre_dict(veh.rear_tyre), compliance=comp, c_delta=veh.c_delta, names=names,
         samples=np.ascontiguousarray(x), v_min=v_min, v_max=v_max, rtol=float(rtol), chunk_size=int(chunk_size),
         extra=tuple(sorted((extra or {}).items())), aero=None if veh.aero is None else veh.aero.to_dict(),
+        rider_lean=None if veh.rider_lean is None else veh.rider_lean.to_dict(),
     )  # fmt: skip
 
 
@@ -338,7 +343,8 @@ def arrays_of(spec: SampleSpec, values: Mapping[str, np.ndarray], n: int) -> dic
 
     follows = tuple(bool(t.get("_sigma_gamma_default")) for t in (spec.front_tyre, spec.rear_tyre))
     return parameter_arrays(spec.model, spec.bike, spec.front_tyre, spec.rear_tyre, spec.compliance, spec.c_delta,
-                            values, n, sigma_gamma_follows=follows, aero=spec.aero)  # fmt: skip
+                            values, n, sigma_gamma_follows=follows, aero=spec.aero,
+                            rider_lean=spec.rider_lean)  # fmt: skip
 
 
 def _first_event(out: Mapping[str, np.ndarray], n: int, mode: str, direction: str) -> np.ndarray:
@@ -501,6 +507,7 @@ def base_vehicle(spec: SampleSpec) -> Vehicle:
     """
     from bikestab.aero import Aero
     from bikestab.bicycle import Bicycle
+    from bikestab.rider_lean import RiderLean
     from bikestab.tyres import Tyre
 
     def tyre(d: Mapping[str, float]) -> Tyre:
@@ -510,4 +517,5 @@ def base_vehicle(spec: SampleSpec) -> Vehicle:
     veh = veh.with_tyre(tyre(spec.front_tyre), tyre(spec.rear_tyre))
     veh = veh.with_compliance(Compliance.from_dict(spec.compliance) if spec.model == "extended" else None)
     veh = veh.with_aero(None if spec.aero is None else Aero.from_dict(spec.aero))
+    veh = veh.with_rider_lean(None if spec.rider_lean is None else RiderLean.from_dict(spec.rider_lean))
     return veh.with_c_delta(spec.c_delta).with_kind(spec.model)
