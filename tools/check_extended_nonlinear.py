@@ -5,6 +5,7 @@ Run (from the repository root; needs numpy; a few minutes)::
 
     python3 tools/check_extended_nonlinear.py
     python3 tools/check_extended_nonlinear.py --aero   # with the aerodynamic loads too
+    python3 tools/check_extended_nonlinear.py --rider  # with the rider's lean hinge
 
 Route: the *nonlinear* equations of motion with sympy.physics.mechanics.KanesMethod
 (its own partial velocities, accelerations from time derivatives of the orientation
@@ -28,6 +29,14 @@ With ``--aero`` the loads of tools/derive_aero.py are added in their nonlinear f
 the ground frame from sympy's v2pt_theory, lift, a pitching moment on B, the thrust on the
 rear wheel's material contact point and the drive torque between B and R) at AERO below,
 and du/dt is compared with Minv (-g K0 q - v (C1 + C1a) u - v^2 K2a q + B f).
+
+With ``--rider`` the rear frame is split the other way round from tools/derive_rider.py:
+there the whole rear frame B keeps its benchmark values and the hinge adds a row and a
+column; here B is replaced by two bodies, the rest of the rear frame (mass, centre of mass
+and inertia of B minus the leaning body, parallel-axis theorem) and the leaning body U
+(derive_rider.RIDER_VALUES) on its own hinge coordinate ``phiu`` about B.x through the
+point h_u above the ground, with a hinge torque input T_u; du/dt of the six speeds
+(``phiud`` last) is compared with the first route's mechanics with the rider parts added.
 """
 
 from __future__ import annotations
@@ -57,7 +66,23 @@ def log(msg):
     print(f"[{time.time() - T0:7.1f} s] {msg}", flush=True)
 
 
-def nonlinear_linearized(aero=False):
+def rear_frame_without(u):
+    """Mass, centre of mass (x, z) and inertia (Ixx, Iyy, Izz, Ixz) of the benchmark's rear
+    frame without the leaning body ``u`` (a dict of derive_rider.RIDER_VALUES)."""
+    mb, xb, zb = BENCH["mB"], BENCH["xB"], BENCH["zB"]
+    m = mb - u["m_u"]
+    x, z = (mb * xb - u["m_u"] * u["x_u"]) / m, (mb * zb - u["m_u"] * u["z_u"]) / m
+
+    def shift(mass, px, pz):  # point mass at (px, pz) about (x, z): Ixx, Iyy, Izz, Ixz
+        dx, dz = px - x, pz - z
+        return np.array([mass * dz**2, mass * (dx**2 + dz**2), mass * dx**2, -mass * dx * dz])
+
+    ib = np.array([BENCH["IBxx"], BENCH["IByy"], BENCH["IBzz"], BENCH["IBxz"]]) + shift(mb, xb, zb)
+    iu = np.array([u["Iuxx"], u["Iuyy"], u["Iuzz"], u["Iuxz"]]) + shift(u["m_u"], u["x_u"], u["z_u"])
+    return m, x, z, ib - iu
+
+
+def nonlinear_linearized(aero=False, rider=False):
     p = {k: sm.Float(x) for k, x in BENCH.items()}
     lam, hb = p["lam"], p["h_beta"]
     v = sm.Symbol("v")
@@ -67,6 +92,9 @@ def nonlinear_linearized(aero=False):
         "vy r phid deltad betad thetad wR wF")
     loads_sym = me.dynamicsymbols("Fyr Fyf Mzr Mzf Mxr Mxf Tdel Tbet")
     Fyr, Fyf, Mzr, Mzf, Mxr, Mxf, Tdel, Tbet = loads_sym
+    phiu, phiud, Tu = me.dynamicsymbols("phiu phiud Tu")
+    if rider:
+        loads_sym = [*loads_sym, Tu]
 
     N = me.ReferenceFrame("N")
     Y = N.orientnew("Y", "Axis", (psi, N.z))
@@ -109,6 +137,11 @@ def nonlinear_linearized(aero=False):
           delta.diff(t) - deltad, beta.diff(t) - betad, thR.diff(t) - wR, thF.diff(t) - wF]
     qdot_map = {psi.diff(t): r, phi.diff(t): phid, theta.diff(t): thetad,
                 delta.diff(t): deltad, beta.diff(t): betad, thR.diff(t): wR, thF.diff(t): wF}
+    if rider:
+        q_ind.append(phiu)
+        u_ind.append(phiud)
+        kd.append(phiu.diff(t) - phiud)
+        qdot_map[phiu.diff(t)] = phiud
     height = Qm.pos_from(P0).dot(N.z)
     vel_con = [
         height.diff(t).xreplace(qdot_map),
@@ -132,6 +165,23 @@ def nonlinear_linearized(aero=False):
         (H, Tdel * steer), (B, -Tdel * steer),
         (T, Tbet * twist), (H, -Tbet * twist),
     ]
+    if rider:
+        import derive_rider
+
+        ru = {k: sm.Float(x) for k, x in derive_rider.RIDER_VALUES.items()}
+        m_rest, x_rest, z_rest, i_rest = rear_frame_without(derive_rider.RIDER_VALUES)
+        Bo.set_pos(Ro, x_rest * B.x + (z_rest + p["rR"]) * B.z)
+        Bo.v2pt_theory(Ro, N, B)
+        U = B.orientnew("U", "Axis", (phiu, B.x))
+        K = Ro.locatenew("K", (p["rR"] - ru["h_u"]) * B.z)
+        K.v2pt_theory(Ro, N, B)
+        Uo = K.locatenew("Uo", ru["x_u"] * U.x + (ru["z_u"] + ru["h_u"]) * U.z)
+        Uo.v2pt_theory(K, N, U)
+        bodies[1] = me.RigidBody("B", Bo, B, m_rest, (me.inertia(B, *i_rest[:3], 0, 0, i_rest[3]), Bo))
+        bodies.append(me.RigidBody("U", Uo, U, ru["m_u"],
+                                   (me.inertia(U, ru["Iuxx"], ru["Iuyy"], ru["Iuzz"], 0, 0, ru["Iuxz"]), Uo)))
+        loads[1] = (Bo, m_rest * g * N.z)
+        loads += [(Uo, ru["m_u"] * g * N.z), (U, Tu * B.x), (B, -Tu * B.x)]
     if aero:
         ae = {k: sm.Float(x) for k, x in AERO.items()}
         Ap = Ro.locatenew("Ap", ae["x_a"] * B.x + (ae["z_a"] + p["rR"]) * B.z)
@@ -172,7 +222,7 @@ def nonlinear_linearized(aero=False):
     # linearized constraints (not by the first route's results)
     slip = sm.Matrix([P0m.vel(N).dot(Y.y), Qm.vel(N).dot(elat_f)]).xreplace(qdot_map)
     camber = sm.Matrix([sm.asin(B.y.dot(n)), sm.asin(a.dot(n))])
-    x_q, x_u = [phi, delta, beta], u_ind
+    x_q, x_u = [phi, delta, beta] + ([phiu] if rider else []), u_ind
     dep_u = [thetad, wR, wF]
     zq = {x: 0 for x in q_all}
     Cv = sm.Matrix(vel_con)
@@ -190,8 +240,8 @@ def nonlinear_linearized(aero=False):
 
 
 def main():
-    aero = "--aero" in sys.argv
-    A_full, B_full, v, (s_q, s_u, g_q) = nonlinear_linearized(aero)
+    aero, rider = "--aero" in sys.argv, "--rider" in sys.argv
+    A_full, B_full, v, (s_q, s_u, g_q) = nonlinear_linearized(aero, rider)
     import derive_extended as d  # the first route (runs its derivation)
 
     sub = d.benchmark_values()
@@ -203,27 +253,47 @@ def main():
         res = derive_aero.derive(d)
         sub.update({derive_aero.A[k]: x for k, x in AERO.items()})
         c1a, k2a = (np.array(res[k].xreplace(sub).evalf(), dtype=float) for k in ("c1", "k2"))
-    Minv = np.linalg.inv(num["m"])
+    nu, nq = (6, 4) if rider else (5, 3)
+
+    def embed(m, rows, cols):
+        out = np.zeros((rows, cols))
+        out[: m.shape[0], : m.shape[1]] = m
+        return out
+
+    m_, c1_, k0_, k2a = embed(num["m"], nu, nu), embed(num["c1"], nu, nu), embed(num["k0"], nu, nq), embed(k2a, nu, nq)
+    c1a, b_ = embed(c1a, nu, nu), embed(num["b"], nu, 9 if rider else 8)
+    if rider:
+        import derive_rider
+
+        res = derive_rider.derive(d)
+        sub.update(derive_rider.rider_values())
+        part = {k: np.array(res[k].xreplace(sub).evalf(), dtype=float) for k in ("m", "c1", "k0", "k2")}
+        assert np.allclose(part["k2"], 0)
+        m_, c1_, k0_ = m_ + part["m"], c1_ + part["c1"], k0_ + part["k0"]
+        b_[5, 8] = 1.0  # the hinge torque on the rider's speed
+    Minv = np.linalg.inv(m_)
     g = BENCH["g"]
-    # states of the Linearizer: [psi, phi, delta, beta, thR, thF, vy, r, phid, deltad, betad]
+    # states of the Linearizer: [psi, phi, delta, beta, thR, thF(, phiu), vy, r, phid, deltad, betad(, phiud)]
+    nqs = 7 if rider else 6
+    iq = [1, 2, 3, 6] if rider else [1, 2, 3]
     worst = 0.0
     for speed in (3.7, 11.0) if aero else (0.0, 3.7, 11.0):
         A = np.array(A_full.xreplace({v: speed}).evalf(), dtype=float)
         Bn = np.array(B_full.xreplace({v: speed}).evalf(), dtype=float)
-        Au, Aq = A[6:, 6:], A[6:, [1, 2, 3]]
-        want_u = -speed * Minv @ (num["c1"] + c1a)
-        want_q = -Minv @ (g * num["k0"] + speed**2 * k2a)
-        want_b = Minv @ num["b"]
+        Au, Aq = A[nqs:, nqs:], A[nqs:, iq]
+        want_u = -speed * Minv @ (c1_ + c1a)
+        want_q = -Minv @ (g * k0_ + speed**2 * k2a)
+        want_b = Minv @ b_
         errs = dict(
             A_u=np.max(np.abs(Au - want_u)), A_q=np.max(np.abs(Aq - want_q)),
-            B=np.max(np.abs(Bn[6:] - want_b)),
-            ignorable=np.max(np.abs(A[6:, [0, 4, 5]])),
+            B=np.max(np.abs(Bn[nqs:] - want_b)),
+            ignorable=np.max(np.abs(A[nqs:, [0, 4, 5]])),
         )
         sq = np.array(s_q.xreplace({v: speed}).evalf(), dtype=float)
         su = np.array(s_u.xreplace({v: speed}).evalf(), dtype=float)
-        errs["slip_q"] = np.max(np.abs(sq - (num["q0"] + speed * num["q1"])))
-        errs["slip_u"] = np.max(np.abs(su - (num["s0"] + speed * num["s1"])))
-        errs["camber"] = np.max(np.abs(np.array(g_q.evalf(), dtype=float) - num["camber"]))
+        errs["slip_q"] = np.max(np.abs(sq - embed(num["q0"] + speed * num["q1"], 2, nq)))
+        errs["slip_u"] = np.max(np.abs(su - embed(num["s0"] + speed * num["s1"], 2, nu)))
+        errs["camber"] = np.max(np.abs(np.array(g_q.evalf(), dtype=float) - embed(num["camber"], 2, nq)))
         print(f"v = {speed}: " + ", ".join(f"{k} max|diff| = {e:.2e}" for k, e in errs.items()))
         worst = max(worst, *errs.values())
     assert worst < 1e-8, worst

@@ -149,9 +149,15 @@ def derive(d):
     return {"m": Mm, "c1": C1, "k0": K0, "k2": K2}
 
 
+#: A rider's upper body on the benchmark bicycle (check values only; the rest of the
+#: benchmark's rear frame keeps a possible inertia, tools/check_extended_nonlinear.py --rider
+#: uses it as a body of its own).
+RIDER_VALUES = dict(m_u=40.0, x_u=0.25, z_u=-1.1, Iuxx=1.5, Iuyy=1.4, Iuzz=0.5, Iuxz=0.2, h_u=0.9)
+
+
 def rider_values():
-    """A rider's upper body on the benchmark bicycle (check values only)."""
-    return {m_u: 50.0, x_u: 0.28, z_u: -1.15, Iuxx: 2.4, Iuyy: 2.2, Iuzz: 0.9, Iuxz: 0.35, h_u: 0.85}
+    """:data:`RIDER_VALUES` as sympy substitutions."""
+    return {R[k]: x for k, x in RIDER_VALUES.items()}
 
 
 def cross_checks(d, res):
