@@ -146,3 +146,20 @@ def test_a_leaning_rider_that_is_not_part_of_the_rear_frame_is_refused_by_the_ba
     with pytest.raises((ValueError, RuntimeError), match="rider_lean.mass") as batch:
         evaluate_points("rigid", **arrays, v_min=1.0, v_max=10.0)
     assert "85" in str(single.value) and "85" in str(batch.value)
+
+
+def test_a_grid_over_the_rider_lean_stiffness_equals_the_model_api() -> None:
+    veh = with_rider_lean(Vehicle.named("electra_glide").with_kind("rigid"))
+    levels = [2e3, 1e4, 1e5]
+    ds = grid(veh, {"rider_lean.stiffness": levels}, speeds=(5.0, 45.0), chunk_size=2, progress=False)
+    areas = []
+    for k in levels:
+        want = veh.with_rider_lean(veh.rider_lean.replace(stiffness=k)).model().indexes(5.0, 45.0)
+        got = ds.sel({"rider_lean.stiffness": k})
+        for name in ("weave_area", "wobble_area", "self_stability_range"):
+            np.testing.assert_equal(float(got[name]), getattr(want, name), err_msg=f"{name} at k={k}")
+        areas.append(want.weave_area)
+    assert areas[0] > areas[1] > areas[2]  # a softer rider damps the weave: more stable area
+    # without a hinge there is no such parameter
+    with pytest.raises(ValueError, match="rider_lean.stiffness"):
+        grid(veh.with_rider_lean(None), {"rider_lean.stiffness": levels}, speeds=(5.0, 45.0), progress=False)

@@ -54,7 +54,8 @@ def parameter_arrays(
         Steering damper [N m s/rad], used unless ``"c_delta"`` is in ``overrides``.
     overrides : Mapping[str, numpy.ndarray]
         Parameter name -> array of shape ``(n,)`` (any bicycle, tyre or compliance name,
-        or ``"c_delta"``), in the units above.
+        ``"c_delta"``, or ``"rider_lean.<name>"`` of a value of ``rider_lean``), in the
+        units above.
     n : int
         Number of parameter sets (rows).
     sigma_gamma_follows : bool or tuple of (bool, bool), default True
@@ -125,7 +126,7 @@ def parameter_arrays(
         "c_delta": np.ascontiguousarray(c, dtype=float),
         "lags": (str(front.get("lag", "relaxation")), str(rear.get("lag", "relaxation"))),
         "aero": None if aero is None or model == "whipple" else _aero_row(aero),
-        "rider": None if rider_lean is None or model == "whipple" else _rider_row(rider_lean),
+        "rider": None if rider_lean is None or model == "whipple" else _rider_rows(rider_lean, overrides, n),
     }
 
 
@@ -136,11 +137,20 @@ def _aero_row(aero: Mapping[str, float]) -> np.ndarray:
     return Aero.from_dict(aero).values.reshape(1, len(AERO_NAMES))
 
 
-def _rider_row(rider_lean: Mapping[str, float]) -> np.ndarray:
-    """The one ``(1, 10)`` row of a rider-lean mapping, in the order of ``RIDER_LEAN_NAMES``."""
+def _rider_rows(rider_lean: Mapping[str, float], overrides: Mapping[str, np.ndarray], n: int) -> np.ndarray:
+    """The ``(1, 10)`` row of a rider-lean mapping, in the order of ``RIDER_LEAN_NAMES``, or
+    ``(n, 10)`` rows when ``overrides`` vary some of its values (keys ``rider_lean.<name>``;
+    the core checks every row)."""
     from bikestab.rider_lean import RIDER_LEAN_NAMES, RiderLean
 
-    return RiderLean.from_dict(rider_lean).values.reshape(1, len(RIDER_LEAN_NAMES))
+    base = RiderLean.from_dict(rider_lean).values.reshape(1, len(RIDER_LEAN_NAMES))
+    varied = {k.split(".", 1)[1]: v for k, v in overrides.items() if k.startswith("rider_lean.")}
+    if not varied:
+        return base
+    rows = np.repeat(base, n, axis=0)
+    for name, values in varied.items():
+        rows[:, RIDER_LEAN_NAMES.index(name)] = values
+    return rows
 
 
 def evaluate_points(

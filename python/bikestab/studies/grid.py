@@ -332,9 +332,11 @@ def make_spec(
     params : Mapping[str, Iterable[float]]
         Parameter name -> its levels (finite, at least one each), in SI units: any bicycle
         parameter (Meijaard et al. 2007, doi:10.1098/rspa.2007.1857), ``c_delta``
-        [N m s/rad], and for the tyre models any tyre name (both tyres) and, for
-        ``"extended"``, any compliance name. The grid is their Cartesian product, the last
-        parameter varying fastest.
+        [N m s/rad], and for the tyre models any tyre name (both tyres), for
+        ``"extended"`` any compliance name, and on a vehicle with a rider-lean hinge
+        ``"rider_lean.<name>"`` of its values (:data:`bikestab.rider_lean.RIDER_LEAN_NAMES`,
+        e.g. ``"rider_lean.stiffness"`` [N m/rad]). The grid is their Cartesian product, the
+        last parameter varying fastest.
     model : {"whipple", "extended", "rigid"} or None, default None
         Model kind; None: the vehicle's own kind. ``"extended"`` on a vehicle without
         compliance becomes ``"rigid"`` (as :meth:`Vehicle.model`).
@@ -384,6 +386,10 @@ def make_spec(
         allowed |= set(TYRE_NAMES)
     if model == "extended":
         allowed |= set(COMPLIANCE_NAMES)
+    if model != "whipple" and veh.rider_lean is not None:
+        from bikestab.rider_lean import RIDER_LEAN_NAMES
+
+        allowed |= {f"rider_lean.{n}" for n in RIDER_LEAN_NAMES}
     axes = []
     for name, levels in params.items():
         if name not in allowed:
@@ -459,9 +465,11 @@ def grid(
     params : Mapping[str, Iterable[float]]
         Parameter name -> its levels (finite, at least one each), in SI units: any bicycle
         parameter (Meijaard et al. 2007, doi:10.1098/rspa.2007.1857), ``c_delta``
-        [N m s/rad], and for the tyre models any tyre name (both tyres) and, for
-        ``"extended"``, any compliance name. The grid is their Cartesian product, the last
-        parameter varying fastest.
+        [N m s/rad], and for the tyre models any tyre name (both tyres), for
+        ``"extended"`` any compliance name, and on a vehicle with a rider-lean hinge
+        ``"rider_lean.<name>"`` of its values (:data:`bikestab.rider_lean.RIDER_LEAN_NAMES`,
+        e.g. ``"rider_lean.stiffness"`` [N m/rad]). The grid is their Cartesian product, the
+        last parameter varying fastest.
     model : {"whipple", "extended", "rigid"} or None, default None
         Model kind; None: the vehicle's own kind. ``"extended"`` on a vehicle without
         compliance becomes ``"rigid"`` (as :meth:`Vehicle.model`).
