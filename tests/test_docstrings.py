@@ -32,7 +32,8 @@ MODULES = (
     "studies.samples", "studies.sensitivity", "studies.sensitivity_spec",
     "studies.sensitivity_figures", "uncertainty", "uncertainty.propagate", "uncertainty.linear",
     "uncertainty.bands",
-    "explorer.compute", "explorer.controls", "explorer.formatting", "explorer.outline",
+    "explorer.compute", "explorer.controls", "explorer.formatting", "explorer.outline", "explorer.options",
+    "explorer.source",
 )
 
 

@@ -18,12 +18,10 @@ speeds of :func:`bikestab.tables.critical_speeds`; :func:`modal_summary` only fo
 from __future__ import annotations
 
 import base64
-import functools
 import math
-import tempfile
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
-from pathlib import Path
+from dataclasses import field as dc_field
 from typing import Any
 
 import numpy as np
@@ -32,7 +30,11 @@ from bikestab.bicycle import PARAMETER_NAMES, Bicycle, bundled_names
 from bikestab.errors import shorten
 from bikestab.explorer.controls import CONTROLS, control_table, slider_range
 from bikestab.explorer.formatting import change_text, format_interval, format_speed, index_text
+from bikestab.explorer.options import LEAN_FIELDS, apply_options, clamp_speeds, control_of, option_controls, parse_lags
 from bikestab.explorer.outline import outline
+from bikestab.explorer.source import MAX_UPLOAD as MAX_UPLOAD  # the app's limit
+from bikestab.explorer.source import base_bicycle as base_bicycle  # kept here for callers
+from bikestab.explorer.source import base_vehicle
 from bikestab.extended import Extended
 from bikestab.kinds import MODEL_KINDS, check_kind
 from bikestab.style import mode_style, style_table
@@ -56,8 +58,6 @@ MODELS: tuple[str, ...] = MODEL_KINDS
 #: Largest speed the explorer accepts [m/s] and the number of plotted speeds.
 V_LIMIT = 100.0
 N_SPEEDS = 251
-#: Most characters accepted for an uploaded parameter file.
-MAX_UPLOAD = 1_000_000
 #: The keys a form's state may have, and those of its groups.
 STATE_KEYS: tuple[str, ...] = (
     "bike",
@@ -70,6 +70,10 @@ STATE_KEYS: tuple[str, ...] = (
     "tyre",
     "compliance",
     "c_delta",
+    "lag",
+    "aero",
+    "rider_lean",
+    "lean",
 )
 GROUP_KEYS: dict[str, tuple[str, ...]] = {
     "params": BIKE_FIELDS,
@@ -77,6 +81,7 @@ GROUP_KEYS: dict[str, tuple[str, ...]] = {
     "hubs": tuple(k for ks in HUB_FIELDS.values() for k in ks),
     "tyre": TYRE_NAMES,
     "compliance": COMPLIANCE_NAMES,
+    "lean": tuple(LEAN_FIELDS),
 }
 
 
@@ -179,7 +184,8 @@ def vehicle_controls(veh: Vehicle) -> dict[str, Any]:
         ``h_beta`` [m]; nominal when the vehicle has none), ``c_delta`` [N m s/rad] and
         ``sources`` (part -> where it came from), ``ranges`` (control -> the slider's
         ``[low, high, step]`` around this vehicle's value,
-        :func:`bikestab.explorer.controls.slider_range`).
+        :func:`bikestab.explorer.controls.slider_range`) and the model options' ``lag``,
+        ``aero``, ``rider_lean`` and ``lean`` (:func:`bikestab.explorer.options.option_controls`).
 
     Examples
     --------
@@ -188,9 +194,12 @@ def vehicle_controls(veh: Vehicle) -> dict[str, Any]:
     >>> round(c["tyre"]["C_alpha"], 3), c["tyre"]["sigma_gamma"], round(c["c_delta"], 4)
     (5.787, None, 3.8194)
     """
-    # the controls: TYRE_NAMES only (lag and C_alpha3 have none; compute keeps the vehicle's)
-    tyre: dict[str, Any] = {k: v for k, v in veh.front_tyre.to_dict().items() if k in TYRE_NAMES}
-    if replace(veh.front_tyre, sigma_gamma=None) == veh.front_tyre:
+    # the controls: TYRE_NAMES (C_alpha3 has none: compute keeps the vehicle's; lag: options);
+    # the relaxation lengths of a tyre with lag (blank when neither has one)
+    front, rear = veh.front_tyre, veh.rear_tyre
+    relaxed = rear if front.lag == "none" and rear.lag == "relaxation" else front
+    tyre: dict[str, Any] = {k: (relaxed if k.startswith("sigma") else front).to_dict().get(k) for k in TYRE_NAMES}
+    if tyre["sigma_alpha"] is not None and replace(relaxed, sigma_gamma=None) == relaxed:
         tyre["sigma_gamma"] = None  # blank = 0.1 sigma_alpha
     out: dict[str, Any] = {
         "params": bike_controls(veh.bike),
@@ -198,9 +207,10 @@ def vehicle_controls(veh: Vehicle) -> dict[str, Any]:
         "compliance": (veh.compliance or Compliance.nominal()).to_dict(),
         "c_delta": veh.c_delta,
         "sources": dict(veh.sources),
+        **option_controls(veh),
     }
-    values = {**out["params"], **tyre, **out["compliance"], "c_delta": veh.c_delta}
-    if values["sigma_gamma"] is None:
+    values = {**out["params"], **tyre, **out["compliance"], "c_delta": veh.c_delta, **out["lean"]}
+    if values["sigma_gamma"] is None and tyre["sigma_alpha"] is not None:
         values["sigma_gamma"] = 0.1 * tyre["sigma_alpha"]
     values.update(BATTERY_DEFAULTS, **{k: 0.0 for ks in HUB_FIELDS.values() for k in ks})
     out["ranges"] = {k: slider_range(k, values[k]) for k in CONTROLS}
@@ -237,91 +247,6 @@ def _field_of(error: Exception, candidates: tuple[str, ...] | list[str], fallbac
     return field if field in candidates else fallback
 
 
-@functools.lru_cache(maxsize=16)
-def _parse_upload(filename: str, text: str) -> Vehicle:
-    suffix = Path(filename).suffix.lower()
-    if suffix not in (".toml", ".yml", ".yaml", ".txt"):
-        raise ValueError(f"{filename}: unknown parameter file type {suffix!r} (use .toml, .yml or .txt)")
-    if len(text) > MAX_UPLOAD:
-        raise ValueError(f"{filename}: larger than {MAX_UPLOAD} characters")
-    stem = Path(filename).name[: -len(suffix)] or "uploaded"
-    with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / f"{stem}{suffix}"
-        path.write_text(text, encoding="utf-8")
-        try:
-            veh = Vehicle.from_file(path)
-        except (ValueError, TypeError) as e:
-            raise ValueError(str(e).replace(str(path), filename)) from None
-        except RecursionError:
-            raise ValueError(f"{filename}: nested too deeply to be a parameter file") from None
-    said = {k: v.replace(str(path), filename) for k, v in veh.sources.items()}
-    return veh.replace(sources=said)
-
-
-def base_vehicle(source: Mapping[str, Any] | None) -> Vehicle:
-    """The vehicle chosen in the page, as :meth:`Vehicle.load` reads it.
-
-    Parameters
-    ----------
-    source : Mapping[str, Any] or None
-        ``{"name": "benchmark"}`` (bundled; None means the benchmark) or
-        ``{"filename": "my.toml", "text": "..."}`` (an uploaded vehicle TOML,
-        BicycleParameters YAML or ``*Benchmark.txt`` file, at most :data:`MAX_UPLOAD`
-        characters).
-
-    Returns
-    -------
-    Vehicle
-        The vehicle with its own tyres, compliance and damper (nominal where the file has
-        none); messages name the uploaded file, not a temporary path.
-
-    Raises
-    ------
-    ValueError
-        Not a mapping, an unknown bundled name, an unknown file type, a file too large or
-        one that does not load.
-
-    Examples
-    --------
-    >>> print(base_vehicle({"name": "electra_glide"}).describe("rigid"))
-    tyres: from electra_glide; compliance: none (rigid front); c_delta: 3.8194 N m s/rad (from electra_glide)
-    """
-    source = source or {"name": "benchmark"}
-    if not isinstance(source, Mapping):
-        raise ValueError("bike: expected a bundled name or an uploaded file")
-    if "text" in source:
-        filename = str(source.get("filename") or "uploaded.toml")
-        return _parse_upload(filename, str(source["text"]))
-    return Vehicle.named(str(source.get("name", "benchmark")))
-
-
-def base_bicycle(source: Mapping[str, Any] | None) -> Bicycle:
-    """The bicycle of :func:`base_vehicle`.
-
-    Parameters
-    ----------
-    source : Mapping[str, Any] or None
-        As for :func:`base_vehicle`.
-
-    Returns
-    -------
-    Bicycle
-        The vehicle's bicycle (benchmark parameters, SI units).
-
-    Raises
-    ------
-    ValueError
-        As :func:`base_vehicle`.
-
-    Examples
-    --------
-    >>> b = base_bicycle(None)
-    >>> b.name, b["w"]
-    ('benchmark', 1.02)
-    """
-    return base_vehicle(source).bike
-
-
 @dataclass(frozen=True)
 class Setup:
     """A validated form (:func:`parse`): the bicycle after every change, the vehicle, the
@@ -343,6 +268,9 @@ class Setup:
         That bicycle with the tyres, compliance and damper used.
     masses, motors : tuple of dict
         The battery and hub motors added, as :func:`bikestab.geometry.geometry_data` marks them.
+    notes : dict of str to str
+        ``v_min`` / ``v_max`` -> why the plotted range is narrower than the one asked for
+        (:func:`bikestab.explorer.options.clamp_speeds`); empty when it is not.
 
     Examples
     --------
@@ -360,14 +288,25 @@ class Setup:
     vehicle: Vehicle | None = None
     masses: tuple[dict[str, Any], ...] = ()
     motors: tuple[dict[str, Any], ...] = ()
+    notes: dict[str, str] = dc_field(default_factory=dict)
+
+
+def _lag_only(veh: Vehicle, tyres: list[Tyre]) -> bool:
+    """Whether ``tyres`` are the vehicle's own (one for both wheels) but for their lag."""
+    own = veh.front_tyre
+    relaxed = ("sigma_alpha", "sigma_gamma")
+    return veh.rear_tyre == own and all(
+        getattr(t, k) == getattr(own, k) for t in tyres for k in TYRE_NAMES if t.lag == "relaxation" or k not in relaxed
+    )
 
 
 def _parts(veh: Vehicle, state: Mapping[str, Any], group: Any, num: Any, errors: dict[str, str],
            uses_tyres: bool, uses_compliance: bool) -> Vehicle:  # fmt: skip
-    """The vehicle with the tyre, compliance and damper controls that differ from its own;
-    a bad value is an error only where the model uses it (``errors`` gets the message)."""
+    """The vehicle with the tyre (and lag), compliance and damper controls that differ from
+    its own; a bad value is an error only where the model uses it (``errors`` gets it)."""
     own = vehicle_controls(veh)
     found: dict[str, str] = {}
+    lags = parse_lags(state.get("lag"), veh, found)
 
     def value(table: Mapping[str, Any], key: str, **kw: Any) -> float | None:
         before = dict(errors)
@@ -379,13 +318,20 @@ def _parts(veh: Vehicle, state: Mapping[str, Any], group: Any, num: Any, errors:
     tyre_vals = {k: value({**own["tyre"], **group("tyre")}, k) for k in TYRE_NAMES}
     comp_vals = {k: value({**own["compliance"], **group("compliance")}, k) for k in COMPLIANCE_NAMES}
     c_delta = value({"c_delta": veh.c_delta, **state}, "c_delta", blank=veh.c_delta)
+    if "relaxation" not in lags:  # no tyre uses the relaxation lengths (their fields are off)
+        for k in ("sigma_alpha", "sigma_gamma"):
+            found.pop(k, None)
     if not any(k in found for k in TYRE_NAMES):
         try:
-            # the lag and the cubic coefficient have no control: the vehicle's own
-            own_tyre = veh.front_tyre
-            tyre = Tyre(**tyre_vals, lag=own_tyre.lag, C_alpha3=own_tyre.C_alpha3)  # type: ignore[arg-type]
-            if tyre != veh.front_tyre or veh.rear_tyre != veh.front_tyre:
-                veh = veh.with_tyre(tyre, source="explorer controls")
+            # the cubic coefficient has no control: the vehicle's own; a no-lag tyre has no sigma
+            tyres = []
+            for lag in lags:
+                vals = tyre_vals if lag == "relaxation" else {**tyre_vals, "sigma_alpha": None, "sigma_gamma": None}
+                tyres.append(Tyre(**vals, lag=lag, C_alpha3=veh.front_tyre.C_alpha3))  # type: ignore[arg-type]
+            if tuple(tyres) != (veh.front_tyre, veh.rear_tyre):
+                lag_only = _lag_only(veh, tyres)
+                said = f"{veh.sources['tyres']}, lag set in the explorer" if lag_only else "explorer controls"
+                veh = veh.with_tyre(tyres[0], tyres[1], source=said)
         except (ValueError, TypeError) as e:
             found[_field_of(e, TYRE_NAMES, "tyre")] = str(e)
     if not any(k in found for k in COMPLIANCE_NAMES):
@@ -398,7 +344,7 @@ def _parts(veh: Vehicle, state: Mapping[str, Any], group: Any, num: Any, errors:
     if "c_delta" not in found and c_delta != veh.c_delta and (uses_tyres or c_delta >= 0):  # type: ignore[operator]
         veh = veh.with_c_delta(c_delta, source="explorer controls")  # type: ignore[arg-type]
     for key, msg in found.items():
-        if key in TYRE_NAMES or key in ("tyre", "c_delta"):
+        if key in TYRE_NAMES or key in ("tyre", "c_delta", "lag"):
             if uses_tyres:
                 errors[key] = msg
         elif uses_compliance:
@@ -417,9 +363,15 @@ def parse(state: Mapping[str, Any]) -> Setup:
         :data:`BIKE_FIELDS` [m], [rad], [kg]), ``battery`` (``battery_m`` [kg],
         ``battery_x``, ``battery_z`` [m]), ``hubs`` (mass [kg] and ``Ixx``, ``Iyy``
         [kg m^2] per wheel), ``model`` (``"whipple"``, ``"extended"`` or ``"rigid"``),
-        ``v_min``, ``v_max`` [m/s] (``0 <= v_min < v_max <= V_LIMIT``), ``tyre``,
-        ``compliance`` and ``c_delta`` [N m s/rad]. Numbers may be strings; absent values
-        are the defaults (the vehicle's own parts, 0-25 m/s).
+        ``v_min``, ``v_max`` [m/s] (``0 <= v_min < v_max <= V_LIMIT``; the plotted range
+        is clamped to what the model accepts, :func:`bikestab.explorer.options.clamp_speeds`),
+        ``tyre``, ``compliance``, ``c_delta`` [N m s/rad] and the model options (module
+        :mod:`bikestab.explorer.options`): ``lag`` (``"relaxation"`` or ``"none"``, or
+        ``{"front": ..., "rear": ...}``), ``aero`` (``"off"``, ``"vehicle"``,
+        ``"calspan"``), ``rider_lean`` (``"locked"``, ``"hinged"``) and ``lean`` (the
+        hinge's ``lean_hinge_height`` [m], ``lean_stiffness`` [N m/rad], ``lean_damping``
+        [N m s/rad]). Numbers may be strings; absent values are the defaults (the
+        vehicle's own parts and options, 0-25 m/s).
 
     Returns
     -------
@@ -529,17 +481,22 @@ def parse(state: Mapping[str, Any]) -> Setup:
         # uses them, and leave the vehicle's own part (kept in the download) where not.
         uses_tyres, uses_compliance = model_name != "whipple", model_name == "extended"
         veh = _parts(veh, state, group, num, errors, uses_tyres, uses_compliance)
+        veh = apply_options(veh, state, group("lean"), num, errors, uses_tyres)
+    notes: dict[str, str] = {}
     if not errors:
         try:
             if bike != veh.bike:
                 veh = veh.replace(bike=bike, sources={"bike": f"{veh.sources['bike']}, changed in the explorer"})
             model = veh.model(model_name)
         except (ValueError, TypeError) as e:
-            errors[_field_of(e, ("c_delta",), "model")] = str(e)
+            field = getattr(e, "field", None)
+            errors[control_of(field) or _field_of(e, ("c_delta",), "model")] = str(e)
+    if model is not None and not errors:
+        v_min, v_max, notes = clamp_speeds(model, v_min, v_max, errors)  # type: ignore[arg-type]
     if errors or model is None:
         raise InputError(errors or {"form": "incomplete input"})
     return Setup(bike, model_name, model, float(v_min), float(v_max), N_SPEEDS, veh,  # type: ignore[arg-type]
-                 tuple(marks["masses"]), tuple(marks["motors"]))  # fmt: skip
+                 tuple(marks["masses"]), tuple(marks["motors"]), notes)  # fmt: skip
 
 
 # -- analysis ---------------------------------------------------------------------------
@@ -681,6 +638,10 @@ def compute(state: Mapping[str, Any]) -> dict[str, Any]:
         "bike_name": setup.bike.name,
         "n_speeds": int(ev.shape[0]),
         "n_eigenvalues": int(ev.shape[1]),
+        "state_names": list(setup.model.state_names),
+        "v_min": setup.v_min,
+        "v_max": setup.v_max,
+        "notes": dict(setup.notes),
         "speeds": _b64(res["speeds"]),
         "real": _b64(ev.real),
         "frequency": _b64(freq),

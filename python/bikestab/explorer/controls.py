@@ -2,8 +2,9 @@
 range of its slider.
 
 The page builds its sliders and number fields from :func:`control_table` (served by
-``/api/defaults``), so the 26 bicycle parameters, the tyre, the compliance and the steering
-damper are described once, here; a slider's range follows the chosen vehicle
+``/api/defaults``), so the 26 bicycle parameters, the tyre, the compliance, the steering
+damper and the rider-lean hinge are described once, here (the choices of the model
+options, lag, aerodynamics and rider lean, are :mod:`bikestab.explorer.options`'); a slider's range follows the chosen vehicle
 (:func:`slider_range`), the number field beside it takes any value, and the value is
 checked by the core.
 """
@@ -58,6 +59,7 @@ GROUPS: dict[str, str] = {
     "tyre": "Tyres (both wheels)",
     "compliance": "Twist compliance",
     "steering": "Steering damper",
+    "lean": "Rider lean hinge",
     "battery": "Battery on the rear frame",
     "hubs": "Hub motors",
 }
@@ -101,6 +103,9 @@ _ROWS: tuple[tuple[str, str, str, str, str, float], ...] = (
     ("c_beta", "compliance", "twist damping c_beta", "N m s/rad", "nonneg", 25.0),
     ("h_beta", "compliance", "twist axis height h_beta", "m", "any", 0.32),
     ("c_delta", "steering", "steer damping c_delta", "N m s/rad", "nonneg", 5.0),
+    ("lean_hinge_height", "lean", "hinge height above the ground", "m", "pos", 0.7),
+    ("lean_stiffness", "lean", "lean stiffness", "N m/rad", "nonneg", 2000.0),
+    ("lean_damping", "lean", "lean damping", "N m s/rad", "nonneg", 100.0),
     ("battery_m", "battery", "mass", "kg", "nonneg", 10.0),
     ("battery_x", "battery", "x (forward)", "m", "any", 0.6),
     ("battery_z", "battery", "z (down)", "m", "any", 0.5),
@@ -176,6 +181,6 @@ def control_table() -> dict[str, Any]:
     --------
     >>> t = control_table()
     >>> t["groups"][0], len(t["controls"]), t["controls"][0]["unit"]
-    (['geometry', 'Geometry'], 46, 'm')
+    (['geometry', 'Geometry'], 49, 'm')
     """
     return {"groups": [[k, v] for k, v in GROUPS.items()], "controls": [asdict(c) for c in CONTROLS.values()]}

@@ -4,9 +4,10 @@
 // Mode colours and line styles come from the server (bikestab.style), never from here.
 "use strict";
 
-let CONTROLS = [], STYLES = {}, bikeSource = { name: "benchmark" };
+let CONTROLS = [], STYLES = {}, bikeSource = { name: "benchmark" }, leanAvailable = false;
 let inFlight = false, dirty = false, seq = 0;
-const GROUP_OF_STATE = { tyre: "tyre", compliance: "compliance", battery: "battery", hubs: "hubs" };
+const GROUP_OF_STATE = { tyre: "tyre", compliance: "compliance", battery: "battery", hubs: "hubs", lean: "lean" };
+const OPTION_SELECTS = ["lag_front", "lag_rear", "aero", "rider_lean"];
 
 const $ = (id) => document.getElementById(id);
 // A value as shown: 6 significant digits, no float noise (0.13614400000000002 -> 0.136144).
@@ -30,6 +31,7 @@ function buildControls(table) {
       `<input type="number" step="any" id="f-${c.key}" name="${c.key}"></div><span class="err" id="e-${c.key}"></span>`;
     $("g-" + c.group).appendChild(div);
   }
+  $("g-lean").insertAdjacentHTML("beforeend", '<span class="note" id="n-lean"></span>');
   $("e-hub_rear") || $("g-hubs").insertAdjacentHTML("beforeend", '<span class="err" id="e-hub_rear"></span><span class="err" id="e-hub_front"></span>');
 }
 
@@ -66,7 +68,9 @@ function lamHint() {
 
 function state() {
   const out = { bike: bikeSource, model: $("f-model").value, v_min: read("v_min"), v_max: read("v_max"),
-                params: {}, battery: {}, hubs: {}, tyre: {}, compliance: {} };
+                params: {}, battery: {}, hubs: {}, tyre: {}, compliance: {}, lean: {},
+                lag: { front: $("f-lag_front").value, rear: $("f-lag_rear").value },
+                aero: $("f-aero").value, rider_lean: $("f-rider_lean").value };
   for (const c of CONTROLS) {
     if (c.key === "c_delta") out.c_delta = read("c_delta");
     else (out[GROUP_OF_STATE[c.group]] || out.params)[c.key] = read(c.key);
@@ -89,12 +93,25 @@ function showErrors(errors) {
   }
 }
 
+// What the model uses is enabled, the rest greyed: the tyres and options in the extended
+// models, the relaxation lengths only while a tyre has lag, the hinge only when hinged.
 function modelVisibility() {
-  const m = $("f-model").value;
-  for (const [gid, on] of [["tyre", m !== "whipple"], ["steering", m !== "whipple"], ["compliance", m === "extended"]]) {
+  const m = $("f-model").value, ext = m !== "whipple";
+  const hinged = ext && $("f-rider_lean").value === "hinged";
+  for (const [gid, on] of [["tyre", ext], ["steering", ext], ["compliance", m === "extended"], ["lean", hinged]]) {
     $("g-" + gid).classList.toggle("off", !on);
     for (const el of $("g-" + gid).querySelectorAll("input")) el.disabled = !on;
   }
+  $("g-options").classList.toggle("off", !ext);
+  $("f-lag_front").disabled = $("f-lag_rear").disabled = !ext;
+  $("f-aero").disabled = !ext || $("f-aero").options.length < 2;
+  $("f-rider_lean").disabled = !ext || !leanAvailable;
+  const sigma = ext && ($("f-lag_front").value === "relaxation" || $("f-lag_rear").value === "relaxation");
+  for (const key of ["sigma_alpha", "sigma_gamma"]) {
+    $("f-" + key).disabled = $("s-" + key).disabled = !sigma;
+    $("f-" + key).closest(".field").classList.toggle("off", ext && !sigma);
+  }
+  $("h-sigma_alpha").textContent = ext && !sigma ? "(not used: no tyre has lag)" : "";
 }
 
 function f64(b64) {
@@ -209,6 +226,10 @@ function drawOutline(o) {
   svg.innerHTML = html;
 }
 
+function showNotes(notes) {
+  for (const key of ["v_min", "v_max"]) $("n-" + key).textContent = (notes || {})[key] || "";
+}
+
 function showNumbers(r) {
   $("r-weave").textContent = r.text.weave_speed;
   $("r-capsize").textContent = r.text.capsize_speed;
@@ -233,6 +254,7 @@ async function recompute() {
       draw(r);
       drawOutline(r.outline);
       showNumbers(r);
+      showNotes(r.notes);
       $("status").textContent = `server ${r.compute_ms.toFixed(1)} ms, ` +
         `answer after ${(t1 - t0).toFixed(0)} ms, drawn after ${(performance.now() - t0).toFixed(0)} ms`;
     } else {
@@ -248,10 +270,32 @@ async function recompute() {
   }
 }
 
+// The vehicle's own options: its tyres' lag, the aerodynamics it has (or the Calspan data)
+// and its rider-lean body, each with a note saying where the values come from.
+function fillOptions(r) {
+  $("f-lag_front").value = r.lag.front;
+  $("f-lag_rear").value = r.lag.rear;
+  const aero = $("f-aero");
+  aero.innerHTML = "";
+  for (const [value, label] of r.aero.choices) aero.add(new Option(label, value));
+  aero.value = r.aero.value;
+  $("n-aero").textContent = r.aero.note;
+  leanAvailable = r.rider_lean.available;
+  $("f-rider_lean").value = r.rider_lean.value;
+  $("n-rider_lean").textContent = leanAvailable ? "" : r.rider_lean.note;
+  $("n-lean").textContent = leanAvailable ? r.rider_lean.note : "";
+  for (const [k, v] of Object.entries(r.lean)) {
+    setValue(k, v);
+    $("h-" + k).textContent = r.rider_lean.assumed ? "(assumed: not in the data)" : "";
+  }
+}
+
 function fill(r) {
   for (const [k, v] of Object.entries({ ...r.params, ...r.tyre, ...r.compliance, c_delta: r.c_delta })) setValue(k, v);
+  fillOptions(r);
   setRanges(r.ranges);
   lamHint();
+  modelVisibility();
 }
 
 async function loadBike(source) {
@@ -306,6 +350,13 @@ async function init() {
   }
   for (const key of ["v_min", "v_max"]) $("f-" + key).addEventListener("input", recompute);
   $("f-model").addEventListener("change", () => { modelVisibility(); recompute(); });
+  for (const key of OPTION_SELECTS) {
+    $("f-" + key).addEventListener("change", () => {
+      if (key === "rider_lean" && $("f-rider_lean").value === "hinged") $("g-lean").open = true;
+      modelVisibility();
+      recompute();
+    });
+  }
   sel.addEventListener("change", async () => {
     for (const o of [...sel.options]) if (o.value === "__upload__") o.remove();
     $("f-upload").value = "";
