@@ -324,8 +324,8 @@ def clamp_speeds(model: Whipple | Extended, v_min: float, v_max: float,
             errors["v_max"] = (f"v_max = {v_max:g}: must be > {low:g} m/s, the smallest speed of a model with a "
                                "no-lag tyre")  # fmt: skip
             return v_min, v_max, notes
-        notes["v_min"] = (f"plotted from {low:g} m/s: a no-lag tyre's slip angle -s/v is singular at v = 0, "
-                          f"the model accepts v >= {NO_LAG_MIN_SPEED:g} m/s (Extended.v_min)")  # fmt: skip
+        notes["v_min"] = (f"plotted from {low:g} m/s: with a no-lag tyre (slip angle -s/v, singular at v = 0) "
+                          f"the model accepts v >= {NO_LAG_MIN_SPEED:g} m/s only (Extended.v_min)")  # fmt: skip
         v_min = low
     limit = model.speed_limit
     if math.isfinite(limit) and v_max >= limit:

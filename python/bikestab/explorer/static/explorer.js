@@ -31,7 +31,9 @@ function buildControls(table) {
       `<input type="number" step="any" id="f-${c.key}" name="${c.key}"></div><span class="err" id="e-${c.key}"></span>`;
     $("g-" + c.group).appendChild(div);
   }
-  $("g-lean").insertAdjacentHTML("beforeend", '<span class="note" id="n-lean"></span>');
+  // the hinge's fields sit under the rider-lean choice, with the note on where they come from
+  $("g-options").appendChild($("g-lean"));
+  $("g-lean").querySelector("summary").insertAdjacentHTML("afterend", '<span class="note" id="n-lean"></span>');
   $("e-hub_rear") || $("g-hubs").insertAdjacentHTML("beforeend", '<span class="err" id="e-hub_rear"></span><span class="err" id="e-hub_front"></span>');
 }
 
