@@ -113,9 +113,10 @@ def test_the_states_follow_the_options(kind: str, form: dict, n: int, extra: lis
     assert all(s in r["state_names"] for s in extra)
     lag = form.get("lag")
     if kind != "whipple" and lag is not None:
-        relaxed = [w for w in ("r", "f") if (lag if isinstance(lag, str) else lag.get({"r": "rear", "f": "front"}[w],
-                                                                                     "relaxation")) == "relaxation"]  # fmt: skip
-        assert sorted(s for s in r["state_names"] if s.startswith("alpha_")) == sorted(f"alpha_{w}" for w in relaxed)
+        both = {"rear": "relaxation", "front": "relaxation"}
+        lags = {"rear": lag, "front": lag} if isinstance(lag, str) else {**both, **lag}
+        relaxed = sorted(f"alpha_{w[0]}" for w, how in lags.items() if how == "relaxation")
+        assert sorted(s for s in r["state_names"] if s.startswith("alpha_")) == relaxed
 
 
 def test_a_no_lag_range_starts_at_0_1_and_says_so() -> None:
@@ -155,7 +156,8 @@ def test_an_aero_range_stays_below_the_speed_limit_and_says_so() -> None:
     [
         ({"lean_stiffness": "-1"}, "lean_stiffness", "rider_lean.stiffness = -1: must be >= 0"),
         ({"lean_damping": "-3"}, "lean_damping", "rider_lean.damping = -3: must be >= 0"),
-        ({"lean_hinge_height": "0"}, "lean_hinge_height", "rider_lean.hinge_height = 0: must be > 0 m (above the ground)"),
+        ({"lean_hinge_height": "0"}, "lean_hinge_height",
+         "rider_lean.hinge_height = 0: must be > 0 m (above the ground)"),  # fmt: skip
         ({"lean_stiffness": "stiff"}, "lean_stiffness", "lean_stiffness = 'stiff': not a number"),
     ],
 )

@@ -4,9 +4,9 @@ range of its slider.
 The page builds its sliders and number fields from :func:`control_table` (served by
 ``/api/defaults``), so the 26 bicycle parameters, the tyre, the compliance, the steering
 damper and the rider-lean hinge are described once, here (the choices of the model
-options, lag, aerodynamics and rider lean, are :mod:`bikestab.explorer.options`'); a slider's range follows the chosen vehicle
-(:func:`slider_range`), the number field beside it takes any value, and the value is
-checked by the core.
+options, lag, aerodynamics and rider lean, are :mod:`bikestab.explorer.options`'); a
+slider's range follows the chosen vehicle (:func:`slider_range`), the number field beside
+it takes any value, and the value is checked by the core.
 """
 
 from __future__ import annotations
