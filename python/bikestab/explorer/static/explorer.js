@@ -284,6 +284,7 @@ function fillOptions(r) {
   $("n-aero").textContent = r.aero.note;
   leanAvailable = r.rider_lean.available;
   $("f-rider_lean").value = r.rider_lean.value;
+  if (r.rider_lean.value === "hinged") $("g-lean").open = true;
   $("n-rider_lean").textContent = leanAvailable ? "" : r.rider_lean.note;
   $("n-lean").textContent = leanAvailable ? r.rider_lean.note : "";
   for (const [k, v] of Object.entries(r.lean)) {
