@@ -58,9 +58,9 @@ pub fn mat<const R: usize, const C: usize>(m: &[[f64; C]; R]) -> Array2<f64> {
 
 /// The extended model of a validated bicycle, front and rear tyre values (order
 /// `Tyre::NAMES`), compliance values (order `Compliance::NAMES`, None: rigid front), a
-/// steering damper, the lag of each tyre (`[rear, front]`), optional aerodynamics and an
-/// optional rider-lean hinge ([`Extended::with_options`]); tyre errors are prefixed
-/// `front tyre` / `rear tyre`.
+/// steering damper and the options (the lag of each tyre `[rear, front]`, optional
+/// aerodynamics and an optional rider-lean hinge: [`Extended::with_options`]); tyre
+/// errors are prefixed `front tyre` / `rear tyre`.
 /// A no-lag tyre's relaxation lengths are not used (any finite or NaN value is accepted
 /// there).
 pub fn extended_model(
@@ -69,10 +69,9 @@ pub fn extended_model(
     rear: &[f64],
     compliance: Option<&[f64]>,
     c_delta: f64,
-    lags: [bikecore::extended::Lag; 2],
-    aero: Option<&Aero>,
-    rider: Option<&RiderLean>,
+    options: &ExtendedOptions,
 ) -> bikecore::Result<Extended> {
+    let lags = options.lags;
     let tyre = |v: &[f64], lag, which: &str| {
         let mut v = v.to_vec();
         if lag == bikecore::extended::Lag::None && v.len() == Tyre::NAMES.len() {
@@ -86,12 +85,7 @@ pub fn extended_model(
     let front = tyre(front, lags[1], "front tyre")?;
     let rear = tyre(rear, lags[0], "rear tyre")?;
     let comp = compliance.map(Compliance::from_slice).transpose()?;
-    let options = ExtendedOptions {
-        lags,
-        aero: aero.copied(),
-        rider: rider.copied(),
-    };
-    Extended::with_options(bike, &front, &rear, comp.as_ref(), c_delta, &options)
+    Extended::with_options(bike, &front, &rear, comp.as_ref(), c_delta, options)
 }
 
 /// The names of the rider-lean values in the order [`rider_row`] reads them.
@@ -344,9 +338,11 @@ impl ParameterSets<'_> {
                     &r.row(i).to_vec(),
                     comp.as_deref(),
                     c[i],
-                    self.lags,
-                    aero.get(i).or(aero.first()),
-                    rider.get(i).or(rider.first()),
+                    &ExtendedOptions {
+                        lags: self.lags,
+                        aero: aero.get(i).or(aero.first()).copied(),
+                        rider: rider.get(i).or(rider.first()).copied(),
+                    },
                 )
             })
             .collect()

@@ -98,9 +98,11 @@ impl PyExtendedModel {
                 &rear,
                 compliance.as_deref(),
                 c_delta,
-                lags,
-                a.as_ref(),
-                r.as_ref(),
+                &bikecore::extended::ExtendedOptions {
+                    lags,
+                    aero: a,
+                    rider: r,
+                },
             )?;
             Ok(Self { inner })
         })

@@ -149,3 +149,32 @@ def test_bad_aero_table_raises(tmp_path) -> None:
             Vehicle.from_file(p)
     with pytest.raises(TypeError, match="aero"):
         Vehicle.named("benchmark").with_aero("drag")  # type: ignore[arg-type]
+
+
+def test_every_face_refuses_speeds_beyond_the_load_transfer_limit() -> None:
+    # above Extended.speed_limit a normal load would be negative: the sweep, the indexes,
+    # the time responses and the batched studies refuse it as the eigenvalues do
+    from bikestab import calspan, simulate
+    from bikestab.studies.batch import evaluate_points, parameter_arrays
+
+    veh = Vehicle.named("electra_glide").with_kind("rigid").with_aero(calspan.electra_glide_aero())
+    m = veh.model()
+    limit = m.speed_limit
+    assert 84.7 < limit < 84.8
+    calls = {
+        "eigenvalues": lambda: m.eigenvalues([80.0, 90.0]),
+        "sweep": lambda: m.sweep([80.0, 90.0]),
+        "indexes": lambda: m.indexes(10.0, 90.0),
+        "simulate": lambda: simulate(m, 1.0, 0.01, speed=90.0),
+        "simulate ramp": lambda: simulate(m, 1.0, 0.01, speed=([0.0, 1.0], [80.0, 86.0])),
+    }
+    for what, call in calls.items():
+        with pytest.raises(ValueError, match=r"84\.78") as e:
+            call()
+        assert "speed" in str(e.value) or "v_max" in str(e.value), what
+    arrays = parameter_arrays("rigid", veh.bike.to_dict(), veh.front_tyre.to_dict(), veh.rear_tyre.to_dict(), {},
+                              veh.c_delta, {}, 1, aero=veh.aero.to_dict())  # fmt: skip
+    with pytest.raises((ValueError, RuntimeError), match=r"84\.78"):
+        evaluate_points("rigid", **arrays, v_min=10.0, v_max=90.0)
+    # just below the limit every face still answers
+    assert np.isfinite(m.sweep([limit - 0.1]).eigenvalues).all()

@@ -112,3 +112,19 @@ def test_a_compliant_rider_damps_the_weave_and_the_saddle_pulse_shows_it() -> No
     assert hinged["eig_real_1_per_s"] == pytest.approx(-0.0547, abs=5e-4)
     assert abs(hinged["linear_exponent_1_per_s"] - hinged["eig_real_1_per_s"]) < 1e-3
     assert hinged["weave_onset_mph"] > 80.0 > locked["weave_onset_mph"]
+
+
+def test_the_lean_mode_has_its_own_label_and_style() -> None:
+    from bikestab.style import MODE_STYLES, mode_style
+
+    eg = Vehicle.named("electra_glide")
+    v = np.linspace(5.0, 40.0, 36)
+    locked = eg.model("rigid").sweep(v)
+    hinged = eg.with_rider_lean(calspan.electra_glide_rider_lean(0.7, 2000.0, 100.0)).model("rigid").sweep(v)
+    assert "rider" not in locked.modes and "rider" in hinged.modes
+    for name in ("weave", "wobble", "capsize"):
+        assert name in hinged.modes
+    # the weave keeps its frequency band (about 1.8 Hz at 80 mph), the lean mode is its own
+    k = int(np.argmin(np.abs(v - 35.0)))
+    assert 1.5 < abs(np.asarray(hinged.modes["weave"])[k].imag) / (2 * np.pi) < 2.2
+    assert mode_style("rider") == MODE_STYLES["rider"] != MODE_STYLES["other"]

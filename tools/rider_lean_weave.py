@@ -7,8 +7,8 @@ part at 80 mph, with the rider
 locked (Calspan's weave runs) and hinged at an ASSUMED height of 0.7 m with an ASSUMED
 damping of 100 N m s/rad and lean stiffnesses from 2e3 to 1e5 N m/rad (the data sheet
 gives none of the three: assumption A16 of bikestab/calspan.py). Softer hinges are left
-out: below about 2e3 N m/rad the rider's own lean mode and the weave exchange identity
-(the tracked "weave" label moves to the lean pair), so a "weave" column would mix modes.
+out: below about 2e3 N m/rad the rider's own lean mode (label "rider") and the weave
+hybridise, so a "weave" column would mix modes.
 The table in
 docs/motorcycle_study.md ("Rider lean") is this output::
 

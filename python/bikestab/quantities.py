@@ -76,7 +76,8 @@ MODE_MEANINGS: dict[str, str] = {
     "castering": "real, strongly negative, steer-dominated mode",
     "wobble": "steer (and twist) oscillation above the weave frequency (shimmy)",
     "tyre": "tyre relaxation mode: the transient slip and camber states dominate",
-    "other": "a tracked curve that matches none of the five patterns above (e.g. a mixed twist-tyre "
+    "rider": "the rider's lean on its hinge (bikestab.RiderLean): the lean phi_rider dominates",
+    "other": "a tracked curve that matches none of the six patterns above (e.g. a mixed twist-tyre "
     "mode of the compliant front); its critical speeds are listed but enter no index",
 }
 

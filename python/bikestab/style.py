@@ -3,7 +3,7 @@ the explorer.
 
 The colours are the Okabe & Ito (2008) colour-blind-safe palette
 (https://jfly.uni-koeln.de/color/); each mode label of the core
-(``bikecore::modes::Label``: weave, capsize, castering, wobble, tyre, other) has one
+(``bikecore::modes::Label``: weave, capsize, castering, wobble, tyre, rider, other) has one
 colour and one line style, so a curve is identified by either alone (print in grey, or
 colour-blind readers). Numbered curves of one label (``tyre_2``, ``tyre_3``) share the
 label's colour and are told apart by line style.
@@ -48,6 +48,7 @@ MODE_STYLES: dict[str, ModeStyle] = {
     "castering": ModeStyle("#000000", "-.", "dashdot"),  # black
     "wobble": ModeStyle("#CC79A7", "-", "solid"),  # reddish purple
     "tyre": ModeStyle("#E69F00", "--", "dash"),  # orange
+    "rider": ModeStyle("#56B4E9", "-.", "dashdot"),  # sky blue
     "other": ModeStyle("#999999", ":", "dot"),  # grey
 }
 

@@ -515,6 +515,7 @@ impl Extended {
                 a: a.clone(),
                 v_min: NO_LAG_MIN_SPEED,
             }),
+            speed_limit: self.aero.as_ref().map(|_| self.speed_limit()),
         }
     }
 }

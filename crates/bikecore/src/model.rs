@@ -48,6 +48,10 @@ pub struct StateSpace {
     /// The `A_{-1} / v` term (None for every model without no-lag tyres: then `A(v)` is
     /// the quadratic polynomial alone, evaluated by the same expression as before).
     pub inverse: Option<InverseSpeed>,
+    /// The speed \[m/s\] from which the model does not hold (with aerodynamics: where the
+    /// load transfer leaves a normal load at zero, `Extended::speed_limit`); speeds must be
+    /// `>= 0` and below it. None: no such limit.
+    pub speed_limit: Option<f64>,
 }
 
 impl StateSpace {
@@ -73,6 +77,7 @@ impl StateSpace {
             a,
             b,
             inverse: None,
+            speed_limit: None,
         })
     }
 
@@ -109,10 +114,27 @@ impl StateSpace {
 
     /// Every speed of `speeds` lies in the model's domain: `v >= v_min` for a model with
     /// a `1/v` term (negative speeds are refused: the slip angle `-s/v` of a no-lag tyre
-    /// is defined for forward rolling), anything otherwise. The error names `name`, the
+    /// is defined for forward rolling), `0 <= v <` [`StateSpace::speed_limit`] for a model
+    /// with such a limit, anything otherwise. The error names `name`, the
     /// first speed outside and the allowed range, so that every face refuses it before
     /// any computation.
     pub fn check_speeds(&self, name: &str, speeds: &[f64]) -> Result<()> {
+        if let Some(limit) = self.speed_limit {
+            if let Some(&v) = speeds
+                .iter()
+                .find(|&&v| v.is_nan() || !(0.0..limit).contains(&v))
+            {
+                return Err(BikestabError::invalid(
+                    name,
+                    v,
+                    format!(
+                        "with aerodynamics speeds must be >= 0 (the drag is -k v |v|) and below \
+                         {} m/s, where the load transfer leaves a normal load at zero",
+                        crate::error::short(limit)
+                    ),
+                ));
+            }
+        }
         let Some(v_min) = self.speed_floor() else {
             return Ok(());
         };
@@ -230,6 +252,7 @@ impl Canonical {
             a: [a0, a1, a2],
             b,
             inverse: None,
+            speed_limit: None,
         }
     }
 

@@ -160,6 +160,7 @@ pub fn indexes(ss: &StateSpace, opts: &IndexOptions) -> Result<Indexes> {
     // A model with no-lag tyres is refused below its v_min (the default range starts at
     // standstill, where it is singular): the message says to start at v_min.
     ss.check_speeds("v_min", &[lo])?;
+    ss.check_speeds("v_max", &[hi])?;
     let mut a = Analysis::new(ss, &[lo, hi], &opts.modes)?;
     let mut phases = Phases::default();
     phases.end("skeleton", &a);

@@ -128,6 +128,10 @@ pub(super) fn label_modes(
     let mut osc = vec![0.0; ng];
     let mut freq = vec![0.0; ng];
     let mut mean_re = vec![0.0; ng];
+    // the share of the rider's lean in the eigenvector (models with the hinge only)
+    let rider = solver.ss.state_names.iter().position(|s| *s == "phi_rider");
+    let mut rider_share = vec![0.0; ng];
+    let mut mech_share = vec![0.0; ng];
     let mut count = 0.0;
     for &v in label_speeds {
         let Some(k) = track.speeds.iter().position(|&s| s == v) else {
@@ -149,6 +153,10 @@ pub(super) fn label_modes(
                 }
             }
             let tot: f64 = w.iter().sum();
+            if let (Some(r), true) = (rider, tot > 0.0) {
+                rider_share[g] += x[r].norm_sqr() / tot;
+                mech_share[g] += w[..3].iter().sum::<f64>() / tot;
+            }
             let mech: f64 = w[..3].iter().sum();
             let core = mech + w[3];
             let mut c6 = [0.0; 6];
@@ -193,6 +201,8 @@ pub(super) fn label_modes(
             }
             osc[g] /= count;
             mean_re[g] /= count;
+            rider_share[g] /= count;
+            mech_share[g] /= count;
         }
     }
     // Labels, in the order of the rules.
@@ -215,6 +225,20 @@ pub(super) fn label_modes(
             .filter(|&g| free(labels, g) && ok(g))
             .max_by(|&a, &b| key(a).total_cmp(&key(b)).then(b.cmp(&a)))
     };
+    // Rider (a model with the rider's lean hinge): of the modes whose eigenvector weighs
+    // more in the rider's lean than in roll, steer and twist together, the one where the
+    // lean weighs most; before the weave and wobble, whose rules read only the shares of
+    // roll, steer and twist (a soft hinge's lean mode has a large steer fraction of a
+    // small steer motion).
+    if rider.is_some() {
+        let lean_led =
+            (0..ng).filter(|&g| labels[g] == Label::Other && rider_share[g] > mech_share[g]);
+        if let Some(g) =
+            lean_led.max_by(|&a, &b| rider_share[a].total_cmp(&rider_share[b]).then(b.cmp(&a)))
+        {
+            labels[g] = Label::Rider;
+        }
+    }
     // Weave: the lowest-frequency oscillation with a real share of roll (a roll-steer
     // oscillation; a steer-only pair is wobble or castering-like, whatever its
     // frequency). Ties by roll fraction.

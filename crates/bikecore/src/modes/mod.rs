@@ -68,7 +68,10 @@
 //! with steer + twist exceeding roll and the largest steer fraction is *wobble* (a stiff
 //! frame's twist oscillation is not; its steer share is small); among real modes the most
 //! roll-dominated (roll above steer + twist) is *capsize*, steer-dominated real modes with
-//! negative real part are *castering*; everything else is *other*. A mode's label holds
+//! negative real part are *castering*; everything else is *other*. Before the weave, in a
+//! model with the rider's lean hinge, the mode whose eigenvector weighs most in the
+//! rider's lean `phi_rider`, among those where it weighs more than roll, steer and twist
+//! together (weights averaged over the label speeds), is *rider*. A mode's label holds
 //! along the whole curve. The representative eigenvalue of a mode is the `+Im` member of
 //! its pair, else its root with the largest real part (in the upper half plane): no rule
 //! depends on which member of a pair a curve happens to carry (at the split of a pair
@@ -115,12 +118,15 @@ pub enum Label {
     Wobble,
     /// Tyre relaxation mode (transient slip / camber states dominate).
     Tyre,
+    /// The rider's lean on its hinge (`phi_rider` outweighs roll, steer and twist in the
+    /// eigenvector; `crate::extended::rider`).
+    Rider,
     /// Anything else.
     Other,
 }
 
 impl Label {
-    /// Lower-case name: `weave`, `capsize`, `castering`, `wobble`, `tyre`, `other`.
+    /// Lower-case name: `weave`, `capsize`, `castering`, `wobble`, `tyre`, `rider`, `other`.
     pub fn name(self) -> &'static str {
         match self {
             Label::Weave => "weave",
@@ -128,6 +134,7 @@ impl Label {
             Label::Castering => "castering",
             Label::Wobble => "wobble",
             Label::Tyre => "tyre",
+            Label::Rider => "rider",
             Label::Other => "other",
         }
     }

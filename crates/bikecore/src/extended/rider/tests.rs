@@ -245,3 +245,35 @@ fn the_leaning_body_must_be_a_part_of_the_rear_frame() {
     assert!((ixx - ixx_hand).abs() < 1e-12 && (izz - izz_hand).abs() < 1e-12);
     assert!((ixz - ixz_hand).abs() < 1e-12);
 }
+
+#[test]
+fn the_lean_mode_is_labelled_rider_and_the_others_keep_their_labels() {
+    use crate::modes::{sweep, Label, ModeOptions};
+    let bike = Bicycle::benchmark();
+    let c = Compliance::nominal();
+    let v: Vec<f64> = (0..=50).map(|k| 0.5 * k as f64).collect();
+    let labels = |m: &Extended| {
+        let s = sweep(&m.state_space(), &v, &ModeOptions::default()).unwrap();
+        s.modes.iter().map(|m| m.label).collect::<Vec<_>>()
+    };
+    let locked = labels(&model(&bike, Some(&c), None));
+    assert!(!locked.contains(&Label::Rider));
+    let hinged = labels(&model(&bike, Some(&c), Some(torso(800.0, 40.0))));
+    assert_eq!(
+        hinged.iter().filter(|&&l| l == Label::Rider).count(),
+        1,
+        "{hinged:?}"
+    );
+    for l in [
+        Label::Weave,
+        Label::Capsize,
+        Label::Castering,
+        Label::Wobble,
+    ] {
+        assert_eq!(
+            locked.contains(&l),
+            hinged.contains(&l),
+            "{l:?}: {locked:?} / {hinged:?}"
+        );
+    }
+}
