@@ -180,6 +180,9 @@ def generate(d, res, script_hash: str) -> str:
         "//! Generated aerodynamic parts of the extended model's mechanics (see",
         "//! `tools/derive_aero.py` for the loads, signs and cross-checks).",
         "",
+        "use num_complex::Complex64;",
+        "",
+        "use crate::complex_step::ComplexBicycle;",
         "use crate::params::Bicycle;",
         "",
         "/// The loads' coefficients (`k = rho Cd A / 2`; `crate::extended::aero::Aero` makes them).",
@@ -217,6 +220,12 @@ def generate(d, res, script_hash: str) -> str:
         lines.append(f"        {k}: [{', '.join(rs(e) for e in reduced[pos:pos + size])}],")
         pos += size
     lines += ["    }", "}"]
+    lines += d.complex_twin(
+        reps, reduced, res, "ComplexAeroMechanics",
+        "/// [`aero_mechanics`] on complex bicycle values and `h_beta` (the complex step).",
+        "pub(crate) fn aero_mechanics_complex(p: &ComplexBicycle, h_beta: Complex64, a: &AeroLoads)"
+        " -> ComplexAeroMechanics",
+        [f"let {n} = a.{n};" for n in AERO_NAMES])
     return "\n".join(lines) + "\n"
 
 

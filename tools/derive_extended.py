@@ -534,6 +534,50 @@ def rs_atomwise(e) -> str:
     return rs(e)
 
 
+#: Symbols that the complex-step twins take as complex: the bicycle and the twist-axis height.
+COMPLEX_INPUTS = frozenset(PARAM_NAMES) | {"h_beta"}
+
+
+def complex_twin(reps, reduced, res, struct: str, doc: str, signature: str, lets: list[str]) -> list[str]:
+    """Rust lines of the complex-step twin of a generated function: the same CSE temporaries
+    and entries as the f64 function (the same expressions, printed by :func:`rs`) on
+    ``num_complex::Complex64`` bicycle values and ``h_beta``, for ``dA/dp = Im A(p + i h e) / h``
+    (``crate::complex_step``). A temporary is complex when it depends on a complex input; an
+    entry that does not (a literal, or one of other f64 inputs only) is wrapped in
+    ``Complex64::from``. The f64 function is not changed by this."""
+    cplx = set(COMPLEX_INPUTS)
+    lines = [
+        "",
+        "/// The complex-step twin of the f64 parts above (same layout, `Complex64` entries).",
+        "#[derive(Debug, Clone, Copy, PartialEq)]",
+        f"pub(crate) struct {struct} {{",
+    ]
+    for k in res:
+        lines.append(f"    pub {k}: [Complex64; {len(res[k])}],")
+    lines += ["}", "", doc, "#[allow(non_snake_case, unused_variables, clippy::all)]", f"{signature} {{"]
+    lines += [f"    let {n} = p.get(\"{n}\");" for n in PARAM_NAMES] + lines_of(lets)
+    for sym, e in reps:
+        if {x.name for x in e.free_symbols} & cplx:
+            cplx.add(sym.name)
+        lines.append(f"    let {sym.name} = {rs(e)};")
+
+    def entry(e) -> str:
+        return rs(e) if {x.name for x in e.free_symbols} & cplx else f"Complex64::from({rs(e)})"
+
+    lines.append(f"    {struct} {{")
+    pos = 0
+    for k in res:
+        size = len(res[k])
+        lines.append(f"        {k}: [{', '.join(entry(e) for e in reduced[pos:pos + size])}],")
+        pos += size
+    lines += ["    }", "}"]
+    return lines
+
+
+def lines_of(lets: list[str]) -> list[str]:
+    return [f"    {x}" for x in lets]
+
+
 def generate(script_hash: str) -> str:
     names = list(RESULTS)
     flat = []
@@ -554,6 +598,9 @@ def generate(script_hash: str) -> str:
     lines.append("//! Generated linearized mechanics of the extended model (see")
     lines.append("//! `tools/derive_extended.py` for every modelling choice and sign).")
     lines.append("")
+    lines.append("use num_complex::Complex64;")
+    lines.append("")
+    lines.append("use crate::complex_step::ComplexBicycle;")
     lines.append("use crate::params::Bicycle;")
     lines.append("")
     lines.append("/// SHA-256 of `tools/derive_extended.py` that generated this file.")
@@ -589,6 +636,10 @@ def generate(script_hash: str) -> str:
         lines.append(f"        {k}: [{vals}],")
     lines.append("    }")
     lines.append("}")
+    lines += complex_twin(
+        reps, reduced, RESULTS, "ComplexMechanics",
+        "/// [`mechanics`] on complex bicycle values and `h_beta` (the complex step).",
+        "pub(crate) fn mechanics_complex(p: &ComplexBicycle, h_beta: Complex64) -> ComplexMechanics", [])
     return "\n".join(lines) + "\n"
 
 

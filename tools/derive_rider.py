@@ -206,6 +206,9 @@ def generate(d, res, script_hash: str) -> str:
         "//! Generated rider-lean parts of the extended model's mechanics (see",
         "//! `tools/derive_rider.py` for the hinge, signs and cross-checks).",
         "",
+        "use num_complex::Complex64;",
+        "",
+        "use crate::complex_step::ComplexBicycle;",
         "use crate::params::Bicycle;",
         "",
         "/// The leaning body's parameters (`crate::extended::rider::RiderLean` makes them).",
@@ -245,6 +248,12 @@ def generate(d, res, script_hash: str) -> str:
         lines.append(f"        {k}: [{', '.join(rs(e) for e in reduced[pos:pos + size])}],")
         pos += size
     lines += ["    }", "}"]
+    lines += d.complex_twin(
+        reps, reduced, res, "ComplexRiderMechanics",
+        "/// [`rider_mechanics`] on complex bicycle values and `h_beta` (the complex step).",
+        "pub(crate) fn rider_mechanics_complex(p: &ComplexBicycle, h_beta: Complex64, u: &RiderBody)"
+        " -> ComplexRiderMechanics",
+        [f"let {n} = u.{n};" for n in RIDER_NAMES])
     return "\n".join(lines) + "\n"
 
 

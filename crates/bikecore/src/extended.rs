@@ -53,6 +53,7 @@ use crate::params::{Bicycle, Compliance, Tyre};
 use crate::rider_generated::rider_mechanics;
 
 mod closure;
+mod derivatives;
 mod nolag;
 pub use nolag::{Lag, NO_LAG_MIN_SPEED};
 pub mod aero;

@@ -37,6 +37,7 @@
 mod aero_generated;
 pub mod brent;
 pub mod checks;
+pub mod complex_step;
 pub mod critical;
 pub mod design;
 pub mod doe;
