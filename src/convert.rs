@@ -73,6 +73,23 @@ pub fn extended_model(
     aero: Option<&Aero>,
     rider: Option<&RiderLean>,
 ) -> bikecore::Result<Extended> {
+    let (front, rear, comp) = extended_parts(front, rear, compliance, lags)?;
+    let options = ExtendedOptions {
+        lags,
+        aero: aero.copied(),
+        rider: rider.copied(),
+    };
+    Extended::with_options(bike, &front, &rear, comp.as_ref(), c_delta, &options)
+}
+
+/// The front and rear tyre and the compliance of [`extended_model`] from their values
+/// (a no-lag tyre's relaxation lengths read as 1 m: not used); tyre errors prefixed.
+pub fn extended_parts(
+    front: &[f64],
+    rear: &[f64],
+    compliance: Option<&[f64]>,
+    lags: [bikecore::extended::Lag; 2],
+) -> bikecore::Result<(Tyre, Tyre, Option<Compliance>)> {
     let tyre = |v: &[f64], lag, which: &str| {
         let mut v = v.to_vec();
         if lag == bikecore::extended::Lag::None && v.len() == Tyre::NAMES.len() {
@@ -86,12 +103,7 @@ pub fn extended_model(
     let front = tyre(front, lags[1], "front tyre")?;
     let rear = tyre(rear, lags[0], "rear tyre")?;
     let comp = compliance.map(Compliance::from_slice).transpose()?;
-    let options = ExtendedOptions {
-        lags,
-        aero: aero.copied(),
-        rider: rider.copied(),
-    };
-    Extended::with_options(bike, &front, &rear, comp.as_ref(), c_delta, &options)
+    Ok((front, rear, comp))
 }
 
 /// The names of the rider-lean values in the order [`rider_row`] reads them.

@@ -9,6 +9,7 @@
 
 mod boundary;
 mod convert;
+mod derivatives;
 mod design;
 mod doe;
 mod error;
@@ -35,6 +36,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     design::register(m)?;
     doe::register(m)?;
     extended::register(m)?;
+    derivatives::register(m)?;
     modes::register(m)?;
     sim::register(m)?;
     Ok(())

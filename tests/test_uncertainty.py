@@ -183,13 +183,17 @@ def test_plot_eigenvalues_draws_the_bands(tmp_path):
         plot_eigenvalues(v, Whipple(bike).eigenvalues(v), uncertainty={"c": 1})
 
 
-def test_steps_and_matrix_step_truncation():
-    # dA/dp by the 1e-6 central difference against 1e-5: the same to 1e-8 relative
+def test_exact_matrix_derivative_against_the_central_difference():
+    # the core's exact dA/dp against the 1e-6 central difference the module used before
+    # (truncation ~1e-12, rounding ~1e-10 relative); tests/test_uncertainty_exact.py
+    # checks it to 1e-9 against Richardson extrapolation
     spec = sample_spec("benchmark", ["lam"], np.array([[BENCH["lam"]]]))
     x0 = np.array([BENCH["lam"]])
-    _, d1, _ = linear.matrix_derivatives(spec, x0, np.array([1e-6 * x0[0]]), [5.0])
-    _, d2, _ = linear.matrix_derivatives(spec, x0, np.array([1e-5 * x0[0]]), [5.0])
-    assert np.max(np.abs(d1 - d2)) < 1e-7 * np.max(np.abs(d1))
+    _, da, _ = linear.matrix_derivatives(spec, x0, [5.0])
+    h = 1e-6 * x0[0]
+    up, down = (linear._matrices(spec, (x0 + s)[None, :], np.array([5.0])) for s in (h, -h))
+    fd = (up - down) / (2 * h)
+    assert np.max(np.abs(da[0] - fd[0])) < 1e-8 * np.max(np.abs(da[0]))
 
 
 @pytest.mark.parametrize(("kw", "field"), [

@@ -35,6 +35,7 @@ __all__ = [
     "doe_design_matrix",
     "doe_term_orders",
     "extended_eigenvalues",
+    "extended_matrix_derivatives",
     "extended_simulate_metrics",
     "extended_state_names",
     "ExtendedModel",
@@ -62,6 +63,7 @@ __all__ = [
     "whipple_critical_speeds",
     "whipple_eigenvalues",
     "whipple_input_matrix",
+    "whipple_matrix_derivatives",
     "whipple_simulate",
     "whipple_state_matrices",
     "whipple_state_space",
@@ -207,6 +209,29 @@ class ExtendedModel:
 
 def extended_eigenvalues(sets: _Sets, speeds: _F, threads: int | None = None) -> _C:
     """Eigenvalues of every parameter set's extended model: (n_sets, n_speeds, n_states)."""
+
+# --- exact state-matrix derivatives by the complex step (src/derivatives.rs) ---
+
+def extended_matrix_derivatives(
+    bike: _F,
+    front: _F,
+    rear: _F,
+    compliance: _F | None,
+    c_delta: float,
+    tangents: _F,
+    front_lag: str = ...,
+    rear_lag: str = ...,
+    aero: _F | None = None,
+    rider: _F | None = None,
+) -> tuple[_F, _F, bool]:
+    """``(coefficients (4, n, n), derivatives (m, 4, n, n), has_inverse)`` of
+    ``A(v) = A0 + v A1 + v**2 A2 + A_{-1} / v`` (order ``[A0, A1, A2, A_{-1}]``) of the model of
+    ``ExtendedModel(...)``, the derivatives along each row of ``tangents`` (m, 44): 26 bicycle,
+    7 front tyre, 7 rear tyre, 3 compliance values and ``c_delta``. Exact (complex step)."""
+
+def whipple_matrix_derivatives(bike: _F, tangents: _F) -> tuple[_F, _F, bool]:
+    """As :func:`extended_matrix_derivatives` for the Whipple model of one bicycle (26 values);
+    only the first 26 columns of ``tangents`` (m, 44) are read; ``A_{-1}`` is zero."""
 
 # --- any state space: modes, indexes, responses (src/modes.rs) ---
 

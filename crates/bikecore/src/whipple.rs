@@ -9,7 +9,7 @@ use crate::error::{BikestabError, Result};
 use crate::params::Bicycle;
 
 mod derivatives;
-pub use derivatives::state_matrix_derivatives;
+pub use derivatives::{coefficients, state_matrix_derivatives};
 
 /// A 2x2 matrix, row-major.
 pub type Mat2 = [[f64; 2]; 2];

@@ -111,7 +111,7 @@ def eigenvalue_bands(
     x0 = nominal_values(spec0, names)
     spec = sample_spec(veh, names, x0[None, :], spec0.model)
     modes = base_vehicle(spec).model(spec.model).sweep(v).modes
-    a, da, _ = linear.matrix_derivatives(spec, x0, linear.steps(x0, sd, linear.MATRIX_STEP), v)
+    a, da, _ = linear.matrix_derivatives(spec, x0, v)
     cov = np.outer(sd, sd) * corr
     sr: dict[str, np.ndarray] = {m: np.empty(len(v)) for m in modes}
     si: dict[str, np.ndarray] = {m: np.empty(len(v)) for m in modes}

@@ -3,13 +3,16 @@
 - Eigenvalue at a speed: ``d lambda / dp = w^H (dA/dp) x / (w^H x)`` with the left and right
   eigenvectors ``w``, ``x`` of ``A(v)`` (first-order perturbation of a simple eigenvalue).
 - Critical speed ``v*`` (``Re lambda(v*, p) = 0``): implicit differentiation,
-  ``dv*/dp = -Re(d lambda/dp) / Re(d lambda/dv)``, with ``dA/dv = A1 + 2 v A2`` (a central
-  difference in v, exact for the quadratic ``A(v)`` up to rounding).
-- ``dA/dp``: a central difference of the assembled state matrix (relative step
-  :data:`MATRIX_STEP`); ``A`` is a smooth algebraic function of ``p``, so its truncation
-  error is ``O(h^2) ~ 1e-12`` relative and the eigenvalue and critical-speed derivatives
-  are exact to about 1e-8 relative (tested against central differences of the core's
-  critical speeds).
+  ``dv*/dp = -Re(d lambda/dp) / Re(d lambda/dv)``, with the analytic
+  ``dA/dv = A1 + 2 v A2 - A_{-1} / v^2`` of ``A(v) = A_{-1} / v + A0 + v A1 + v^2 A2``.
+- ``dA/dp``: exact, computed in the core by the complex step through the whole model
+  (``dA/dp = Im A(p + i h e_p) / h``, ``h = 1e-30``: no subtractive cancellation;
+  :func:`bikestab._core.extended_matrix_derivatives`,
+  :func:`bikestab._core.whipple_matrix_derivatives`). It agrees with a two-level
+  Richardson extrapolation of central differences to about 2e-11 relative (the
+  extrapolation's own error; ``cargo test -p bikecore --release derivatives`` and
+  ``tests/test_uncertainty_exact.py``), so the eigenvalue and critical-speed derivatives
+  are exact to rounding.
 - Self-stable range: exact, the sum of the derivatives of the critical speeds that end its
   intervals (:func:`range_derivative`).
 - Areas: the quadrature differentiated (:func:`area_derivatives`): Gauss-Legendre over
@@ -21,6 +24,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -28,8 +32,6 @@ import numpy as np
 from bikestab import _core
 from bikestab.studies.samples import SampleSpec, arrays_of
 
-#: Relative step of the central difference of the state matrix ``dA/dp``.
-MATRIX_STEP = 1e-6
 #: Relative step of the central difference of the indexes (areas, ranges).
 INDEX_STEP = 1e-4
 #: Tolerance of the indexes in that difference.
@@ -60,8 +62,24 @@ def steps(x0: np.ndarray, sigma: np.ndarray, rel: float) -> np.ndarray:
     return rel * np.where(scale > 0, scale, 1.0)
 
 
+def _model_arguments(spec: SampleSpec, x0: np.ndarray) -> dict[str, Any]:
+    """The one parameter set of ``spec`` at ``x0``: the arrays of :func:`arrays_of`."""
+    return arrays_of(spec, {nm: np.asarray(x0[j : j + 1], dtype=float) for j, nm in enumerate(spec.names)}, 1)
+
+
+def _options(arrays: Mapping[str, Any]) -> dict[str, Any]:
+    """The tyre lags, aerodynamics and rider lean of :func:`arrays_of`'s arrays as the keyword
+    arguments of ``_core.ExtendedModel`` (and of ``_core.extended_matrix_derivatives``)."""
+    front_lag, rear_lag = arrays.get("lags") or ("relaxation", "relaxation")
+    aero, rider = arrays.get("aero"), arrays.get("rider")
+    return {"front_lag": front_lag, "rear_lag": rear_lag,
+            "aero": None if aero is None else np.ascontiguousarray(aero[0], dtype=float),
+            "rider": None if rider is None else np.ascontiguousarray(rider[0], dtype=float)}  # fmt: skip
+
+
 def _matrices(spec: SampleSpec, rows: np.ndarray, speeds: np.ndarray) -> np.ndarray:
-    """``A(v)`` of every parameter row: shape ``(n_rows, n_speeds, N, N)``."""
+    """``A(v)`` of every parameter row: shape ``(n_rows, n_speeds, N, N)`` (the spec's model
+    with its tyre lags, aerodynamics and rider lean)."""
     arrays = arrays_of(spec, {nm: rows[:, j] for j, nm in enumerate(spec.names)}, len(rows))
     v = np.ascontiguousarray(speeds, dtype=float)
     out = []
@@ -71,13 +89,69 @@ def _matrices(spec: SampleSpec, rows: np.ndarray, speeds: np.ndarray) -> np.ndar
         else:
             comp = arrays["compliance"]
             m = _core.ExtendedModel(arrays["bikes"][i], arrays["front"][i], arrays["rear"][i],
-                                    None if comp is None else comp[i], float(arrays["c_delta"][i]))  # fmt: skip
+                                    None if comp is None else comp[i], float(arrays["c_delta"][i]),
+                                    **_options(arrays))  # fmt: skip
             out.append(m.state_matrices(v))
     return np.asarray(out)
 
 
-def matrix_derivatives(spec: SampleSpec, x0: np.ndarray, h: np.ndarray, speeds: Any) -> tuple[np.ndarray, ...]:
-    """``A``, ``dA/dp_j`` and ``dA/dv`` at the given speeds.
+def tangents(spec: SampleSpec) -> np.ndarray:
+    """The directions in the core's inputs of the parameters ``spec.names``.
+
+    Row ``j`` is ``d(inputs)/d(p_j)`` in the layout of
+    :func:`bikestab._core.extended_matrix_derivatives` (26 bicycle, 7 front tyre, 7 rear
+    tyre, 3 compliance values, ``c_delta``), as :func:`arrays_of` builds the inputs: a tyre
+    parameter is shared by both tyres, and ``sigma_gamma`` follows a varied ``sigma_alpha``
+    (``0.1 sigma_alpha``) on each tyre whose base said so.
+
+    Parameters
+    ----------
+    spec : SampleSpec
+        Base vehicle and the parameter names.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(k, 44)``.
+
+    Examples
+    --------
+    >>> from bikestab.studies.samples import sample_spec
+    >>> spec = sample_spec("benchmark", ["c", "C_alpha"], np.array([[0.08, 12.0]]), model="extended")
+    >>> t = tangents(spec)
+    >>> t.shape, np.flatnonzero(t[0]).tolist(), np.flatnonzero(t[1]).tolist()
+    ((2, 44), [1], [26, 33])
+    """
+    from bikestab.bicycle import PARAMETER_NAMES
+    from bikestab.tyres import COMPLIANCE_NAMES, TYRE_NAMES
+
+    nb, nt = len(PARAMETER_NAMES), len(TYRE_NAMES)
+    follows = [bool(t.get("_sigma_gamma_default")) and "sigma_gamma" not in spec.names
+               for t in (spec.front_tyre, spec.rear_tyre)]  # fmt: skip
+    out = np.zeros((len(spec.names), nb + 2 * nt + len(COMPLIANCE_NAMES) + 1))
+    for j, name in enumerate(spec.names):
+        if name in PARAMETER_NAMES:
+            out[j, PARAMETER_NAMES.index(name)] = 1.0
+        elif name in TYRE_NAMES:
+            for t, base in enumerate((nb, nb + nt)):
+                out[j, base + TYRE_NAMES.index(name)] = 1.0
+                if name == "sigma_alpha" and follows[t]:
+                    out[j, base + TYRE_NAMES.index("sigma_gamma")] = 0.1
+        elif name in COMPLIANCE_NAMES:
+            out[j, nb + 2 * nt + COMPLIANCE_NAMES.index(name)] = 1.0
+        elif name == "c_delta":
+            out[j, -1] = 1.0
+        else:
+            raise ValueError(f"parameter {name!r} is not a bicycle, tyre or compliance parameter or c_delta")
+    return out
+
+
+def matrix_derivatives(spec: SampleSpec, x0: np.ndarray, speeds: Any) -> tuple[np.ndarray, ...]:
+    """``A``, the exact ``dA/dp_j`` and ``dA/dv`` at the given speeds.
+
+    ``dA/dp_j`` comes from the core's complex-step derivatives of the coefficients of
+    ``A(v) = A_{-1} / v + A0 + v A1 + v^2 A2`` (exact to rounding), ``dA/dv = A1 + 2 v A2 -
+    A_{-1} / v^2``. The model is the spec's, with its tyre lags, aerodynamics and rider lean.
 
     Parameters
     ----------
@@ -85,8 +159,6 @@ def matrix_derivatives(spec: SampleSpec, x0: np.ndarray, h: np.ndarray, speeds: 
         Base vehicle and the parameter names.
     x0 : numpy.ndarray
         Nominal values of ``spec.names``, shape ``(k,)``.
-    h : numpy.ndarray
-        Steps, shape ``(k,)``.
     speeds : array_like
         Speeds [m/s], shape ``(s,)``.
 
@@ -95,7 +167,7 @@ def matrix_derivatives(spec: SampleSpec, x0: np.ndarray, h: np.ndarray, speeds: 
     a : numpy.ndarray
         ``(s, N, N)``.
     da : numpy.ndarray
-        ``(k, s, N, N)``, central differences.
+        ``(k, s, N, N)``, exact.
     dv : numpy.ndarray
         ``(s, N, N)``, ``dA/dv``.
 
@@ -103,22 +175,29 @@ def matrix_derivatives(spec: SampleSpec, x0: np.ndarray, h: np.ndarray, speeds: 
     --------
     >>> from bikestab.studies.samples import sample_spec
     >>> spec = sample_spec("benchmark", ["c"], np.array([[0.08]]))
-    >>> a, da, dv = matrix_derivatives(spec, np.array([0.08]), np.array([1e-7]), [5.0])
+    >>> a, da, dv = matrix_derivatives(spec, np.array([0.08]), [5.0])
     >>> a.shape, da.shape, dv.shape
     ((1, 4, 4), (1, 1, 4, 4), (1, 4, 4))
     """
     v = np.atleast_1d(np.asarray(speeds, dtype=float))
-    k = len(x0)
-    rows = np.repeat(x0[None, :], 2 * k + 1, axis=0)
-    for j in range(k):
-        rows[1 + 2 * j, j] += h[j]
-        rows[2 + 2 * j, j] -= h[j]
-    dv_step = 1e-3
-    mats = _matrices(spec, rows, np.concatenate([v, v + dv_step, v - dv_step]))
-    s = len(v)
-    a = mats[0, :s]
-    dv = (mats[0, s : 2 * s] - mats[0, 2 * s :]) / (2 * dv_step)
-    da = np.stack([(mats[1 + 2 * j, :s] - mats[2 + 2 * j, :s]) / (2 * h[j]) for j in range(k)])
+    arrays = _model_arguments(spec, x0)
+    t = tangents(spec)
+    bike = np.ascontiguousarray(arrays["bikes"][0], dtype=float)
+    if spec.model == "whipple":
+        coef, der, has_inverse = _core.whipple_matrix_derivatives(bike, t)
+    else:
+        comp = arrays["compliance"]
+        coef, der, has_inverse = _core.extended_matrix_derivatives(
+            bike, np.ascontiguousarray(arrays["front"][0]), np.ascontiguousarray(arrays["rear"][0]),
+            None if comp is None else np.ascontiguousarray(comp[0]), float(arrays["c_delta"][0]), t,
+            **_options(arrays))  # fmt: skip
+    a = _matrices(spec, np.asarray(x0, dtype=float)[None, :], v)[0]
+    s = v[:, None, None]
+    da = der[:, None, 0] + s * der[:, None, 1] + s**2 * der[:, None, 2]
+    dv = coef[1] + 2 * s * coef[2]
+    if has_inverse:
+        da = da + der[:, None, 3] / s
+        dv = dv - coef[3] / s**2
     return a, da, dv
 
 
@@ -159,7 +238,7 @@ def eigen_derivative(a: np.ndarray, da: np.ndarray, target: complex) -> tuple[co
     return complex(lam[i]), num / den
 
 
-def critical_speed_derivative(spec: SampleSpec, x0: np.ndarray, h: np.ndarray, speed: float,
+def critical_speed_derivative(spec: SampleSpec, x0: np.ndarray, speed: float,
                               kind: str, target: complex | None = None) -> np.ndarray:  # fmt: skip
     """``dv*/dp`` of a critical speed by implicit differentiation of ``Re lambda(v*, p) = 0``.
 
@@ -167,8 +246,8 @@ def critical_speed_derivative(spec: SampleSpec, x0: np.ndarray, h: np.ndarray, s
     ----------
     spec : SampleSpec
         Base vehicle and names.
-    x0, h : numpy.ndarray
-        Nominal values and matrix steps, shape ``(k,)``.
+    x0 : numpy.ndarray
+        Nominal values, shape ``(k,)``.
     speed : float
         The critical speed ``v*`` [m/s] at ``x0``.
     kind : {"oscillatory", "real"}
@@ -186,14 +265,14 @@ def critical_speed_derivative(spec: SampleSpec, x0: np.ndarray, h: np.ndarray, s
     --------
     >>> from bikestab.studies.samples import sample_spec
     >>> spec = sample_spec("benchmark", ["c"], np.array([[0.08]]))
-    >>> d = critical_speed_derivative(spec, np.array([0.08]), np.array([0.08e-6]), 4.2923825363, "oscillatory")
+    >>> d = critical_speed_derivative(spec, np.array([0.08]), 4.2923825363, "oscillatory")
     >>> round(float(d[0]), 3)  # weave speed per metre of trail (about 11 m/s per m)
     11.48
     """
     k = len(x0)
     if not np.isfinite(speed):
         return np.full(k, np.nan)
-    a, da, dv = matrix_derivatives(spec, x0, h, [speed])
+    a, da, dv = matrix_derivatives(spec, x0, [speed])
     import scipy.linalg
 
     lam = scipy.linalg.eigvals(a[0])
@@ -207,7 +286,7 @@ def critical_speed_derivative(spec: SampleSpec, x0: np.ndarray, h: np.ndarray, s
     return -d[:k].real / d[k].real
 
 
-def range_derivative(spec: SampleSpec, x0: np.ndarray, h: np.ndarray, v_min: float, v_max: float,
+def range_derivative(spec: SampleSpec, x0: np.ndarray, v_min: float, v_max: float,
                      rtol: float = 1e-8) -> np.ndarray:  # fmt: skip
     """Exact derivative of the self-stable range: the sum over the self-stable intervals of
     ``d end/dp - d start/dp``, each end a critical speed differentiated implicitly with its
@@ -217,8 +296,8 @@ def range_derivative(spec: SampleSpec, x0: np.ndarray, h: np.ndarray, v_min: flo
     ----------
     spec : SampleSpec
         Base vehicle and names.
-    x0, h : numpy.ndarray
-        Nominal values and matrix steps, shape ``(k,)``.
+    x0 : numpy.ndarray
+        Nominal values, shape ``(k,)``.
     v_min, v_max : float
         The speed range [m/s].
     rtol : float
@@ -233,7 +312,7 @@ def range_derivative(spec: SampleSpec, x0: np.ndarray, h: np.ndarray, v_min: flo
     --------
     >>> from bikestab.studies.samples import sample_spec
     >>> spec = sample_spec("benchmark", ["c"], np.array([[0.08]]))
-    >>> d = range_derivative(spec, np.array([0.08]), np.array([0.08e-6]), 0.0, 10.0)
+    >>> d = range_derivative(spec, np.array([0.08]), 0.0, 10.0)
     >>> round(float(d[0]), 3)  # capsize minus weave speed derivative [m/s per m]
     17.409
     """
@@ -248,7 +327,7 @@ def range_derivative(spec: SampleSpec, x0: np.ndarray, h: np.ndarray, v_min: flo
                 continue
             speed, lam = min(crossings, key=lambda c: abs(c[0] - v))
             kind = "real" if abs(lam.imag) < 1e-9 else "oscillatory"
-            total += sign * critical_speed_derivative(spec, x0, h, float(v), kind, complex(lam))
+            total += sign * critical_speed_derivative(spec, x0, float(v), kind, complex(lam))
     return total
 
 
@@ -256,7 +335,7 @@ def range_derivative(spec: SampleSpec, x0: np.ndarray, h: np.ndarray, v_min: flo
 AREA_MODES = ("weave", "capsize", "wobble")
 
 
-def area_derivatives(spec: SampleSpec, x0: np.ndarray, h: np.ndarray, v_min: float, v_max: float,
+def area_derivatives(spec: SampleSpec, x0: np.ndarray, v_min: float, v_max: float,
                      nodes: int = 16, piece: float = 0.5, rtol: float = 1e-8) -> dict[str, np.ndarray]:  # fmt: skip
     """Derivatives of the stability areas by differentiating their quadrature.
 
@@ -273,8 +352,8 @@ def area_derivatives(spec: SampleSpec, x0: np.ndarray, h: np.ndarray, v_min: flo
     ----------
     spec : SampleSpec
         Base vehicle and names.
-    x0, h : numpy.ndarray
-        Nominal values and matrix steps, shape ``(k,)``.
+    x0 : numpy.ndarray
+        Nominal values, shape ``(k,)``.
     v_min, v_max : float
         The speed range [m/s].
     nodes : int, default 16
@@ -294,7 +373,7 @@ def area_derivatives(spec: SampleSpec, x0: np.ndarray, h: np.ndarray, v_min: flo
     --------
     >>> from bikestab.studies.samples import sample_spec
     >>> spec = sample_spec("benchmark", ["c"], np.array([[0.08]]))
-    >>> d = area_derivatives(spec, np.array([0.08]), np.array([0.08e-6]), 0.0, 10.0)
+    >>> d = area_derivatives(spec, np.array([0.08]), 0.0, 10.0)
     >>> round(float(d["self_stability_area"][0]), 4)
     3.4704
     """
@@ -312,7 +391,7 @@ def area_derivatives(spec: SampleSpec, x0: np.ndarray, h: np.ndarray, v_min: flo
         extra = [_switch_speed(model, modes, v[i], v[i + 1], worst[i]) for i in switch]
         cuts = sorted(set(cuts) | set(extra))
         v, wt, g, best, modes = _area_nodes(model, cuts, nodes, piece)
-    a, da, _ = matrix_derivatives(spec, x0, h, v)
+    a, da, _ = matrix_derivatives(spec, x0, v)
     k = len(x0)
     dg = np.empty((len(modes), len(v), k))
     for j in range(len(modes)):

@@ -335,17 +335,16 @@ def _jacobian(spec: SampleSpec, x0: np.ndarray, sd: np.ndarray, outs: list[str],
               targets: Mapping[tuple[str, float], complex], nominal: pd.Series,
               threads: int | None) -> tuple[dict[str, np.ndarray], dict[str, str]]:  # fmt: skip
     k = len(x0)
-    hm = linear.steps(x0, sd, linear.MATRIX_STEP)
     jac: dict[str, np.ndarray] = {}
     how: dict[str, str] = {}
     for o in outs:
         if o in CRITICAL:
-            jac[o] = linear.critical_speed_derivative(spec, x0, hm, float(nominal[o]), CRITICAL[o])
+            jac[o] = linear.critical_speed_derivative(spec, x0, float(nominal[o]), CRITICAL[o])
     if "self_stability_range" in outs:
-        jac["self_stability_range"] = linear.range_derivative(spec, x0, hm, spec.v_min, spec.v_max, spec.rtol)
+        jac["self_stability_range"] = linear.range_derivative(spec, x0, spec.v_min, spec.v_max, spec.rtol)
     areas = [o for o in outs if o.endswith("_area")]
     if areas:
-        d = linear.area_derivatives(spec, x0, hm, spec.v_min, spec.v_max, rtol=spec.rtol)
+        d = linear.area_derivatives(spec, x0, spec.v_min, spec.v_max, rtol=spec.rtol)
         for o in areas:
             jac[o] = d.get(o, np.full(k, np.nan))
             how[o] = "exact (quadrature of the eigenvalue derivatives)"
@@ -364,7 +363,7 @@ def _jacobian(spec: SampleSpec, x0: np.ndarray, sd: np.ndarray, outs: list[str],
             jac[o] = (v[0::2] - v[1::2]) / (2 * hi)
             how[o] = f"numerical (central difference, relative step {linear.INDEX_STEP:g}, rtol {fd.rtol:g})"
     for m, v in eig:
-        a, da, _ = linear.matrix_derivatives(spec, x0, hm, [v])
+        a, da, _ = linear.matrix_derivatives(spec, x0, [v])
         _, d = linear.eigen_derivative(a[0], da[:, 0], targets[(m, v)])
         jac[f"re({m}@{v:g})"], jac[f"im({m}@{v:g})"] = d.real, d.imag
     return jac, how

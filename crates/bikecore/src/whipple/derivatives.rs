@@ -100,6 +100,30 @@ pub(super) fn complex_coefficients(p: &ComplexBicycle) -> [[C; 16]; 3] {
     out
 }
 
+/// The coefficients `[A0, A1, A2]` (row-major 4 x 4) of [`Canonical::state_matrix`]
+/// `= A0 + v A1 + v^2 A2`, with its `M^-1` and sums (so `A0` is `state_matrix(0)` to the
+/// bit): `A0 = [[0, I], [-M^-1 (g K0), 0]]`, `A1 = [[0, 0], [0, -M^-1 C1]]`,
+/// `A2 = [[0, 0], [-M^-1 K2, 0]]`.
+pub fn coefficients(c: &Canonical) -> [[f64; 16]; 3] {
+    let [[a, b], [cc, d]] = c.m;
+    let det = a * d - b * cc;
+    let minv = [[d / det, -b / det], [-cc / det, a / det]];
+    let mut out = [[0.0; 16]; 3];
+    out[0] = *c.state_matrix(0.0).as_flattened().first_chunk().unwrap_or(&[0.0; 16]);
+    for i in 0..2 {
+        for j in 0..2 {
+            let (mut sc, mut sk) = (0.0, 0.0);
+            for l in 0..2 {
+                sc += minv[i][l] * c.c1[l][j];
+                sk += minv[i][l] * c.k2[l][j];
+            }
+            out[1][(2 + i) * 4 + 2 + j] = -sc;
+            out[2][(2 + i) * 4 + j] = -sk;
+        }
+    }
+    out
+}
+
 /// Exact derivatives `dA_k/dp . d` of the Whipple model's `A(v) = A0 + v A1 + v^2 A2`
 /// (state `[phi, delta, phidot, deltadot]`) along each [`Tangent`] (only its `bike` part
 /// is read), by the complex step (Squire & Trapp 1998, doi:10.1137/S003614459631241X).
@@ -123,3 +147,6 @@ pub fn state_matrix_derivatives(
         })
         .collect())
 }
+
+#[cfg(test)]
+mod tests;
