@@ -50,9 +50,10 @@ def worst_relative_error(spec, x0: np.ndarray, speeds: np.ndarray, f=None, absen
 
 def test_extended_benchmark_every_parameter_kind():
     # geometry (lam, c), mass and inertia (mH, IBxx), tyre coefficients on both tyres
-    # (C_alpha, C_Mx, sigma_alpha with sigma_gamma following it), compliance, damper
+    # (all five coefficients; sigma_alpha with sigma_gamma following it), compliance, damper
     veh = Vehicle.named("benchmark").with_c_delta(0.7)
-    names = ["lam", "c", "mH", "IBxx", "C_alpha", "C_Mx", "sigma_alpha", "k_beta", "c_beta", "h_beta", "c_delta"]
+    names = ["lam", "c", "mH", "IBxx", "C_alpha", "C_gamma", "C_Malpha", "C_Mgamma", "C_Mx", "sigma_alpha", "k_beta",
+             "c_beta", "h_beta", "c_delta"]
     spec = sample_spec(veh, names, np.zeros((1, len(names))), model="extended")
     x0 = nominal_values(spec, names)
     spec = sample_spec(veh, names, x0[None, :], model="extended")

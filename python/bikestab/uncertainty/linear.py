@@ -9,10 +9,10 @@
   (``dA/dp = Im A(p + i h e_p) / h``, ``h = 1e-30``: no subtractive cancellation;
   :func:`bikestab._core.extended_matrix_derivatives`,
   :func:`bikestab._core.whipple_matrix_derivatives`). It agrees with a two-level
-  Richardson extrapolation of central differences to about 2e-11 relative (the
-  extrapolation's own error; ``cargo test -p bikecore --release derivatives`` and
-  ``tests/test_uncertainty_exact.py``), so the eigenvalue and critical-speed derivatives
-  are exact to rounding.
+  Richardson extrapolation of central differences to 4e-11 relative for the extended
+  model and 3e-10 for the Whipple model (the extrapolation's own error; ``cargo test -p
+  bikecore --release derivatives`` and ``tests/test_uncertainty_exact.py``), so the
+  eigenvalue and critical-speed derivatives are exact to rounding.
 - Self-stable range: exact, the sum of the derivatives of the critical speeds that end its
   intervals (:func:`range_derivative`).
 - Areas: the quadrature differentiated (:func:`area_derivatives`): Gauss-Legendre over
