@@ -63,6 +63,7 @@ pub fn mat<const R: usize, const C: usize>(m: &[[f64; C]; R]) -> Array2<f64> {
 /// `front tyre` / `rear tyre`.
 /// A no-lag tyre's relaxation lengths are not used (any finite or NaN value is accepted
 /// there).
+#[allow(clippy::too_many_arguments)]
 pub fn extended_model(
     bike: &Bicycle,
     front: &[f64],

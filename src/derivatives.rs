@@ -85,7 +85,10 @@ fn extended_matrix_derivatives<'py>(
         let options = ExtendedOptions {
             lags,
             aero: aero.as_deref().map(crate::convert::aero_row).transpose()?,
-            rider: rider.as_deref().map(crate::convert::rider_row).transpose()?,
+            rider: rider
+                .as_deref()
+                .map(crate::convert::rider_row)
+                .transpose()?,
         };
         let t = tangents_of(&tangents)?;
         let model = Extended::with_options(&b, &f, &r, k.as_ref(), c_delta, &options)?;

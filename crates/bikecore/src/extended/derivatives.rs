@@ -254,9 +254,7 @@ pub(super) fn complex_coefficients(x: &Inputs<'_>, d: &Tangent) -> Result<[Cm; 4
         let k2 = embed(&am.k2, 5, 3, NU, NQ);
         for i in 0..nu {
             for k in 0..nu {
-                let s: C = (0..nu)
-                    .map(|l| minv[(i, l)] * c1[ui[l] * NU + ui[k]])
-                    .sum();
+                let s: C = (0..nu).map(|l| minv[(i, l)] * c1[ui[l] * NU + ui[k]]).sum();
                 a1[(nq + i, nq + k)] -= s;
             }
             for (j, &q) in qi.iter().enumerate() {
@@ -268,7 +266,7 @@ pub(super) fn complex_coefficients(x: &Inputs<'_>, d: &Tangent) -> Result<[Cm; 4
         let a = &loads;
         let f2f = -(a.k_a * -a.z_a + a.k_w * -a.z_w + a.k_l * a.x_a + a.c_m) / p.get("w");
         let (f0, f2) = ([fz_r, fz_f], [-a.k_l - f2f, f2f]);
-        let mut ratio = vec![ZERO; N_LOADS];
+        let mut ratio = [ZERO; N_LOADS];
         for t in 0..2 {
             for row in [FY + t, MZ + t, MX + t] {
                 ratio[row] = f2[t] / f0[t];

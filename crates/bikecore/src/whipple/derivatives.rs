@@ -40,8 +40,7 @@ fn canonical(p: &ComplexBicycle) -> (M2, M2, M2, M2, C) {
         + m_f * r_f * r_f;
     let it_xz = i_bxz + i_hxz - m_b * x_b * z_b - m_h * x_h * z_h + m_f * w * r_f;
     let (ir_zz, if_zz) = (i_rxx, i_fxx);
-    let it_zz =
-        ir_zz + i_bzz + i_hzz + if_zz + m_b * x_b * x_b + m_h * x_h * x_h + m_f * w * w;
+    let it_zz = ir_zz + i_bzz + i_hzz + if_zz + m_b * x_b * x_b + m_h * x_h * x_h + m_f * w * w;
     // (A 9)-(A 14)
     let m_a = m_h + m_f;
     let x_a = (x_h * m_h + w * m_f) / m_a;
@@ -63,7 +62,10 @@ fn canonical(p: &ComplexBicycle) -> (M2, M2, M2, M2, C) {
     let zero = C::new(0.0, 0.0);
     let m = [
         [it_xx, ia_lx + mu * it_xz],
-        [ia_lx + mu * it_xz, ia_ll + 2.0 * mu * ia_lz + mu * mu * it_zz],
+        [
+            ia_lx + mu * it_xz,
+            ia_ll + 2.0 * mu * ia_lz + mu * mu * it_zz,
+        ],
     ];
     let k0 = [[m_t * z_t, -s_a], [-s_a, -s_a * sl]];
     let k2 = [
@@ -109,7 +111,11 @@ pub fn coefficients(c: &Canonical) -> [[f64; 16]; 3] {
     let det = a * d - b * cc;
     let minv = [[d / det, -b / det], [-cc / det, a / det]];
     let mut out = [[0.0; 16]; 3];
-    out[0] = *c.state_matrix(0.0).as_flattened().first_chunk().unwrap_or(&[0.0; 16]);
+    out[0] = *c
+        .state_matrix(0.0)
+        .as_flattened()
+        .first_chunk()
+        .unwrap_or(&[0.0; 16]);
     for i in 0..2 {
         for j in 0..2 {
             let (mut sc, mut sk) = (0.0, 0.0);

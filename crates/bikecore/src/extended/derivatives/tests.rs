@@ -64,7 +64,9 @@ impl Case {
     fn coefficients(&self) -> Vec<f64> {
         let m = self.model();
         let (a0, a1, a2) = m.polynomial();
-        let inv = m.inverse_term().map_or(vec![0.0; a0.len()], <[f64]>::to_vec);
+        let inv = m
+            .inverse_term()
+            .map_or(vec![0.0; a0.len()], <[f64]>::to_vec);
         [inv, a0.to_vec(), a1.to_vec(), a2.to_vec()].concat()
     }
 
@@ -88,7 +90,10 @@ impl Case {
 
     /// Central difference with step `h` along `d`.
     fn central(&self, d: &Tangent, h: f64) -> Vec<f64> {
-        let (p, m) = (self.shifted(d, h).coefficients(), self.shifted(d, -h).coefficients());
+        let (p, m) = (
+            self.shifted(d, h).coefficients(),
+            self.shifted(d, -h).coefficients(),
+        );
         p.iter().zip(&m).map(|(a, b)| (a - b) / (2.0 * h)).collect()
     }
 
@@ -169,7 +174,11 @@ fn tangents() -> Vec<(&'static str, Tangent, f64)> {
     let c = benchmark_case();
     let mut out = vec![];
     for name in ["lam", "c", "w", "mH", "IBxx", "IBxz", "rF", "xB", "g"] {
-        out.push((name, Tangent::bicycle(name).unwrap(), c.bike.get(name).unwrap()));
+        out.push((
+            name,
+            Tangent::bicycle(name).unwrap(),
+            c.bike.get(name).unwrap(),
+        ));
     }
     let tyre = |i: usize, front: bool, label| {
         let mut t = Tangent::default();
@@ -220,7 +229,10 @@ fn worst_error(case: &Case, skip_sigma: bool) -> f64 {
             .zip(&fd)
             .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
         assert!(scale > 0.0, "{label}: the derivative is zero");
-        assert!(err <= 1e-9 * scale, "{label}: |exact - FD| = {err:.3e}, scale {scale:.3e}");
+        assert!(
+            err <= 1e-9 * scale,
+            "{label}: |exact - FD| = {err:.3e}, scale {scale:.3e}"
+        );
         worst = worst.max(err / scale);
     }
     worst
@@ -295,4 +307,17 @@ fn invalid_inputs_are_rejected_like_the_model() {
     assert!(err.to_string().contains("front tyre"), "{err}");
     assert!(Tangent::from_slice(&[0.0; 43]).is_err());
     assert!(Tangent::bicycle("nope").is_err());
+}
+
+#[test]
+fn tangent_layout_matches_the_parameter_lists() {
+    let len = Bicycle::NAMES.len() + 2 * Tyre::NAMES.len() + Compliance::NAMES.len() + 1;
+    assert_eq!(Tangent::LEN, len);
+    let flat: Vec<f64> = (0..Tangent::LEN).map(|i| i as f64).collect();
+    let t = Tangent::from_slice(&flat).unwrap();
+    assert_eq!((t.bike[25], t.front[0], t.rear[6]), (25.0, 26.0, 39.0));
+    assert_eq!((t.compliance[2], t.c_delta), (42.0, 43.0));
+    let mut bad = flat.clone();
+    bad[3] = f64::NAN;
+    assert!(Tangent::from_slice(&bad).is_err());
 }

@@ -26,7 +26,10 @@ fn shifted(b: &Bicycle, i: usize, s: f64) -> Bicycle {
 
 fn richardson(b: &Bicycle, i: usize, h: f64) -> Vec<f64> {
     let central = |h: f64| -> Vec<f64> {
-        let (p, m) = (coefficients(&shifted(b, i, h)), coefficients(&shifted(b, i, -h)));
+        let (p, m) = (
+            coefficients(&shifted(b, i, h)),
+            coefficients(&shifted(b, i, -h)),
+        );
         p.iter().zip(&m).map(|(x, y)| (x - y) / (2.0 * h)).collect()
     };
     let (d1, d2, d4) = (central(h), central(h / 2.0), central(h / 4.0));
@@ -75,7 +78,10 @@ fn gravity_derivative_is_the_analytic_one() {
         for j in 0..4 {
             let want = if i >= 2 && j < 2 { a0[i][j] / b.g } else { 0.0 };
             let got = d[0].a0[i * 4 + j];
-            assert!((got - want).abs() <= 1e-15 * (1.0 + want.abs()), "{i},{j}: {got} vs {want}");
+            assert!(
+                (got - want).abs() <= 1e-15 * (1.0 + want.abs()),
+                "{i},{j}: {got} vs {want}"
+            );
         }
     }
     assert!(d[0].a1.iter().chain(&d[0].a2).all(|&x| x == 0.0));
@@ -91,7 +97,10 @@ fn coefficients_give_the_state_matrix() {
         for k in 0..16 {
             let want = a[k / 4][k % 4];
             let got = a0[k] + v * a1[k] + v * v * a2[k];
-            assert!((got - want).abs() <= 1e-13 * (1.0 + want.abs()), "{v}: {got} vs {want}");
+            assert!(
+                (got - want).abs() <= 1e-13 * (1.0 + want.abs()),
+                "{v}: {got} vs {want}"
+            );
         }
     }
     assert_eq!(a0[..], *c.state_matrix(0.0).as_flattened());
