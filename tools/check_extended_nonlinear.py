@@ -82,7 +82,7 @@ def rear_frame_without(u):
     return m, x, z, ib - iu
 
 
-def nonlinear_linearized(aero=False, rider=False):
+def nonlinear_linearized(aero=False, rider=False, speeds=None):
     p = {k: sm.Float(x) for k, x in BENCH.items()}
     lam, hb = p["lam"], p["h_beta"]
     v = sm.Symbol("v")
@@ -214,10 +214,19 @@ def nonlinear_linearized(aero=False, rider=False):
     lin = kane.to_linearizer(linear_solver="LU")
     log(f"linearizer built; inputs r = {list(lin.r)}")
     assert list(lin.r) == list(loads_sym) or set(lin.r) == set(loads_sym)
-    A_full, B_full = lin.linearize(op_point=op, A_and_B=True)
     order = [list(lin.r).index(x) for x in loads_sym]
-    B_full = B_full[:, order]
-    log(f"linearized: A {A_full.shape}, B {B_full.shape}")
+    if speeds is None:
+        A_full, B_full = lin.linearize(op_point=op, A_and_B=True)
+        B_full = B_full[:, order]
+        log(f"linearized: A {A_full.shape}, B {B_full.shape}")
+    else:  # one numeric linearization per speed (the symbolic LU in v is the slow part)
+        A_full, B_full = {}, {}
+        for sp in speeds:
+            at = {k: (x.xreplace({v: sp}) if isinstance(x, sm.Basic) else x) for k, x in op.items()}
+            at[v] = sp
+            a_, b_ = lin.linearize(op_point=at, A_and_B=True)
+            A_full[sp], B_full[sp] = a_.xreplace({v: sp}), b_[:, order].xreplace({v: sp})
+            log(f"linearized at v = {sp}: A {a_.shape}")
     # tyre kinematics, linearized with the dependent speeds and pitch eliminated by the
     # linearized constraints (not by the first route's results)
     slip = sm.Matrix([P0m.vel(N).dot(Y.y), Qm.vel(N).dot(elat_f)]).xreplace(qdot_map)
@@ -241,7 +250,8 @@ def nonlinear_linearized(aero=False, rider=False):
 
 def main():
     aero, rider = "--aero" in sys.argv, "--rider" in sys.argv
-    A_full, B_full, v, (s_q, s_u, g_q) = nonlinear_linearized(aero, rider)
+    speeds = (3.7, 11.0) if aero else (0.0, 3.7, 11.0)
+    A_full, B_full, v, (s_q, s_u, g_q) = nonlinear_linearized(aero, rider, speeds if rider else None)
     import derive_extended as d  # the first route (runs its derivation)
 
     sub = d.benchmark_values()
@@ -277,9 +287,12 @@ def main():
     nqs = 7 if rider else 6
     iq = [1, 2, 3, 6] if rider else [1, 2, 3]
     worst = 0.0
-    for speed in (3.7, 11.0) if aero else (0.0, 3.7, 11.0):
-        A = np.array(A_full.xreplace({v: speed}).evalf(), dtype=float)
-        Bn = np.array(B_full.xreplace({v: speed}).evalf(), dtype=float)
+    def at(m, speed):
+        return m[speed] if isinstance(m, dict) else m.xreplace({v: speed})
+
+    for speed in speeds:
+        A = np.array(at(A_full, speed).evalf(), dtype=float)
+        Bn = np.array(at(B_full, speed).evalf(), dtype=float)
         Au, Aq = A[nqs:, nqs:], A[nqs:, iq]
         want_u = -speed * Minv @ (c1_ + c1a)
         want_q = -Minv @ (g * k0_ + speed**2 * k2a)
