@@ -48,8 +48,11 @@ fn line(name: &str, ix: &Indexes) -> String {
     s
 }
 
-fn compare(old: &str, new: &str) -> Vec<String> {
+/// The differences of `new` from `old` beyond the contract, and the largest relative
+/// difference of the four areas (the range is compared in absolute terms).
+fn compare(old: &str, new: &str) -> (Vec<String>, f64) {
     let mut bad = vec![];
+    let mut worst = 0.0f64;
     let so: Vec<&str> = old.split('|').map(str::trim).collect();
     let sn: Vec<&str> = new.split('|').map(str::trim).collect();
     let parse = |t: &str| t.parse::<f64>().ok();
@@ -57,6 +60,9 @@ fn compare(old: &str, new: &str) -> Vec<String> {
     for (k, (a, b)) in so[1].split(' ').zip(sn[1].split(' ')).enumerate() {
         match (parse(a), parse(b)) {
             (Some(x), Some(y)) => {
+                if k != 4 && x != 0.0 {
+                    worst = worst.max((x - y).abs() / x.abs());
+                }
                 let tol = if k == 4 {
                     1e-10
                 } else {
@@ -107,7 +113,7 @@ fn compare(old: &str, new: &str) -> Vec<String> {
             }
         }
     }
-    bad
+    (bad, worst)
 }
 
 /// Solves, seconds, name and solves by phase of one factorial run.
@@ -243,8 +249,12 @@ fn main() {
         Some("compare") => {
             let old = std::fs::read_to_string(&args[2]).unwrap();
             let mut n_bad = 0;
+            let mut worst = (0.0f64, "");
             for (o, n) in old.lines().zip(&lines) {
-                let bad = compare(o, n);
+                let (bad, rel) = compare(o, n);
+                if rel > worst.0 {
+                    worst = (rel, o.split(" | ").next().unwrap());
+                }
                 if !bad.is_empty() {
                     n_bad += 1;
                     if n_bad <= 2000 {
@@ -257,6 +267,10 @@ fn main() {
                 }
             }
             println!("compare: {n_bad} of {} runs differ", lines.len());
+            println!(
+                "compare: largest relative difference of an area {:.2e} ({})",
+                worst.0, worst.1
+            );
         }
         _ => {}
     }
