@@ -43,7 +43,9 @@ pub(super) fn breakpoints(
 
 /// The pieces between consecutive `breakpoints`, each stable one cut again where the
 /// least-damped mode of `interest` changes; a piece between two coalescences is halved
-/// so that each half has its singularity at one end.
+/// so that each half has its singularity at one end. Costs the probes just inside the
+/// ends of a stable piece, the root finding, and one solve for the stability of a piece
+/// without a skeleton node well inside it.
 pub(super) fn switch_pieces(
     a: &mut Analysis<'_>,
     interest: &[Option<usize>; 3],
@@ -55,7 +57,16 @@ pub(super) fn switch_pieces(
         let mut pts: Vec<f64> = vec![pa];
         pts.extend(a.track.speeds.iter().copied().filter(|&v| v > pa && v < pb));
         pts.push(pb);
-        let mid = a.eval(0.5 * (pa + pb))?;
+        // Whether the piece is stable (it holds no critical speed, so any speed inside
+        // decides): at the skeleton node nearest its middle if one lies in its central
+        // 98% (no solve), else at its middle.
+        let vm = 0.5 * (pa + pb);
+        let inner = pts[1..pts.len() - 1]
+            .iter()
+            .copied()
+            .filter(|&v| (v - vm).abs() <= 0.49 * (pb - pa))
+            .min_by(|x, y| (x - vm).abs().total_cmp(&(y - vm).abs()));
+        let mid = a.eval(inner.unwrap_or(vm))?;
         let mut cuts: Vec<f64> = vec![];
         if least_damped(a, interest, &mid).0 < 0.0 {
             // Least-damped switches inside a stable piece: zeros of g_a - g_b, probed at

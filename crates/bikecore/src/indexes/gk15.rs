@@ -1,6 +1,8 @@
 //! Globally adaptive Gauss-Kronrod (7, 15) quadrature of the four index integrands over
 //! the smooth pieces (QUADPACK `qk15` nodes, weights and error estimate: Piessens, de
-//! Doncker-Kapenga, Ueberhuber & Kahaner, *QUADPACK*, Springer 1983), with the
+//! Doncker-Kapenga, Ueberhuber & Kahaner, *QUADPACK*, Springer 1983), a panel refined in
+//! place to Patterson's 31-point extension of the Kronrod rule (T. N. L. Patterson, "The
+//! optimum addition of points to quadrature formulae", *Math. Comp.* 22, 1968), with the
 //! substitution `v = a + (b - a) u^2` (or its mirror) at a coalescence end and the
 //! bend-steered split of the worst panel (see the [module documentation](super)).
 
@@ -35,6 +37,46 @@ const WG: [f64; 4] = [
     0.417_959_183_673_469_4,
 ];
 
+// Patterson's (1968) 31-point extension of the Kronrod 15 rule: the 16 added nodes are the
+// zeros of the degree-16 polynomial orthogonal to every lower degree with the weight
+// `prod (x - x_k)` over the 15 Kronrod nodes (degree of exactness 47). Computed for this
+// crate at 60 digits (mpmath: Legendre-basis moments by an 80-point Gauss rule, roots and
+// interpolatory weights; all nodes real in (-1, 1), all weights positive; every monomial
+// up to degree 47 integrated to 1e-60), rounded to f64.
+/// The positive added nodes, decreasing (the others are their negatives).
+const XP: [f64; 8] = [
+    0.998_687_109_678_466_7,
+    0.975_383_588_208_893_4,
+    0.912_204_882_783_262_8,
+    0.807_688_939_172_437_6,
+    0.667_348_098_104_300_2,
+    0.498_636_786_552_832,
+    0.308_579_247_910_587_8,
+    0.104_528_273_810_780_71,
+];
+/// Weights of the added nodes `XP`.
+const WPX: [f64; 8] = [
+    0.003_634_931_195_049_884,
+    0.021_039_446_258_726_797,
+    0.042_193_500_584_546_594,
+    0.061_821_985_645_449_856,
+    0.077_875_347_115_245_99,
+    0.090_261_802_146_558_6,
+    0.099_196_857_667_432_91,
+    0.104_099_955_472_697_36,
+];
+/// Weights of the 31-point rule at the Kronrod nodes `XGK` (same order, centre last).
+const WPK: [f64; 8] = [
+    0.011_319_468_444_683_435,
+    0.031_577_706_217_045_86,
+    0.052_384_370_820_982_69,
+    0.070_332_046_410_400_65,
+    0.084_498_765_301_243_02,
+    0.095_178_029_931_830_68,
+    0.102_214_180_005_702_75,
+    0.104_743_213_564_805_84,
+];
+
 /// A smooth piece `[a, b]` with the square-root singularity (if any) at one end.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Piece {
@@ -67,7 +109,18 @@ pub(super) struct Segment {
     val: [f64; NI],
     err: [f64; NI],
     bend: Bend,
+    /// The integrand times `dv/du` at the 15 Kronrod nodes (kept for [`patterson`]).
+    fv: Nodes,
+    /// Whether the value is Patterson's 31-point one (else Gauss-Kronrod 15).
+    refined: bool,
+    /// `|K15 - G7|` per component (the convergence test of [`patterson`]).
+    kg: [f64; NI],
+    /// `max_m g_m` at the panel's centre node.
+    centre: f64,
 }
+
+/// The integrands (times `dv/du`) at the 15 Kronrod nodes of a panel.
+type Nodes = [[f64; NI]; 15];
 
 /// The four integrands at `v`: weave, capsize, wobble areas and self-stability, and
 /// `max_m g_m` (the least damped real part); records the largest `g_m` met in
@@ -121,13 +174,7 @@ type Bend = [[f64; 2]; NI];
 /// Gauss-Kronrod (7, 15) on `[u0, u1]` of piece `p`: the Kronrod values, QUADPACK's
 /// error estimates (`asc min(1, (200 |K - G| / asc)^1.5)`, floor `50 eps` times the
 /// integral of `|f|`) and where the integrands bend ([`curvature`]).
-fn gk15(
-    f: &mut Integrand,
-    a: &mut Analysis<'_>,
-    p: &Piece,
-    u0: f64,
-    u1: f64,
-) -> Result<([f64; NI], [f64; NI], Bend)> {
+fn gk15(f: &mut Integrand, a: &mut Analysis<'_>, p: &Piece, u0: f64, u1: f64) -> Result<Segment> {
     let c = 0.5 * (u0 + u1);
     let h = 0.5 * (u1 - u0);
     let mut fv = [[0.0; NI]; 15];
@@ -142,15 +189,20 @@ fn gk15(
         p.map(c + h * x)
     };
     a.prefetch(&(0..15).map(|k| node(k).0).collect::<Vec<f64>>());
+    let mut centre = 0.0;
     for k in 0..15 {
         let (v, dv) = node(k);
-        let (y, _) = f.at(a, v)?;
+        let (y, gmax) = f.at(a, v)?;
+        if k == 7 {
+            centre = gmax;
+        }
         for i in 0..NI {
             fv[k][i] = y[i] * dv;
         }
     }
     let mut res = [0.0; NI];
     let mut err = [0.0; NI];
+    let mut kg = [0.0; NI];
     for i in 0..NI {
         let (mut rk, mut rg) = (WGK[7] * fv[7][i], WG[3] * fv[7][i]);
         let mut rabs = WGK[7] * fv[7][i].abs();
@@ -169,6 +221,7 @@ fn gk15(
         }
         let (rk, rabs, asc) = (rk * h, rabs * h.abs(), asc * h.abs());
         let mut e = ((rk - rg * h).abs()).max(0.0);
+        kg[i] = e;
         if asc != 0.0 && e != 0.0 {
             e = asc * (1.0f64).min((200.0 * e / asc).powf(1.5));
         }
@@ -178,7 +231,80 @@ fn gk15(
         res[i] = rk;
         err[i] = e;
     }
-    Ok((res, err, curvature(&fv)))
+    Ok(Segment {
+        piece: 0,
+        u0,
+        u1,
+        val: res,
+        err,
+        bend: curvature(&fv),
+        fv,
+        refined: false,
+        kg,
+        centre,
+    })
+}
+
+/// Largest ratio `|P31 - K15| / |K15 - G7|` of a panel that [`patterson`] takes as
+/// converging: an integrand analytic in the ellipse of parameter `rho` about the panel has
+/// errors of about `rho^-14` (G7), `rho^-23` (K15) and `rho^-48` (P31), so the ratio is
+/// about `rho^-9`; 1e-2 asks for `rho >= 1.67`.
+const CONVERGED: f64 = 1e-2;
+
+/// Refine a Gauss-Kronrod 15 panel `s` of piece `p` in place to Patterson's 31-point rule
+/// (its 15 values reused, 16 new nodes). The error estimate is `|P31 - K15|`, the error of
+/// the Kronrod value the panel held, which is conservative for the 31-point value (degree
+/// 47 against 22); floor `50 eps` times the integral of `|f|`.
+fn patterson(f: &mut Integrand, a: &mut Analysis<'_>, p: &Piece, s: &mut Segment) -> Result<()> {
+    let c = 0.5 * (s.u0 + s.u1);
+    let h = 0.5 * (s.u1 - s.u0);
+    let node = |k: usize| p.map(c + h * if k < 8 { -XP[k] } else { XP[15 - k] });
+    a.prefetch(&(0..16).map(|k| node(k).0).collect::<Vec<f64>>());
+    let mut gv = [[0.0; NI]; 16];
+    for (k, g) in gv.iter_mut().enumerate() {
+        let (v, dv) = node(k);
+        let (y, _) = f.at(a, v)?;
+        for i in 0..NI {
+            g[i] = y[i] * dv;
+        }
+    }
+    for i in 0..NI {
+        let fv = &s.fv;
+        let mut r = WPK[7] * fv[7][i];
+        let mut rabs = WPK[7] * fv[7][i].abs();
+        for k in 0..7 {
+            r += WPK[k] * (fv[k][i] + fv[14 - k][i]);
+            rabs += WPK[k] * (fv[k][i].abs() + fv[14 - k][i].abs());
+        }
+        for k in 0..8 {
+            r += WPX[k] * (gv[k][i] + gv[15 - k][i]);
+            rabs += WPX[k] * (gv[k][i].abs() + gv[15 - k][i].abs());
+        }
+        let mean = 0.5 * r;
+        let mut asc = WPK[7] * (fv[7][i] - mean).abs();
+        for k in 0..7 {
+            asc += WPK[k] * ((fv[k][i] - mean).abs() + (fv[14 - k][i] - mean).abs());
+        }
+        for k in 0..8 {
+            asc += WPX[k] * ((gv[k][i] - mean).abs() + (gv[15 - k][i] - mean).abs());
+        }
+        let (r, rabs, asc) = (r * h, rabs * h.abs(), asc * h.abs());
+        let mut e = (r - s.val[i]).abs();
+        if e > CONVERGED * s.kg[i] {
+            // Not converging at the rate of an analytic integrand (a feature too close for
+            // either rule): keep the Gauss-Kronrod estimate, so the panel is split next.
+            e = e.max(s.err[i]);
+        } else if asc != 0.0 && e != 0.0 {
+            e = e.max(asc * (1.0f64).min((200.0 * e / asc).powf(1.5)));
+        }
+        if rabs > f64::MIN_POSITIVE / (50.0 * f64::EPSILON) {
+            e = e.max(50.0 * f64::EPSILON * rabs);
+        }
+        s.val[i] = r;
+        s.err[i] = e;
+    }
+    s.refined = true;
+    Ok(())
 }
 
 /// Where the integrands bend, per component: the sums of `|f''|` (second divided
@@ -215,6 +341,14 @@ fn curvature(fv: &[[f64; NI]; 15]) -> Bend {
 /// feature lands in the small child and the large one is smooth; else the midpoint.
 const SKEW: f64 = 16.0;
 
+/// Margin of the stopping test: the summed estimates must reach `rtol / SAFETY`. The
+/// estimates are empirical: with the accurate estimates of the refined panels in the sum,
+/// a rough Gauss-Kronrod panel's underestimate is no longer covered by the others'
+/// pessimism (factorial run 350 of pista_rider stopped at an estimate of 9.7e-9 with its
+/// capsize area 1.6e-8 off the rtol-1e-12 reference; with the margin every area of the
+/// 1,029 reference runs is within 1.3e-10).
+const SAFETY: f64 = 2.0;
+
 /// The outcome of [`integrate`]: the segments in a fixed order (by piece, then position)
 /// and the solves spent per piece.
 pub(super) struct Quadrature {
@@ -222,6 +356,8 @@ pub(super) struct Quadrature {
     pub(super) segs: Vec<Segment>,
     /// Eigenvalue solves per piece, in the order of the pieces.
     pub(super) piece_solves: Vec<usize>,
+    /// Per piece, `max_m g_m` at its centre (`u = 1/2`, the first panel's centre node).
+    pub(super) centre: Vec<f64>,
 }
 
 impl Quadrature {
@@ -245,10 +381,11 @@ fn totals(segs: &[Segment]) -> ([f64; NI], [f64; NI]) {
 }
 
 /// Globally adaptive GK15 over all `pieces`: one panel per piece, then the panel with
-/// the largest error relative to its component's tolerance `max(rtol |I_k|, atol)` is
-/// split (at a quarter towards the half where that component bends [`SKEW`] times more,
-/// else at the middle) until every component meets its tolerance or there are
-/// `max_segments` panels.
+/// the largest error relative to its component's tolerance `max(rtol |I_k| / SAFETY,
+/// atol)` is split at a quarter towards the half where that component bends [`SKEW`]
+/// times more; one that bends evenly is refined to 31 points ([`patterson`]) if it is
+/// still a GK15 panel, else split at the middle; until every component meets its
+/// tolerance or there are `max_segments` panels.
 pub(super) fn integrate(
     f: &mut Integrand,
     a: &mut Analysis<'_>,
@@ -258,23 +395,20 @@ pub(super) fn integrate(
     max_segments: usize,
 ) -> Result<Quadrature> {
     let mut piece_solves = vec![0; pieces.len()];
+    let mut centre = vec![0.0; pieces.len()];
     let mut segs: Vec<Segment> = vec![];
     for (k, p) in pieces.iter().enumerate() {
         let s0 = a.solver.solves;
-        let (val, err, bend) = gk15(f, a, p, 0.0, 1.0)?;
+        let seg = gk15(f, a, p, 0.0, 1.0)?;
         piece_solves[k] += a.solver.solves - s0;
-        segs.push(Segment {
-            piece: k,
-            u0: 0.0,
-            u1: 1.0,
-            val,
-            err,
-            bend,
-        });
+        centre[k] = seg.centre;
+        segs.push(Segment { piece: k, ..seg });
     }
     loop {
         let (i, e) = totals(&segs);
-        let tol: Vec<f64> = (0..NI).map(|k| (rtol * i[k].abs()).max(atol)).collect();
+        let tol: Vec<f64> = (0..NI)
+            .map(|k| (rtol / SAFETY * i[k].abs()).max(atol))
+            .collect();
         if (0..NI).all(|k| e[k] <= tol[k]) || segs.len() >= max_segments {
             break;
         }
@@ -286,11 +420,13 @@ pub(super) fn integrate(
                 sx.total_cmp(&sy).then(y.cmp(&x))
             })
             .expect("at least one segment");
-        let s = segs.swap_remove(worst);
+        let p = pieces[segs[worst].piece];
         let kw = (0..NI)
-            .max_by(|&x, &y| (s.err[x] / tol[x]).total_cmp(&(s.err[y] / tol[y])))
+            .max_by(|&x, &y| {
+                (segs[worst].err[x] / tol[x]).total_cmp(&(segs[worst].err[y] / tol[y]))
+            })
             .expect("NI > 0");
-        let [bl, br] = s.bend[kw];
+        let [bl, br] = segs[worst].bend[kw];
         let frac = if bl > SKEW * br {
             0.25
         } else if br > SKEW * bl {
@@ -298,23 +434,86 @@ pub(super) fn integrate(
         } else {
             0.5
         };
+        if !segs[worst].refined && frac == 0.5 {
+            let s0 = a.solver.solves;
+            patterson(f, a, &p, &mut segs[worst])?;
+            piece_solves[segs[worst].piece] += a.solver.solves - s0;
+            continue;
+        }
+        let s = segs.swap_remove(worst);
         let um = s.u0 + frac * (s.u1 - s.u0);
-        let p = pieces[s.piece];
         for (u0, u1) in [(s.u0, um), (um, s.u1)] {
             let s0 = a.solver.solves;
-            let (val, err, bend) = gk15(f, a, &p, u0, u1)?;
+            let seg = gk15(f, a, &p, u0, u1)?;
             piece_solves[s.piece] += a.solver.solves - s0;
             segs.push(Segment {
                 piece: s.piece,
-                u0,
-                u1,
-                val,
-                err,
-                bend,
+                ..seg
             });
         }
     }
     // Deterministic summation order: by piece, then position.
     segs.sort_by(|x, y| x.piece.cmp(&y.piece).then(x.u0.total_cmp(&y.u0)));
-    Ok(Quadrature { segs, piece_solves })
+    Ok(Quadrature {
+        segs,
+        piece_solves,
+        centre,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The 31 nodes and weights of Patterson's rule on [-1, 1].
+    fn p31() -> Vec<(f64, f64)> {
+        let mut out = vec![(0.0, WPK[7])];
+        for k in 0..7 {
+            out.extend([(XGK[k], WPK[k]), (-XGK[k], WPK[k])]);
+        }
+        for k in 0..8 {
+            out.extend([(XP[k], WPX[k]), (-XP[k], WPX[k])]);
+        }
+        out
+    }
+
+    /// Patterson's rule integrates every monomial up to degree 47 on [-1, 1] (the exact
+    /// moments `2 / (d + 1)`), so a wrong node or weight fails; the Kronrod weights
+    /// integrate up to degree 23 (QUADPACK's values, the nodes shared).
+    #[test]
+    fn patterson_degree_of_exactness() {
+        let moment = |d: i32| {
+            if d % 2 == 0 {
+                2.0 / f64::from(d + 1)
+            } else {
+                0.0
+            }
+        };
+        let rule = p31();
+        assert_eq!(rule.len(), 31);
+        for d in 0..=47 {
+            let q: f64 = rule.iter().map(|(x, w)| w * x.powi(d)).sum();
+            assert!((q - moment(d)).abs() < 2e-15, "degree {d}: {q}");
+        }
+        let mut k15 = vec![(0.0, WGK[7])];
+        for k in 0..7 {
+            k15.extend([(XGK[k], WGK[k]), (-XGK[k], WGK[k])]);
+        }
+        for d in 0..=23 {
+            let q: f64 = k15.iter().map(|(x, w)| w * x.powi(d)).sum();
+            assert!((q - moment(d)).abs() < 2e-15, "degree {d}: {q}");
+        }
+        // An analytic integrand with a pole at distance 0.5 from the interval: the 31-point
+        // value is far closer to the exact one than the 15-point one (the basis of the
+        // conservative estimate |P31 - K15|).
+        let f = |x: f64| 1.0 / (x * x + 0.25);
+        let exact = 4.0 * 2.0_f64.atan();
+        let q31: f64 = rule.iter().map(|(x, w)| w * f(*x)).sum();
+        let q15: f64 = k15.iter().map(|(x, w)| w * f(*x)).sum();
+        assert!(
+            (q31 - exact).abs() < 1e-3 * (q15 - exact).abs(),
+            "{q31} {q15}"
+        );
+        assert!((q31 - exact).abs() <= (q31 - q15).abs(), "{q31} {q15}");
+    }
 }

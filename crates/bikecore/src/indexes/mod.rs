@@ -16,32 +16,39 @@
 //! The integrands are smooth between breakpoints: the ends, the critical speeds of the
 //! three modes, and the speeds where the least-damped of them changes (zeros of
 //! `g_a - g_b`, Brent again). Each piece is integrated by globally adaptive
-//! Gauss-Kronrod (7, 15) with QUADPACK's error estimate; at a coalescence end the
-//! substitution `v = a + (b - a) u^2` (or its mirror) removes the square-root
-//! singularity of the real branch. The worst panel (largest error relative to its
-//! area's tolerance) is split at the middle, or at a quarter towards the half where
-//! that area's integrand bends (the sum of its second divided differences on the 15
-//! nodes) 16 times more than in the other, so that a feature lands in the small child
-//! and fewer panels on the way to it are discarded (the split point never enters the
-//! error estimate). Before that, a piece where the real root of a mode passes another
-//! real root at an avoided crossing (a sharp bend of `g_m`: the squared gap
-//! `d(v) = (lambda_m - lambda_j)^2` close to `d* + c (v - v*)^2`, branch points at
-//! `v* +- i w`, `w = sqrt(d* / c)`) is cut at `v*` located from the skeleton and a
-//! few solves, and at `v* +- w, +- 5w, +- 21w, ...` (panels `w, 4w, 16w, ...`), so each
-//! panel is smooth on its own scale. Subdivision stops when every area's summed error
-//! estimate is at most `rtol` times its value (absolute floor `1e-6 rtol (v_max - v_min)`
-//! 1/s m/s); the largest relative estimate reached is reported with the number of
-//! eigenvalue solves, by phase ([`Indexes::phases`]) and per piece
-//! ([`Indexes::piece_solves`]). QUADPACK's estimate is empirical, not a bound:
-//! `tests/modes_extended.rs` checks a hard case (a capsize area with an avoided crossing)
-//! against a fine composite rule. Costs and the history of the method:
+//! Gauss-Kronrod (7, 15) with QUADPACK's error estimate, a panel refined in place to
+//! Patterson's 31-point extension (its 15 values reused, 16 nodes added); at a
+//! coalescence end the substitution `v = a + (b - a) u^2` (or its mirror) removes the
+//! square-root singularity of the real branch. The worst panel (largest error relative to
+//! its area's tolerance) is split at a quarter towards the half where that area's
+//! integrand bends (the sum of its second divided differences on the 15 Kronrod nodes)
+//! 16 times more than in the other, so that a feature lands in the small child and fewer
+//! panels on the way to it are discarded (the split point never enters the error
+//! estimate); a worst panel that bends evenly is refined to 31 points first (estimate
+//! `|P31 - K15|`, the Kronrod value's error, raised to QUADPACK's transform of it where
+//! that is larger, and kept at the Gauss-Kronrod estimate where `|P31 - K15|` exceeds
+//! `|K15 - G7| / 100`, i.e. where the panel does not converge like an analytic
+//! integrand), and split at the middle only once refined. Before that, a piece where the
+//! real root of a mode passes another real root at an avoided crossing (a sharp bend of
+//! `g_m`: the squared gap `d(v) = (lambda_m - lambda_j)^2` close to
+//! `d* + c (v - v*)^2`, branch points at `v* +- i w`, `w = sqrt(d* / c)`) is cut at `v*`
+//! located from the skeleton and a few solves, and at `v* +- w, +- 5w, +- 21w, ...`
+//! (panels `w, 4w, 16w, ...`), so each panel is smooth on its own scale. Subdivision
+//! stops when every area's summed error estimate is at most `rtol / 2` times its value
+//! (absolute floor `1e-6 rtol (v_max - v_min)` 1/s m/s; the margin of 2 because the
+//! estimates are empirical); the largest relative estimate reached is reported with the
+//! number of eigenvalue solves, by phase ([`Indexes::phases`]) and per piece
+//! ([`Indexes::piece_solves`]). The stability of each piece (the self-stable intervals)
+//! is read off a quadrature node, at no solve. QUADPACK's estimate is empirical, not a
+//! bound: `tests/modes_extended.rs` checks a hard case (a capsize area with an avoided
+//! crossing) against a fine composite rule. Costs and the history of the method:
 //! `docs/performance.md`.
 //!
 //! **Layout**: `breakpoints` (least-damped switches, avoided crossings and their graded
-//! cuts: the smooth pieces) and `gk15` (the Gauss-Kronrod rule, the integrands and the
-//! globally adaptive subdivision); [`indexes`] runs the phases in order. The critical
-//! speeds are [`crate::modes::critical_events`] (re-exported here), shared with
-//! [`crate::modes::sweep`].
+//! cuts: the smooth pieces) and `gk15` (the Gauss-Kronrod and Patterson rules, the
+//! integrands and the globally adaptive subdivision); [`indexes`] runs the phases in
+//! order. The critical speeds are [`crate::modes::critical_events`] (re-exported here),
+//! shared with [`crate::modes::sweep`].
 
 mod breakpoints;
 mod gk15;
@@ -118,8 +125,8 @@ pub struct Indexes {
     pub segments: usize,
     /// Eigenvalue solves by phase, in order: `skeleton` (tracking and labels),
     /// `critical` (critical speeds and coalescences), `switches` (least-damped changes
-    /// and avoided crossings), `stable` (stability of each piece), `quadrature`,
-    /// `unstable` (the final check).
+    /// and avoided crossings), `quadrature`, `stable` (stability of each piece, read off
+    /// the quadrature nodes: no solve), `unstable` (the final check).
     pub phases: Vec<(&'static str, usize)>,
     /// Quadrature pieces `(start, end, solves)` in speed order.
     pub piece_solves: Vec<(f64, f64, usize)>,
@@ -142,8 +149,9 @@ impl Phases {
 
 /// Stability indexes of `ss` (see the module documentation), in phases: `skeleton`
 /// (tracking and labels), `critical` (critical speeds), `switches` (breakpoints,
-/// least-damped switches, avoided crossings), `stable` (stability of each piece),
-/// `quadrature` (adaptive GK15), `unstable` (the final check).
+/// least-damped switches, avoided crossings), `quadrature` (adaptive GK15 / Patterson
+/// 31), `stable` (stability of each piece, from the quadrature), `unstable` (the final
+/// check).
 ///
 /// # Errors
 /// [`crate::BikestabError::InvalidParameter`] for a speed range that is not finite with
@@ -176,11 +184,11 @@ pub fn indexes(ss: &StateSpace, opts: &IndexOptions) -> Result<Indexes> {
     let (pieces, parent) = breakpoints::graded_pieces(&mut a, &interest, &whole)?;
     phases.end("switches", &a);
     let mut f = Integrand::new(interest, lo, hi);
-    let intervals = stable_intervals(&mut f, &mut a, &whole, &pieces, &parent)?;
-    phases.end("stable", &a);
     let atol = 1e-6 * opts.rtol * (hi - lo);
     let quad = gk15::integrate(&mut f, &mut a, &pieces, opts.rtol, atol, opts.max_segments)?;
     phases.end("quadrature", &a);
+    let intervals = stable_intervals(&whole, &pieces, &parent, &quad.centre);
+    phases.end("stable", &a);
     let (total, errs) = quad.totals();
     let mut tolerance = 0.0_f64;
     for k in 0..NI {
@@ -218,36 +226,35 @@ pub fn indexes(ss: &StateSpace, opts: &IndexOptions) -> Result<Indexes> {
 }
 
 /// The self-stable intervals: the (graded) `pieces` whose parent piece of `whole` is
-/// stable, merged where they touch. A piece of `whole` holds no critical speed, so one
-/// evaluation of the least-damped real part `max_m g_m` at its midpoint (in its own
-/// variable `u`, i.e. away from a coalescence end) decides it for all its graded pieces.
+/// stable, merged where they touch. A piece of `whole` holds no critical speed, so the sign
+/// of the least-damped real part `max_m g_m` at one speed inside decides it for all its
+/// graded pieces: the centre (in its own variable `u`, i.e. away from a coalescence end)
+/// of its widest graded piece, the centre node of that piece's first quadrature panel
+/// (`centre`), so the decision costs no solve (for an ungraded piece, its own centre).
 fn stable_intervals(
-    f: &mut Integrand,
-    a: &mut Analysis<'_>,
     whole: &[Piece],
     pieces: &[Piece],
     parent: &[usize],
-) -> Result<Vec<(f64, f64)>> {
+    centre: &[f64],
+) -> Vec<(f64, f64)> {
+    let mut widest: Vec<Option<usize>> = vec![None; whole.len()];
+    for (k, (p, &kp)) in pieces.iter().zip(parent).enumerate() {
+        match widest[kp] {
+            Some(j) if pieces[j].b - pieces[j].a >= p.b - p.a => {}
+            _ => widest[kp] = Some(k),
+        }
+    }
     let mut intervals: Vec<(f64, f64)> = vec![];
-    let mut stable_whole: Vec<Option<bool>> = vec![None; whole.len()];
     for (p, &kp) in pieces.iter().zip(parent) {
-        let stable = match stable_whole[kp] {
-            Some(s) => s,
-            None => {
-                let (vm, _) = whole[kp].map(0.5);
-                let (_, gmax) = f.at(a, vm)?;
-                stable_whole[kp] = Some(gmax < 0.0);
-                gmax < 0.0
-            }
-        };
-        if stable {
+        let k = widest[kp].expect("every whole piece has a graded piece");
+        if centre[k] < 0.0 {
             match intervals.last_mut() {
                 Some(last) if last.1 == p.a => last.1 = p.b,
                 _ => intervals.push((p.a, p.b)),
             }
         }
     }
-    Ok(intervals)
+    intervals
 }
 
 /// The final "unstable in the range" check: `f` has recorded `g_m` at every quadrature
