@@ -412,7 +412,8 @@ pub(super) fn integrate(
         if (0..NI).all(|k| e[k] <= tol[k]) || segs.len() >= max_segments {
             break;
         }
-        // Bisect the segment with the largest error relative to its component's tolerance.
+        // The segment with the largest error relative to its component's tolerance:
+        // refined to 31 points (once, if it bends evenly) or split.
         let worst = (0..segs.len())
             .max_by(|&x, &y| {
                 let sx = (0..NI).map(|k| segs[x].err[k] / tol[k]).fold(0.0, f64::max);
