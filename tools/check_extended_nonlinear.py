@@ -37,6 +37,8 @@ and inertia of B minus the leaning body, parallel-axis theorem) and the leaning 
 (derive_rider.RIDER_VALUES) on its own hinge coordinate ``phiu`` about B.x through the
 point h_u above the ground, with a hinge torque input T_u; du/dt of the six speeds
 (``phiud`` last) is compared with the first route's mechanics with the rider parts added.
+It linearizes at each speed with v numeric (the symbolic LU in v of the 13 states is the
+slow part); about 35 minutes on the loaded 2-core machine, agreeing to 2.9e-12.
 """
 
 from __future__ import annotations
