@@ -16,9 +16,15 @@ fn eig(a: &DMatrix<f64>) -> Vec<C64> {
     a.complex_eigenvalues().iter().copied().collect()
 }
 
-/// Greedy one-to-one matching; returns the largest distance.
+/// Greedy one-to-one matching of equally many values; returns the largest distance.
 fn match_sets(got: &[C64], want: &[C64]) -> f64 {
     assert_eq!(got.len(), want.len());
+    nearest(got, want)
+}
+
+/// Each of `want` matched to its nearest unused value of `got`; the largest distance
+/// (shared by the tests of the no-lag closure and of the rider's hinge).
+pub(super) fn nearest(got: &[C64], want: &[C64]) -> f64 {
     let mut pool: Vec<C64> = got.to_vec();
     let mut worst: f64 = 0.0;
     for w in want {

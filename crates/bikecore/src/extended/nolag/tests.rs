@@ -12,22 +12,7 @@ fn eig(a: &DMatrix<f64>) -> Vec<C64> {
     a.complex_eigenvalues().iter().copied().collect()
 }
 
-/// Each of `want` matched to its nearest unused value of `got`; the largest distance.
-fn nearest(got: &[C64], want: &[C64]) -> f64 {
-    let mut pool = got.to_vec();
-    let mut worst: f64 = 0.0;
-    for w in want {
-        let (k, d) = pool
-            .iter()
-            .enumerate()
-            .map(|(k, z)| (k, (z - w).norm()))
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-            .unwrap();
-        worst = worst.max(d);
-        pool.swap_remove(k);
-    }
-    worst
-}
+use crate::extended::tests::nearest;
 
 const NONE2: [Lag; 2] = [Lag::None, Lag::None];
 

@@ -17,22 +17,7 @@ fn eig(m: &Extended, v: f64) -> Vec<C64> {
         .collect()
 }
 
-/// Each of `want` matched to its nearest unused value of `got`; the largest distance.
-fn nearest(got: &[C64], want: &[C64]) -> f64 {
-    let mut pool = got.to_vec();
-    let mut worst: f64 = 0.0;
-    for w in want {
-        let (k, d) = pool
-            .iter()
-            .enumerate()
-            .map(|(k, z)| (k, (z - w).norm()))
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-            .unwrap();
-        worst = worst.max(d);
-        pool.swap_remove(k);
-    }
-    worst
-}
+use crate::extended::tests::nearest;
 
 /// An upper body of the benchmark rider (check values: 40 kg, 0.2 m above a hinge at
 /// 0.9 m; the rest of the benchmark's rear frame keeps a valid inertia).
