@@ -1,6 +1,7 @@
 //! The march along the skeleton of speeds: linear prediction, one assignment step per
 //! node, step halving where a step is ambiguous or reorders real roots without a
-//! crossing, and the eigenvector fallback below the minimum step.
+//! crossing (the refused speed's eigenvalues kept for when the march lands on it again),
+//! and the eigenvector fallback below the minimum step.
 
 use super::assign::{assign, assign_by_vectors, resolve_step};
 use super::solver::Solver;
@@ -52,7 +53,10 @@ pub(super) fn march_from(
 }
 
 /// Step control of a march on the scale `h0`: the step `h` (starting at `h0`, doubled
-/// after an accepted step up to `h_max`, halved after a refused one), the minimum step
+/// after an accepted step up to `h_max`, halved after a refused one; the first step
+/// accepted after a refusal keeps its length, so the next attempt lands on the refused
+/// speed and reuses its eigenvalues, `ahead`: a refused halving costs no solve when its
+/// speed becomes a node, and the march never solves one speed twice), the minimum step
 /// `h0 2^-24` below which eigenvector similarity decides, the flip step `h0 FLIP_STEP`
 /// of [`checked_step`], and the snap to a target closer than `1e-9 h0`.
 struct Steps {
@@ -61,6 +65,11 @@ struct Steps {
     h_min: f64,
     h_flip: f64,
     snap: f64,
+    /// Whether the last attempt was refused (the next accepted step keeps its length).
+    refused: bool,
+    /// The eigenvalues solved at refused speeds ahead of the last node, keyed by the
+    /// speed's bits: the halved steps land on them again.
+    ahead: Vec<(u64, Vec<C>)>,
 }
 
 impl Steps {
@@ -71,6 +80,8 @@ impl Steps {
             h_min: h0 * (0.5f64).powi(24),
             h_flip: h0 * FLIP_STEP,
             snap: 1e-9 * h0,
+            refused: false,
+            ahead: vec![],
         }
     }
 }
@@ -88,19 +99,32 @@ fn advance(solver: &mut Solver<'_>, t: &mut Track, target: f64, st: &mut Steps) 
             vt = target;
         }
         let pred = predict(t, vt);
-        let raw = solver.eigenvalues(vt)?;
+        let raw = match st.ahead.iter().position(|(x, _)| *x == vt.to_bits()) {
+            Some(i) => st.ahead.swap_remove(i).1,
+            None => solver.eigenvalues(vt)?,
+        };
         let cur = t.values[k].clone();
         if let Some(values) = checked_step(solver, vc, &cur, vt, &pred, &raw, st.h_flip) {
             t.speeds.push(vt);
             t.values.push(values);
-            st.h = (2.0 * st.h).min(st.h_max);
+            st.ahead.retain(|(x, _)| f64::from_bits(*x) > vt);
+            if st.refused {
+                // The first step after a refusal keeps its length, so the next one lands
+                // on the refused speed, whose eigenvalues are at hand.
+                st.refused = false;
+            } else {
+                st.h = (2.0 * st.h).min(st.h_max);
+            }
         } else if vt - vc <= st.h_min {
             let vals = assign_by_vectors(solver, vc, &cur, vt, &pred, &raw);
             t.speeds.push(vt);
             t.values.push(vals);
             t.fallbacks += 1;
+            st.ahead.retain(|(x, _)| f64::from_bits(*x) > vt);
         } else {
             st.h = 0.5 * (vt - vc);
+            st.refused = true;
+            st.ahead.push((vt.to_bits(), raw));
         }
     }
 }
