@@ -154,9 +154,15 @@ mod with_extended {
     /// (about 34,000 speeds, all of them nodes of one tracked sweep), with breakpoints at
     /// the indexes' critical speeds and at the least-damped switches, located by
     /// bisection on three-speed sweeps (independent of the root finders of `indexes`).
-    fn fine_rule(ss: &StateSpace) -> ([f64; 4], [f64; 4]) {
+    pub(super) fn fine_rule(ss: &StateSpace) -> ([f64; 4], [f64; 4]) {
+        fine_rule_with(ss, &[])
+    }
+
+    /// [`fine_rule`] with the `extra` breakpoints too.
+    pub(super) fn fine_rule_with(ss: &StateSpace, extra: &[f64]) -> ([f64; 4], [f64; 4]) {
         let ix = indexes(ss, &IndexOptions::default()).unwrap();
         let mut bps: Vec<f64> = vec![0.0, 25.0];
+        bps.extend_from_slice(extra);
         bps.extend(ix.critical.iter().map(|e| e.speed));
         // Least-damped switches: scan a 0.05 m/s grid, then bisect.
         let scan: Vec<f64> = (0..=500).map(|k| 0.05 * k as f64).collect();
@@ -223,7 +229,7 @@ mod with_extended {
     }
 
     /// Area `k` within 1e-8 (relative) of the fine composite rule's.
-    fn assert_area_close(got: &[f64], reference: &[f64], k: usize) {
+    pub(super) fn assert_area_close(got: &[f64], reference: &[f64], k: usize) {
         assert!(
             (got[k] - reference[k]).abs() <= 1e-8 * reference[k].abs(),
             "area {k}: {} vs fine rule {} (rel {:.2e})",
@@ -258,6 +264,127 @@ mod with_extended {
         for k in 0..4 {
             assert_area_close(&got, &reference, k);
         }
+    }
+}
+
+/// Breakpoints that lie between two neighbouring skeleton nodes with another one of the
+/// same kind (so both nodes look alike), found on the first quadrature panels.
+mod missed_breakpoints {
+    use super::support::{factor_levels, factorial_run, reference_bicycle};
+    use bikecore::critical::Crossing;
+    use bikecore::indexes::{indexes, IndexOptions};
+    use bikecore::modes::{sweep, Label, ModeOptions};
+    use bikecore::Bicycle;
+
+    /// Pista_rider factorial run 58: the wobble destabilises near 8.85 m/s and
+    /// stabilises near 9.92 m/s, both inside the skeleton interval [8.75, 10] m/s where
+    /// it is stable at both ends. Both are critical speeds of the indexes, each a zero of
+    /// the wobble's real part in an independent sweep (every speed a node), with the
+    /// wobble unstable between them.
+    #[test]
+    fn a_pair_of_wobble_critical_speeds_in_one_skeleton_interval() {
+        let ss = factorial_run(&reference_bicycle("pista_rider"), &factor_levels(), 58);
+        let ix = indexes(&ss, &IndexOptions::default()).unwrap();
+        let wobble: Vec<_> = ix
+            .critical
+            .iter()
+            .filter(|e| e.label == Label::Wobble)
+            .collect();
+        assert_eq!(wobble.len(), 2, "{:?}", ix.critical);
+        assert_eq!(wobble[0].crossing, Crossing::Destabilises);
+        assert_eq!(wobble[1].crossing, Crossing::Stabilises);
+        let (v0, v1) = (wobble[0].speed, wobble[1].speed);
+        assert!(8.75 < v0 && v0 < v1 && v1 < 10.0, "{v0} {v1}");
+        assert_eq!(ix.wobble_unstable, Some(true));
+        let speeds = [8.75, v0, 0.5 * (v0 + v1), v1, 10.0];
+        let s = sweep(&ss, &speeds, &ModeOptions::default()).unwrap();
+        let m = s
+            .modes
+            .iter()
+            .position(|m| m.label == Label::Wobble)
+            .unwrap();
+        let g: Vec<f64> = s
+            .eigenvalues
+            .iter()
+            .map(|e| {
+                s.modes[m]
+                    .curves
+                    .iter()
+                    .map(|&c| e[c].re)
+                    .fold(f64::NEG_INFINITY, f64::max)
+            })
+            .collect();
+        eprintln!("wobble g at {speeds:?}: {g:?}");
+        assert!(g[0] < -1e-3 && g[4] < -1e-3 && g[2] > 1e-3, "{g:?}");
+        assert!(g[1].abs() < 1e-10 && g[3].abs() < 1e-10, "{g:?}");
+    }
+
+    /// Benchmark factorial run 504: the least-damped mode of the self-stable range
+    /// changes from weave to capsize near 15.05 m/s and back near 16.16 m/s, both between
+    /// the skeleton nodes 15 and 16.25 m/s. With the two switches as breakpoints the run
+    /// takes a few hundred solves (1,069 before, when the kinks were left to the
+    /// subdivision), and its areas still agree with the fine composite rule (whose own
+    /// switches come from a 0.05 m/s scan).
+    #[test]
+    fn a_pair_of_least_damped_switches_in_one_skeleton_interval() {
+        let ss = factorial_run(&Bicycle::benchmark(), &factor_levels(), 504);
+        let ix = indexes(&ss, &IndexOptions::default()).unwrap();
+        let cuts: Vec<f64> = ix
+            .piece_solves
+            .iter()
+            .map(|p| p.0)
+            .filter(|&v| v > 15.0 && v < 16.25)
+            .collect();
+        assert_eq!(cuts.len(), 2, "{:?}", ix.piece_solves);
+        assert!(ix.solves < 500, "{} solves", ix.solves);
+        let (got, reference) = super::with_extended::fine_rule(&ss);
+        for k in 0..4 {
+            super::with_extended::assert_area_close(&got, &reference, k);
+        }
+    }
+
+    /// Pista_rider factorial run 366: above the weave's split into two real roots
+    /// (23.65 m/s) the capsize root forms a pair with the weave's lower real root and
+    /// splits again, all between the skeleton nodes 23.75 and 25 m/s. The coalescences
+    /// are breakpoints (not critical speeds: the pair is not the capsize mode's own), and
+    /// the run takes a few hundred solves (1,001 before). The fine composite rule agrees
+    /// once it has the same cuts above 23.6 m/s (without them its 0.01 m/s panels across
+    /// the square-root singularities leave the capsize area 1.9e-7 off); so does the
+    /// rtol-1e-12 run of the code before (`solves_probe compare`).
+    #[test]
+    fn a_coalescence_with_another_mode_in_one_skeleton_interval() {
+        let ss = factorial_run(&reference_bicycle("pista_rider"), &factor_levels(), 366);
+        let ix = indexes(&ss, &IndexOptions::default()).unwrap();
+        let cuts: Vec<f64> = ix
+            .piece_solves
+            .iter()
+            .map(|p| p.0)
+            .filter(|&v| v > 23.6)
+            .collect();
+        assert!(
+            cuts.iter().filter(|&&v| v > 23.75 && v < 25.0).count() >= 2,
+            "{cuts:?}"
+        );
+        assert!(
+            !ix.critical.iter().any(|e| e.label == Label::Capsize),
+            "{:?}",
+            ix.critical
+        );
+        assert!(ix.solves < 600, "{} solves", ix.solves);
+        let (got, reference) = super::with_extended::fine_rule_with(&ss, &cuts);
+        for k in 1..4 {
+            super::with_extended::assert_area_close(&got, &reference, k);
+        }
+        // The weave area ends at the weave's split (23.65 m/s), a square-root end that the
+        // fine rule's plain 0.01 m/s panels resolve to about 1e-8 only (9.9e-9 here; the
+        // rtol-1e-12 run agrees with the indexes to 5e-15).
+        let rel = (got[0] - reference[0]).abs() / reference[0];
+        assert!(
+            rel < 3e-8,
+            "weave area {} vs fine rule {} ({rel:.2e})",
+            got[0],
+            reference[0]
+        );
     }
 }
 

@@ -3,7 +3,7 @@
 //! least-damped of them changes (zeros of `g_a - g_b` by Brent's method), and graded cuts
 //! around each avoided crossing of a real root (see the [module documentation](super)).
 
-use super::gk15::Piece;
+use super::gk15::{Piece, Segment};
 use crate::brent::brent;
 use crate::critical::Crossing;
 use crate::error::Result;
@@ -153,25 +153,189 @@ pub(super) fn graded_pieces(
         }
         cuts.sort_by(f64::total_cmp);
         cuts.dedup();
-        let mut xs = vec![p.a];
-        xs.extend(cuts);
-        xs.push(p.b);
-        let n = xs.len() - 1;
-        for (k, e) in xs.windows(2).enumerate() {
-            let sing = match (k, p.sing) {
-                (0, 1) => 1,
-                (k, 2) if k == n - 1 => 2,
-                _ => 0,
-            };
-            graded_pieces.push(Piece {
-                a: e[0],
-                b: e[1],
-                sing,
-            });
+        let cuts: Vec<(f64, bool)> = cuts.into_iter().map(|x| (x, false)).collect();
+        for q in split(p, &cuts) {
+            graded_pieces.push(q);
             parent.push(kp);
         }
     }
     Ok((graded_pieces, parent))
+}
+
+/// Cuts inside one piece: `(speed, singular)`, sorted (`true` at a coalescence).
+pub(super) type Cuts = Vec<(f64, bool)>;
+
+/// Breakpoints inside the pieces that the skeleton's probes missed, found from the first
+/// quadrature panel of each piece flagged in `check` (two events between neighbouring
+/// skeleton nodes, so both nodes look alike):
+///
+/// - least-damped switches: the lead changes between two neighbouring Kronrod nodes with
+///   every mode stable ([`Segment::lead_changes`]), located by [`switches`] (Brent);
+/// - coalescences of a curve of a mode of interest with another curve (a pair that
+///   forms and splits again): a curve turns complex or real between two neighbouring
+///   nodes ([`Segment::complex_changes`]), located by [`coalescence`]; marked `true`
+///   (a square-root singularity of the real side), and a critical speed of the mode
+///   when the other curve is its own;
+/// - changes of stability: `g_m` changes sign between two neighbouring nodes
+///   ([`Segment::sign_changes`]), located by Brent to [`ROOT_TOL`]; a critical speed.
+///
+/// Returns, per piece, the sorted cuts strictly inside it (empty where none), and the
+/// critical speeds found.
+pub(super) fn missed_breakpoints(
+    a: &mut Analysis<'_>,
+    interest: &[Option<usize>; 3],
+    pieces: &[Piece],
+    first: &[(Segment, usize)],
+    check: &[bool],
+) -> Result<(Vec<Cuts>, Vec<ModeEvent>)> {
+    let mut out = Vec::with_capacity(pieces.len());
+    let mut events = vec![];
+    for ((p, (s, _)), &c) in pieces.iter().zip(first).zip(check) {
+        let mut cuts: Vec<(f64, bool)> = vec![];
+        if c {
+            for (v0, g0, v1, g1, m) in s.sign_changes(p, interest) {
+                let r = brent(
+                    |x| {
+                        let vv = a.eval(x)?;
+                        Ok(a.mode_real(m, &vv))
+                    },
+                    v0,
+                    v1,
+                    g0,
+                    g1,
+                    ROOT_TOL,
+                )?;
+                let at = a.eval(r)?;
+                let crossing = if g1 < 0.0 {
+                    Crossing::Stabilises
+                } else {
+                    Crossing::Destabilises
+                };
+                events.push(event(a, m, r, crossing, a.mode_value(m, &at)));
+                cuts.push((r, false));
+            }
+            let mut found = vec![];
+            for (v0, m0, v1, m1) in s.lead_changes(p) {
+                switches(a, interest, v0, m0, v1, m1, 8, &mut found)?;
+            }
+            cuts.extend(found.into_iter().map(|x| (x, false)));
+            for (v0, v1, m) in s.complex_changes(p, interest) {
+                if let Some((x, own, to_complex)) = coalescence(a, m, v0, v1)? {
+                    cuts.push((x, true));
+                    if own {
+                        let at = a.eval(x)?;
+                        let crossing = if to_complex {
+                            Crossing::RealToComplex
+                        } else {
+                            Crossing::ComplexToReal
+                        };
+                        let z = C::new(a.mode_value(m, &at).re, 0.0);
+                        events.push(event(a, m, x, crossing, z));
+                    }
+                }
+            }
+        }
+        // Far enough inside that both parts keep a width (the merge distance of the
+        // breakpoints), and merged like them.
+        let gap = |x: f64| 1e-14 * (1.0 + x.abs());
+        cuts.retain(|&(x, _)| x - p.a > gap(x) && p.b - x > gap(x));
+        cuts.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let mut merged: Vec<(f64, bool)> = vec![];
+        for (x, sing) in cuts {
+            match merged.last_mut() {
+                Some(last) if x - last.0 <= gap(x) => last.1 |= sing,
+                _ => merged.push((x, sing)),
+            }
+        }
+        out.push(merged);
+    }
+    Ok((out, events))
+}
+
+/// The critical speed `crossing` of mode `m` at `speed`, with its eigenvalue there.
+fn event(a: &Analysis<'_>, m: usize, speed: f64, crossing: Crossing, eigenvalue: C) -> ModeEvent {
+    ModeEvent {
+        mode: m,
+        name: a.modes[m].name.clone(),
+        label: a.modes[m].label,
+        speed,
+        crossing,
+        eigenvalue,
+    }
+}
+
+/// The coalescence in `(v0, v1)` of a curve of mode `m` with another curve: one side has
+/// a complex curve `i` of `m`, paired with the curve `j` nearest its conjugate, and the
+/// local discriminant `Re (lambda_i - lambda_j)^2` (positive where both are real,
+/// negative where they are a pair) changes sign; its zero by Brent to [`ROOT_TOL`], as
+/// for the critical speeds ([`crate::modes::critical_events`]). Returns the speed,
+/// whether the other curve is one of `m`'s own (a critical speed of `m`) and whether the
+/// pair forms (rather than splits) as the speed increases; None if the curves involved do
+/// not bracket a zero.
+fn coalescence(
+    a: &mut Analysis<'_>,
+    m: usize,
+    v0: f64,
+    v1: f64,
+) -> Result<Option<(f64, bool, bool)>> {
+    let (x0, x1) = (a.eval(v0)?, a.eval(v1)?);
+    let curves = a.modes[m].curves.clone();
+    let to_complex = curves.iter().any(|&i| x1[i].im != 0.0);
+    let side = if to_complex { &x1 } else { &x0 };
+    let Some(i) = curves.iter().copied().find(|&i| side[i].im != 0.0) else {
+        return Ok(None);
+    };
+    let Some(j) = (0..side.len()).filter(|&j| j != i).min_by(|&x, &y| {
+        (side[x] - side[i].conj())
+            .norm_sqr()
+            .total_cmp(&(side[y] - side[i].conj()).norm_sqr())
+    }) else {
+        return Ok(None);
+    };
+    let disc = |vv: &[C]| ((vv[i] - vv[j]) * (vv[i] - vv[j])).re;
+    let (fa, fb) = (disc(&x0), disc(&x1));
+    if fa * fb >= 0.0 || fa.is_nan() || fb.is_nan() {
+        return Ok(None);
+    }
+    let x = brent(|v| Ok(disc(&a.eval(v)?)), v0, v1, fa, fb, ROOT_TOL)?;
+    Ok(Some((x, curves.contains(&j), to_complex)))
+}
+
+/// Piece `p` cut at the sorted `cuts` strictly inside it, `true` marking a coalescence
+/// (the parts on both sides get the substitution at that end); a singular end of `p`
+/// stays with the part that holds it, and a part singular at both ends is halved (as in
+/// [`switch_pieces`]).
+pub(super) fn split(p: &Piece, cuts: &[(f64, bool)]) -> Vec<Piece> {
+    let mut ends = vec![(p.a, p.sing == 1)];
+    ends.extend_from_slice(cuts);
+    ends.push((p.b, p.sing == 2));
+    let mut out = vec![];
+    for e in ends.windows(2) {
+        let ((x0, s0), (x1, s1)) = (e[0], e[1]);
+        if s0 && s1 {
+            let xm = 0.5 * (x0 + x1);
+            out.push(Piece {
+                a: x0,
+                b: xm,
+                sing: 1,
+            });
+            out.push(Piece {
+                a: xm,
+                b: x1,
+                sing: 2,
+            });
+        } else {
+            let sing = if s0 {
+                1
+            } else if s1 {
+                2
+            } else {
+                0
+            };
+            out.push(Piece { a: x0, b: x1, sing });
+        }
+    }
+    out
 }
 
 /// The largest real part among the modes of interest and its mode.

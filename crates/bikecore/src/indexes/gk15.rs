@@ -117,6 +117,21 @@ pub(super) struct Segment {
     kg: [f64; NI],
     /// `max_m g_m` at the panel's centre node.
     centre: f64,
+    /// What the speed-ordered Kronrod nodes show of the modes ([`Node`]).
+    nodes: [Node; 15],
+}
+
+/// The modes of interest at one quadrature node: the least-damped one, whether all are
+/// stable (`max_m g_m < 0`), and, per mode of interest (weave, capsize, wobble), its
+/// real part `g_m` and whether one of its curves is complex; the largest eigenvalue
+/// modulus (the scale of the dead band of [`Segment::sign_changes`]).
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct Node {
+    lead: Option<usize>,
+    stable: bool,
+    g: [f64; 3],
+    complex: [bool; 3],
+    scale: f64,
 }
 
 /// The integrands (times `dv/du`) at the 15 Kronrod nodes of a panel.
@@ -144,11 +159,13 @@ impl Integrand {
         }
     }
 
-    /// The integrands and `max_m g_m` at `v` (one evaluation of `a`).
-    pub(super) fn at(&mut self, a: &mut Analysis<'_>, v: f64) -> Result<([f64; NI], f64)> {
+    /// The integrands, `max_m g_m` and what the node shows of the modes ([`Node`]) at
+    /// `v` (one evaluation of `a`).
+    pub(super) fn at(&mut self, a: &mut Analysis<'_>, v: f64) -> Result<([f64; NI], f64, Node)> {
         let vals = a.eval(v)?;
         let mut out = [0.0; NI];
         let mut gmax = f64::NEG_INFINITY;
+        let mut node = Node::default();
         for (k, m) in self.interest.iter().enumerate() {
             if let Some(m) = *m {
                 let g = a.mode_real(m, &vals);
@@ -156,15 +173,21 @@ impl Integrand {
                     self.max_g[k] = self.max_g[k].max(g);
                 }
                 out[k] = (-g).max(0.0);
-                gmax = gmax.max(g);
+                if g > gmax {
+                    (gmax, node.lead) = (g, Some(m));
+                }
+                node.g[k] = g;
+                node.complex[k] = a.modes[m].curves.iter().any(|&i| vals[i].im != 0.0);
             }
         }
+        node.scale = vals.iter().fold(1.0_f64, |s, z| s.max(z.norm_sqr().sqrt()));
         out[3] = if gmax.is_finite() {
             (-gmax).max(0.0)
         } else {
             0.0
         };
-        Ok((out, gmax))
+        node.stable = gmax < 0.0;
+        Ok((out, gmax, node))
     }
 }
 
@@ -190,9 +213,11 @@ fn gk15(f: &mut Integrand, a: &mut Analysis<'_>, p: &Piece, u0: f64, u1: f64) ->
     };
     a.prefetch(&(0..15).map(|k| node(k).0).collect::<Vec<f64>>());
     let mut centre = 0.0;
+    let mut nodes = [Node::default(); 15];
     for k in 0..15 {
         let (v, dv) = node(k);
-        let (y, gmax) = f.at(a, v)?;
+        let (y, gmax, info) = f.at(a, v)?;
+        nodes[k] = info;
         if k == 7 {
             centre = gmax;
         }
@@ -242,6 +267,7 @@ fn gk15(f: &mut Integrand, a: &mut Analysis<'_>, p: &Piece, u0: f64, u1: f64) ->
         refined: false,
         kg,
         centre,
+        nodes,
     })
 }
 
@@ -263,7 +289,7 @@ fn patterson(f: &mut Integrand, a: &mut Analysis<'_>, p: &Piece, s: &mut Segment
     let mut gv = [[0.0; NI]; 16];
     for (k, g) in gv.iter_mut().enumerate() {
         let (v, dv) = node(k);
-        let (y, _) = f.at(a, v)?;
+        let (y, _, _) = f.at(a, v)?;
         for i in 0..NI {
             g[i] = y[i] * dv;
         }
@@ -380,30 +406,128 @@ fn totals(segs: &[Segment]) -> ([f64; NI], [f64; NI]) {
     (i, e)
 }
 
-/// Globally adaptive GK15 over all `pieces`: one panel per piece, then the panel with
-/// the largest error relative to its component's tolerance `max(rtol |I_k| / SAFETY,
-/// atol)` is split at a quarter towards the half where that component bends [`SKEW`]
-/// times more; one that bends evenly is refined to 31 points ([`patterson`]) if it is
-/// still a GK15 panel, else split at the middle; until every component meets its
-/// tolerance or there are `max_segments` panels.
+/// The first GK15 panel of piece `p` (index `k`), with the solves it cost.
+pub(super) fn first_panel(
+    f: &mut Integrand,
+    a: &mut Analysis<'_>,
+    p: &Piece,
+    k: usize,
+) -> Result<(Segment, usize)> {
+    let s0 = a.solver.solves;
+    let seg = gk15(f, a, p, 0.0, 1.0)?;
+    Ok((Segment { piece: k, ..seg }, a.solver.solves - s0))
+}
+
+impl Segment {
+    /// The same panel as one of piece `k` (after the pieces were renumbered).
+    pub(super) fn of_piece(self, k: usize) -> Self {
+        Self { piece: k, ..self }
+    }
+
+    /// Speed of Kronrod node `k` (in speed order) of this panel of piece `p`.
+    fn node_speed(&self, p: &Piece, k: usize) -> f64 {
+        let x = match k {
+            0..=6 => -XGK[k],
+            7 => 0.0,
+            _ => XGK[14 - k],
+        };
+        p.map(0.5 * (self.u0 + self.u1) + 0.5 * (self.u1 - self.u0) * x)
+            .0
+    }
+
+    /// Where the least-damped mode of interest changes between two neighbouring nodes of
+    /// this panel of piece `p` while every mode is stable at both: `(v0, m0, v1, m1)`,
+    /// the lead `m0` at `v0` and `m1` at `v1`. Such a change is a kink of the
+    /// self-stability integrand that the skeleton's probes missed (two switches between
+    /// neighbouring skeleton nodes).
+    pub(super) fn lead_changes(&self, p: &Piece) -> Vec<(f64, usize, f64, usize)> {
+        let mut out = vec![];
+        for k in 0..14 {
+            let (n0, n1) = (self.nodes[k], self.nodes[k + 1]);
+            if let (Some(m0), Some(m1), true, true) = (n0.lead, n1.lead, n0.stable, n1.stable) {
+                if m0 != m1 {
+                    out.push((self.node_speed(p, k), m0, self.node_speed(p, k + 1), m1));
+                }
+            }
+        }
+        out
+    }
+
+    /// Where the real part `g_m` of a mode of `interest` changes sign between two
+    /// neighbouring nodes of this panel of piece `p`: `(v0, g0, v1, g1, m)`. Inside a
+    /// piece that is a pair of critical speeds that the skeleton missed (the mode
+    /// destabilises and stabilises again between neighbouring skeleton nodes). Values
+    /// within `1e-11` of the largest eigenvalue modulus of zero are skipped, as by
+    /// [`crate::modes::critical_events`].
+    pub(super) fn sign_changes(
+        &self,
+        p: &Piece,
+        interest: &[Option<usize>; 3],
+    ) -> Vec<(f64, f64, f64, f64, usize)> {
+        let mut out = vec![];
+        for (slot, m) in interest.iter().enumerate() {
+            let Some(m) = *m else { continue };
+            let mut last: Option<(f64, f64)> = None;
+            for k in 0..15 {
+                let n = self.nodes[k];
+                if n.g[slot].abs() <= 1e-11 * n.scale {
+                    continue;
+                }
+                let v = self.node_speed(p, k);
+                if let Some((vl, gl)) = last {
+                    if gl * n.g[slot] < 0.0 {
+                        out.push((vl, gl, v, n.g[slot], m));
+                    }
+                }
+                last = Some((v, n.g[slot]));
+            }
+        }
+        out
+    }
+
+    /// Where a curve of a mode of `interest` turns complex or real between two
+    /// neighbouring nodes of this panel of piece `p`: `(v0, v1, m)`. Inside a piece that
+    /// is a coalescence with a curve of another mode (the mode's own coalescences are
+    /// breakpoints already), a square-root singularity of `g_m` that the skeleton missed
+    /// (a pair that forms and splits again between neighbouring skeleton nodes).
+    pub(super) fn complex_changes(
+        &self,
+        p: &Piece,
+        interest: &[Option<usize>; 3],
+    ) -> Vec<(f64, f64, usize)> {
+        let mut out = vec![];
+        for k in 0..14 {
+            for (slot, m) in interest.iter().enumerate() {
+                if let Some(m) = *m {
+                    if self.nodes[k].complex[slot] != self.nodes[k + 1].complex[slot] {
+                        out.push((self.node_speed(p, k), self.node_speed(p, k + 1), m));
+                    }
+                }
+            }
+        }
+        out
+    }
+}
+
+/// Globally adaptive GK15 over all `pieces`, from their `first` panels (one per piece,
+/// in order, with their solves: [`first_panel`]): the panel with the largest error
+/// relative to its component's tolerance `max(rtol |I_k| / SAFETY, atol)` is split at a
+/// quarter towards the half where that component bends [`SKEW`] times more; one that
+/// bends evenly is refined to 31 points ([`patterson`]) if it is still a GK15 panel, else
+/// split at the middle; until every component meets its tolerance or there are
+/// `max_segments` panels.
 pub(super) fn integrate(
     f: &mut Integrand,
     a: &mut Analysis<'_>,
     pieces: &[Piece],
+    first: Vec<(Segment, usize)>,
     rtol: f64,
     atol: f64,
     max_segments: usize,
 ) -> Result<Quadrature> {
-    let mut piece_solves = vec![0; pieces.len()];
-    let mut centre = vec![0.0; pieces.len()];
-    let mut segs: Vec<Segment> = vec![];
-    for (k, p) in pieces.iter().enumerate() {
-        let s0 = a.solver.solves;
-        let seg = gk15(f, a, p, 0.0, 1.0)?;
-        piece_solves[k] += a.solver.solves - s0;
-        centre[k] = seg.centre;
-        segs.push(Segment { piece: k, ..seg });
-    }
+    let mut piece_solves: Vec<usize> = first.iter().map(|(_, n)| *n).collect();
+    let centre: Vec<f64> = first.iter().map(|(s, _)| s.centre).collect();
+    let mut segs: Vec<Segment> = first.into_iter().map(|(s, _)| s).collect();
     loop {
         let (i, e) = totals(&segs);
         let tol: Vec<f64> = (0..NI)

@@ -15,7 +15,12 @@
 //!
 //! The integrands are smooth between breakpoints: the ends, the critical speeds of the
 //! three modes, and the speeds where the least-damped of them changes (zeros of
-//! `g_a - g_b`, Brent again). Each piece is integrated by globally adaptive
+//! `g_a - g_b`, Brent again), each bracketed between neighbouring skeleton nodes. Two
+//! events between the same neighbouring skeleton nodes leave both nodes alike, so the
+//! nodes of each piece's first quadrature panel are screened too: a least-damped switch,
+//! a change of stability (a critical speed, added to the list) or a coalescence of a
+//! mode's curve with another curve between neighbouring Kronrod nodes is located the same
+//! way, the piece is cut there and its parts get first panels of their own. Each piece is integrated by globally adaptive
 //! Gauss-Kronrod (7, 15) with QUADPACK's error estimate, a panel refined in place to
 //! Patterson's 31-point extension (its 15 values reused, 16 nodes added); at a
 //! coalescence end the substitution `v = a + (b - a) u^2` (or its mirror) removes the
@@ -145,6 +150,74 @@ impl Phases {
         self.list.push((name, a.solver.solves - self.mark));
         self.mark = a.solver.solves;
     }
+
+    /// Move `n` solves counted in phase `from` to phase `to`.
+    fn shift(&mut self, from: &'static str, to: &'static str, n: usize) {
+        for (name, count) in self.list.iter_mut() {
+            if *name == from {
+                *count -= n;
+            } else if *name == to {
+                *count += n;
+            }
+        }
+    }
+}
+
+/// Most rounds of [`late_breakpoints`] (each looks at the pieces the previous one cut).
+const LATE_ROUNDS: usize = 4;
+
+/// Breakpoints that the skeleton missed (least-damped switches, coalescences with another
+/// curve, changes of stability), found on the `first` quadrature panels
+/// ([`breakpoints::missed_breakpoints`]): each piece holding one is cut there and gets
+/// new first panels (its old one is discarded, its solves counted with the first part),
+/// and the new pieces are looked at again. Each part of a cut piece is a piece of its own
+/// for the stability decision (a new `parent`, counted in `parents`): a cut at a change of
+/// stability separates a stable part from an unstable one. A kink or a square-root
+/// singularity inside a panel would otherwise be resolved by subdivision alone (hundreds
+/// of solves, and an error estimate that does not hold there). Returns the solves spent
+/// locating them (Brent), which belong to the `switches` phase, and the critical speeds
+/// found.
+fn late_breakpoints(
+    f: &mut Integrand,
+    a: &mut Analysis<'_>,
+    interest: &[Option<usize>; 3],
+    pieces: &mut Vec<Piece>,
+    parent: &mut Vec<usize>,
+    parents: &mut usize,
+    first: &mut Vec<(gk15::Segment, usize)>,
+) -> Result<(usize, Vec<ModeEvent>)> {
+    let mut check = vec![true; pieces.len()];
+    let mut located = 0;
+    let mut events = vec![];
+    for _ in 0..LATE_ROUNDS {
+        let s0 = a.solver.solves;
+        let (cuts, found) = breakpoints::missed_breakpoints(a, interest, pieces, first, &check)?;
+        located += a.solver.solves - s0;
+        events.extend(found);
+        if cuts.iter().all(Vec::is_empty) {
+            break;
+        }
+        let (mut np, mut npar, mut nfirst, mut ncheck) = (vec![], vec![], vec![], vec![]);
+        for (k, (cut, (seg, solves))) in cuts.into_iter().zip(first.drain(..)).enumerate() {
+            if cut.is_empty() {
+                nfirst.push((seg.of_piece(np.len()), solves));
+                np.push(pieces[k]);
+                npar.push(parent[k]);
+                ncheck.push(false);
+                continue;
+            }
+            for (j, sub) in breakpoints::split(&pieces[k], &cut).into_iter().enumerate() {
+                let (s, n) = gk15::first_panel(f, a, &sub, np.len())?;
+                nfirst.push((s, n + if j == 0 { solves } else { 0 }));
+                np.push(sub);
+                npar.push(*parents);
+                *parents += 1;
+                ncheck.push(true);
+            }
+        }
+        (*pieces, *parent, *first, check) = (np, npar, nfirst, ncheck);
+    }
+    Ok((located, events))
 }
 
 /// Stability indexes of `ss` (see the module documentation), in phases: `skeleton`
@@ -182,13 +255,41 @@ pub fn indexes(ss: &StateSpace, opts: &IndexOptions) -> Result<Indexes> {
     let ends = breakpoints::breakpoints(&critical, &interest, lo, hi);
     let whole = breakpoints::switch_pieces(&mut a, &interest, &ends)?;
     // Graded pieces' solves are counted in the `switches` phase.
-    let (pieces, parent) = breakpoints::graded_pieces(&mut a, &interest, &whole)?;
+    let (mut pieces, mut parent) = breakpoints::graded_pieces(&mut a, &interest, &whole)?;
     phases.end("switches", &a);
     let mut f = Integrand::new(interest, lo, hi);
+    let mut first = Vec::with_capacity(pieces.len());
+    for (k, p) in pieces.iter().enumerate() {
+        first.push(gk15::first_panel(&mut f, &mut a, p, k)?);
+    }
+    let mut parents = whole.len();
+    let (late, found) = late_breakpoints(
+        &mut f,
+        &mut a,
+        &interest,
+        &mut pieces,
+        &mut parent,
+        &mut parents,
+        &mut first,
+    )?;
+    let mut critical = critical;
+    if !found.is_empty() {
+        critical.extend(found);
+        critical.sort_by(|x, y| x.speed.total_cmp(&y.speed).then(x.mode.cmp(&y.mode)));
+    }
     let atol = 1e-6 * opts.rtol * (hi - lo);
-    let quad = gk15::integrate(&mut f, &mut a, &pieces, opts.rtol, atol, opts.max_segments)?;
+    let quad = gk15::integrate(
+        &mut f,
+        &mut a,
+        &pieces,
+        first,
+        opts.rtol,
+        atol,
+        opts.max_segments,
+    )?;
     phases.end("quadrature", &a);
-    let intervals = stable_intervals(&whole, &pieces, &parent, &quad.centre);
+    phases.shift("quadrature", "switches", late);
+    let intervals = stable_intervals(parents, &pieces, &parent, &quad.centre);
     phases.end("stable", &a);
     let (total, errs) = quad.totals();
     let mut tolerance = 0.0_f64;
@@ -226,19 +327,19 @@ pub fn indexes(ss: &StateSpace, opts: &IndexOptions) -> Result<Indexes> {
     })
 }
 
-/// The self-stable intervals: the (graded) `pieces` whose parent piece of `whole` is
+/// The self-stable intervals: the (graded) `pieces` whose parent piece (one of `parents`) is
 /// stable, merged where they touch. A piece of `whole` holds no critical speed, so the sign
 /// of the least-damped real part `max_m g_m` at one speed inside decides it for all its
 /// graded pieces: the centre (in its own variable `u`, i.e. away from a coalescence end)
 /// of its widest graded piece, the centre node of that piece's first quadrature panel
 /// (`centre`), so the decision costs no solve (for an ungraded piece, its own centre).
 fn stable_intervals(
-    whole: &[Piece],
+    parents: usize,
     pieces: &[Piece],
     parent: &[usize],
     centre: &[f64],
 ) -> Vec<(f64, f64)> {
-    let mut widest: Vec<Option<usize>> = vec![None; whole.len()];
+    let mut widest: Vec<Option<usize>> = vec![None; parents];
     for (k, (p, &kp)) in pieces.iter().zip(parent).enumerate() {
         match widest[kp] {
             Some(j) if pieces[j].b - pieces[j].a >= p.b - p.a => {}
