@@ -17,8 +17,12 @@ pickling and transfer cost one chunk adds, assuming perfect parallel work), and 
 resident set size of this process and of each worker (``resource.getrusage``, Linux
 kilobytes): a worker holds one chunk's models and results at a time, so its peak is
 bounded by the chunk size, not by the grid. ``--serial-points`` lets the serial
-reference run on a prefix of the grid only (its throughput then extrapolates; the bit
-check covers that prefix).
+reference run on a prefix of the grid only (its throughput then extrapolates). The whole
+grid is then also evaluated in this process with ``--reference-threads`` threads (results
+are bit-identical for any thread count: ``tests/test_grid.py``), and every dask result
+is checked against that whole reference. ``--prefix-workers K ...`` runs those cluster
+sizes on the serial prefix only (their throughput compared with the serial run on the same
+points), so that e.g. one worker need not take as long as the serial run over 10^5 points.
 
 The same call runs on a remote cluster: start ``dask scheduler`` and ``dask worker
 tcp://HOST:8786 --nthreads 1`` on the machines (same bikestab build), then pass
@@ -69,6 +73,10 @@ def main() -> None:
     p.add_argument("--chunk-size", type=int, default=2048)
     p.add_argument("--workers", type=int, nargs="+", default=[1, 2], help="LocalCluster sizes to run")
     p.add_argument("--serial-points", type=int, default=None, help="serial run on this prefix only")
+    p.add_argument("--reference-threads", type=int, default=2,
+                   help="threads of the in-process run over the whole grid when --serial-points cuts the serial run")
+    p.add_argument("--prefix-workers", type=int, nargs="*", default=[],
+                   help="cluster sizes that run on the serial prefix only")
     p.add_argument("--scheduler", default=None, help="address of a running cluster, e.g. tcp://host:8786")
     args = p.parse_args()
 
@@ -94,19 +102,35 @@ def main() -> None:
     n_serial = int(np.prod([len(v) for v in serial_axes.values()]))
     t0 = time.perf_counter()
     serial = grid(bike, serial_axes, **kw)
-    t_serial = (time.perf_counter() - t0) * n / n_serial
-    note = "" if n_serial == n else f" (extrapolated from {n_serial} points)"
+    t_serial_prefix = time.perf_counter() - t0
+    t_serial = t_serial_prefix * n / n_serial
+    note = "" if n_serial == n else f" (extrapolated from {n_serial} points: {t_serial_prefix:.2f} s)"
     print(f"serial, 1 thread: {t_serial:.2f} s{note}, {n / t_serial:.0f} points/s, "
           f"{1e3 * t_serial / n:.3f} ms per point; peak RSS {peak_mb():.0f} MB")  # fmt: skip
-
-    def run(client: distributed.Client, label: str, k: int) -> None:
+    reference = serial
+    if n_serial < n:
         t0 = time.perf_counter()
-        df = grid(bike, axes, client=client, **kw)
+        reference = grid(bike, axes, **{**kw, "threads": args.reference_threads})
+        dt = time.perf_counter() - t0
+        same = same_bits(reference.iloc[:n_serial], serial)
+        print(f"whole grid in this process, {args.reference_threads} threads: {dt:.2f} s, {n / dt:.0f} points/s; "
+              f"its first {n_serial} points bit-identical to the serial run: {same}; "
+              f"peak RSS {peak_mb():.0f} MB")  # fmt: skip
+        if not same:
+            raise SystemExit("the threaded reference differs from the serial run")
+
+    def run(client: distributed.Client, label: str, k: int, prefix: bool = False) -> None:
+        run_axes, n_run = (serial_axes, n_serial) if prefix else (axes, n)
+        t_base = t_serial_prefix if prefix else t_serial
+        chunks = -(-n_run // args.chunk_size)
+        t0 = time.perf_counter()
+        df = grid(bike, run_axes, client=client, **kw)
         dt = time.perf_counter() - t0
         rss = client.run(lambda: resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
-        same = same_bits(df.iloc[:n_serial], serial)
-        over = (dt * k - t_serial) / n_chunks
-        print(f"{label}: {dt:.2f} s, {n / dt:.0f} points/s, speed-up {t_serial / dt:.2f}x, "
+        same = same_bits(df, reference.iloc[:n_run])
+        over = (dt * k - t_base) / chunks
+        where = f" ({n_run} points, {chunks} chunks)" if prefix else ""
+        print(f"{label}{where}: {dt:.2f} s, {n_run / dt:.0f} points/s, speed-up {t_base / dt:.2f}x, "
               f"overhead per chunk {1e3 * over:.1f} ms; worker peak RSS "
               f"{', '.join(f'{v:.0f}' for v in rss.values())} MB; bit-identical to serial: {same}")  # fmt: skip
         if not same:
@@ -120,7 +144,7 @@ def main() -> None:
     for k in args.workers:
         with distributed.LocalCluster(n_workers=k, threads_per_worker=1, processes=True, dashboard_address=None) as cl:
             with distributed.Client(cl) as client:
-                run(client, f"LocalCluster, {k} worker{'s' if k > 1 else ''}", k)
+                run(client, f"LocalCluster, {k} worker{'s' if k > 1 else ''}", k, prefix=k in args.prefix_workers)
     print(f"this process: peak RSS {peak_mb():.0f} MB")
 
 

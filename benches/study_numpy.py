@@ -154,11 +154,26 @@ class Bike:
         self.arrays = _parameter_arrays(load_bike(name), runs, MODEL)
         self.n_runs = len(runs)
         self.idx = subset(self.n_runs, n)
-        self.sub = {k: (None if a is None else a[self.idx]) for k, a in self.arrays.items()}
+        ar = self.arrays
+
+        def per_run(a: Any) -> bool:
+            return isinstance(a, np.ndarray) and a.ndim >= 1 and a.shape[0] == self.n_runs
+
+        # Per-run arrays are subset; the tyre lags (one pair for all runs) and the
+        # one-row aero / rider arrays (or None) apply to every run as they are.
+        self.sub = {k: (a[self.idx] if per_run(a) else a) for k, a in ar.items()}
+
+        def row(a: np.ndarray | None, i: int) -> np.ndarray | None:
+            return None if a is None else a[i if per_run(a) else 0]
+
+        front_lag, rear_lag = ar["lags"]
         self.spaces = [
-            _core.ExtendedModel(*(None if a is None else a[i] for a in self.arrays.values())).state_space()
+            _core.ExtendedModel(
+                ar["bikes"][i], ar["front"][i], ar["rear"][i], row(ar["compliance"], i), float(ar["c_delta"][i]),
+                front_lag, rear_lag, row(ar["aero"], i), row(ar["rider"], i),
+            ).state_space()
             for i in self.idx
-        ]
+        ]  # fmt: skip
 
     def bikestab(self, threads: int | None, every: bool = False) -> dict[str, np.ndarray]:
         """All indexes of the subset (or of every run) by bikestab."""
