@@ -7,7 +7,7 @@ use super::gk15::{Piece, Segment};
 use crate::brent::brent;
 use crate::critical::Crossing;
 use crate::error::Result;
-use crate::modes::{Analysis, ModeEvent, ROOT_TOL};
+use crate::modes::{stability_change, Analysis, ModeEvent, ROOT_TOL};
 use num_complex::Complex64 as C;
 
 /// The breakpoints of `[lo, hi]`: its ends and the critical speeds of the modes of
@@ -96,34 +96,7 @@ pub(super) fn switch_pieces(
         let mut ends = vec![(pa, sa)];
         ends.extend(cuts.iter().map(|&c| (c, false)));
         ends.push((pb, sb));
-        for e in ends.windows(2) {
-            let ((x0, s0), (x1, s1)) = (e[0], e[1]);
-            if x1 <= x0 {
-                continue;
-            }
-            if s0 && s1 {
-                let xm = 0.5 * (x0 + x1);
-                pieces.push(Piece {
-                    a: x0,
-                    b: xm,
-                    sing: 1,
-                });
-                pieces.push(Piece {
-                    a: xm,
-                    b: x1,
-                    sing: 2,
-                });
-            } else {
-                let sing = if s0 {
-                    1
-                } else if s1 {
-                    2
-                } else {
-                    0
-                };
-                pieces.push(Piece { a: x0, b: x1, sing });
-            }
-        }
+        pieces.extend(pieces_between(&ends));
     }
     Ok(pieces)
 }
@@ -194,25 +167,9 @@ pub(super) fn missed_breakpoints(
         let mut cuts: Vec<(f64, bool)> = vec![];
         if c {
             for (v0, g0, v1, g1, m) in s.sign_changes(p, interest) {
-                let r = brent(
-                    |x| {
-                        let vv = a.eval(x)?;
-                        Ok(a.mode_real(m, &vv))
-                    },
-                    v0,
-                    v1,
-                    g0,
-                    g1,
-                    ROOT_TOL,
-                )?;
-                let at = a.eval(r)?;
-                let crossing = if g1 < 0.0 {
-                    Crossing::Stabilises
-                } else {
-                    Crossing::Destabilises
-                };
-                events.push(event(a, m, r, crossing, a.mode_value(m, &at)));
-                cuts.push((r, false));
+                let e = stability_change(a, m, (v0, g0), (v1, g1))?;
+                cuts.push((e.speed, false));
+                events.push(e);
             }
             let mut found = vec![];
             for (v0, m0, v1, m1) in s.lead_changes(p) {
@@ -230,7 +187,7 @@ pub(super) fn missed_breakpoints(
                             Crossing::ComplexToReal
                         };
                         let z = C::new(a.mode_value(m, &at).re, 0.0);
-                        events.push(event(a, m, x, crossing, z));
+                        events.push(ModeEvent::of(a, m, x, crossing, z));
                     }
                 }
             }
@@ -250,18 +207,6 @@ pub(super) fn missed_breakpoints(
         out.push(merged);
     }
     Ok((out, events))
-}
-
-/// The critical speed `crossing` of mode `m` at `speed`, with its eigenvalue there.
-fn event(a: &Analysis<'_>, m: usize, speed: f64, crossing: Crossing, eigenvalue: C) -> ModeEvent {
-    ModeEvent {
-        mode: m,
-        name: a.modes[m].name.clone(),
-        label: a.modes[m].label,
-        speed,
-        crossing,
-        eigenvalue,
-    }
 }
 
 /// The coalescence in `(v0, v1)` of a curve of mode `m` with another curve: one side has
@@ -309,9 +254,19 @@ pub(super) fn split(p: &Piece, cuts: &[(f64, bool)]) -> Vec<Piece> {
     let mut ends = vec![(p.a, p.sing == 1)];
     ends.extend_from_slice(cuts);
     ends.push((p.b, p.sing == 2));
+    pieces_between(&ends)
+}
+
+/// The pieces between consecutive `ends` (`true`: a coalescence, where the substitution
+/// goes), skipping empty ones; a piece singular at both ends is halved, so that each half
+/// has its singularity at one end.
+fn pieces_between(ends: &[(f64, bool)]) -> Vec<Piece> {
     let mut out = vec![];
     for e in ends.windows(2) {
         let ((x0, s0), (x1, s1)) = (e[0], e[1]);
+        if x1 <= x0 {
+            continue;
+        }
         if s0 && s1 {
             let xm = 0.5 * (x0 + x1);
             out.push(Piece {

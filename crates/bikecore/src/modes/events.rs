@@ -31,7 +31,13 @@ pub struct ModeEvent {
 
 impl ModeEvent {
     /// The event `crossing` of mode `m` of `a` at `speed`, with its eigenvalue there.
-    fn of(a: &Analysis<'_>, m: usize, speed: f64, crossing: Crossing, eigenvalue: C) -> Self {
+    pub(crate) fn of(
+        a: &Analysis<'_>,
+        m: usize,
+        speed: f64,
+        crossing: Crossing,
+        eigenvalue: C,
+    ) -> Self {
         Self {
             mode: m,
             name: a.modes[m].name.clone(),
@@ -61,6 +67,34 @@ fn pair_curves(a: &Analysis<'_>, m: usize, vals: &[C]) -> Option<(usize, usize)>
         }
     }
     None
+}
+
+/// The change of stability of mode `m` between `(x0, g0)` and `(x1, g1)` (its real part
+/// `g_m` at two speeds, of opposite signs): the zero of `g_m` by Brent to [`ROOT_TOL`].
+pub(crate) fn stability_change(
+    a: &mut Analysis<'_>,
+    m: usize,
+    (x0, g0): (f64, f64),
+    (x1, g1): (f64, f64),
+) -> Result<ModeEvent> {
+    let v0 = brent(
+        |x| {
+            let vv = a.eval(x)?;
+            Ok(a.mode_real(m, &vv))
+        },
+        x0,
+        x1,
+        g0,
+        g1,
+        ROOT_TOL,
+    )?;
+    let at = a.eval(v0)?;
+    let crossing = if g1 < 0.0 {
+        Crossing::Stabilises
+    } else {
+        Crossing::Destabilises
+    };
+    Ok(ModeEvent::of(a, m, v0, crossing, a.mode_value(m, &at)))
 }
 
 /// Every critical speed of every mode in `[lo, hi]`, sorted by speed.
@@ -117,24 +151,7 @@ pub fn critical_events(a: &mut Analysis<'_>, lo: f64, hi: f64) -> Result<Vec<Mod
             }
             if let Some((vl, gl)) = last {
                 if gl * g < 0.0 {
-                    let v0 = brent(
-                        |x| {
-                            let vv = a.eval(x)?;
-                            Ok(a.mode_real(m, &vv))
-                        },
-                        vl,
-                        *v,
-                        gl,
-                        g,
-                        ROOT_TOL,
-                    )?;
-                    let at = a.eval(v0)?;
-                    let crossing = if g < 0.0 {
-                        Crossing::Stabilises
-                    } else {
-                        Crossing::Destabilises
-                    };
-                    out.push(ModeEvent::of(a, m, v0, crossing, a.mode_value(m, &at)));
+                    out.push(stability_change(a, m, (vl, gl), (*v, g))?);
                 }
             }
             last = Some((*v, g));

@@ -97,6 +97,7 @@ mod sweep;
 
 pub use analysis::Analysis;
 pub use assign::hungarian;
+pub(crate) use events::stability_change;
 pub(crate) use events::ROOT_TOL;
 pub use events::{critical_events, ModeEvent};
 pub use label::Mode;
