@@ -279,7 +279,9 @@ class Sweep:
     ``|Im| / (2 pi)`` [Hz].
     ``critical_speeds[name]`` lists ``(speed, 'stabilises' | 'destabilises')`` between the
     smallest and largest speed, ``coalescences[name]`` ``(speed, 'real_to_complex' |
-    'complex_to_real')``, each refined to about 1e-12 m/s.
+    'complex_to_real')``, each refined to about 1e-12 m/s. Two events of a mode between two
+    neighbouring nodes of the tracking (1.25 m/s apart), e.g. a mode that destabilises and
+    stabilises again, are reported when the given speeds show them (a speed between them).
 
     Attributes
     ----------

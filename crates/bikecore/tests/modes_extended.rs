@@ -319,6 +319,41 @@ mod missed_breakpoints {
         assert!(g[1].abs() < 1e-10 && g[3].abs() < 1e-10, "{g:?}");
     }
 
+    /// The same run's sweep over 0-25 m/s at 0.1 m/s: its speeds show the wobble pair that
+    /// the skeleton's nodes do not, and the sweep reports the same two critical speeds as
+    /// the indexes (to Brent's tolerance); a sweep over speeds that miss the pair (8.5 and
+    /// 10.5 m/s only around it) reports none.
+    #[test]
+    fn a_sweep_reports_the_pair_its_speeds_show() {
+        let ss = factorial_run(&reference_bicycle("pista_rider"), &factor_levels(), 58);
+        let ix = indexes(&ss, &IndexOptions::default()).unwrap();
+        let want: Vec<f64> = ix
+            .critical
+            .iter()
+            .filter(|e| e.label == Label::Wobble)
+            .map(|e| e.speed)
+            .collect();
+        let fine: Vec<f64> = (0..=250).map(|k| 0.1 * k as f64).collect();
+        let s = sweep(&ss, &fine, &ModeOptions::default()).unwrap();
+        let got: Vec<_> = s
+            .critical
+            .iter()
+            .filter(|e| e.label == Label::Wobble)
+            .collect();
+        assert_eq!(got.len(), 2, "{:?}", s.critical);
+        assert_eq!(got[0].crossing, Crossing::Destabilises);
+        assert_eq!(got[1].crossing, Crossing::Stabilises);
+        for (e, w) in got.iter().zip(&want) {
+            assert!((e.speed - w).abs() < 1e-10, "{} vs {w}", e.speed);
+        }
+        let coarse = sweep(&ss, &[0.0, 8.5, 10.5, 25.0], &ModeOptions::default()).unwrap();
+        assert!(
+            !coarse.critical.iter().any(|e| e.label == Label::Wobble),
+            "{:?}",
+            coarse.critical
+        );
+    }
+
     /// Benchmark factorial run 504: the least-damped mode of the self-stable range
     /// changes from weave to capsize near 15.05 m/s and back near 16.16 m/s, both between
     /// the skeleton nodes 15 and 16.25 m/s. With the two switches as breakpoints the run

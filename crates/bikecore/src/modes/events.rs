@@ -160,3 +160,91 @@ pub fn critical_events(a: &mut Analysis<'_>, lo: f64, hi: f64) -> Result<Vec<Mod
     out.sort_by(|x, y| x.speed.total_cmp(&y.speed).then(x.mode.cmp(&y.mode)));
     Ok(out)
 }
+
+/// Critical speeds that [`critical_events`] cannot see, found at speeds already evaluated
+/// (`seen`: speed and curve-ordered values, e.g. a sweep's): where a mode's real part or
+/// root structure is the same at two neighbouring skeleton nodes (or `lo`, `hi`) but
+/// changes at the speeds between them, an even number of events lies there (e.g. a mode
+/// that destabilises and stabilises again within one base step). Each change between two
+/// neighbouring speeds is located as in [`critical_events`] (Brent on the real part, or
+/// on the local discriminant of the mode's pair). Intervals whose ends differ are left to
+/// [`critical_events`], so its events are never found twice.
+pub fn critical_events_seen(
+    a: &mut Analysis<'_>,
+    lo: f64,
+    hi: f64,
+    seen: &[(f64, Vec<C>)],
+) -> Result<Vec<ModeEvent>> {
+    let mut pts: Vec<(f64, Vec<C>)> = seen
+        .iter()
+        .filter(|(v, _)| *v >= lo && *v <= hi)
+        .cloned()
+        .collect();
+    let ends: Vec<f64> = a
+        .track
+        .speeds
+        .iter()
+        .copied()
+        .filter(|&v| v > lo && v < hi)
+        .collect();
+    for v in ends {
+        pts.push((v, a.eval(v)?));
+    }
+    pts.sort_by(|x, y| x.0.total_cmp(&y.0));
+    pts.dedup_by(|x, y| x.0 == y.0);
+    let node = |a: &Analysis<'_>, v: f64| v == lo || v == hi || a.track.speeds.contains(&v);
+    let mut out = vec![];
+    for m in 0..a.modes.len() {
+        let state = |a: &Analysis<'_>, vv: &[C]| {
+            let g = a.mode_real(m, vv);
+            let scale = vv.iter().fold(1.0_f64, |s, z| s.max(z.norm_sqr().sqrt()));
+            let sign = if g.abs() <= 1e-11 * scale {
+                0
+            } else if g > 0.0 {
+                1
+            } else {
+                -1
+            };
+            (sign, a.mode_is_complex(m, vv))
+        };
+        let mut k0 = 0;
+        while k0 + 1 < pts.len() {
+            let mut k1 = k0 + 1;
+            while k1 < pts.len() - 1 && !node(a, pts[k1].0) {
+                k1 += 1;
+            }
+            if k1 > k0 + 1 && state(a, &pts[k0].1) == state(a, &pts[k1].1) {
+                for k in k0..k1 {
+                    let ((v0, x0), (v1, x1)) = (&pts[k], &pts[k + 1]);
+                    let (s0, s1) = (state(a, x0), state(a, x1));
+                    if s0.1 != s1.1 {
+                        let side = if s1.1 { x1 } else { x0 };
+                        if let Some((i, j)) = pair_curves(a, m, side) {
+                            let disc = |vv: &[C]| ((vv[i] - vv[j]) * (vv[i] - vv[j])).re;
+                            let (fa, fb) = (disc(x0), disc(x1));
+                            if fa * fb < 0.0 {
+                                let (v0, v1) = (*v0, *v1);
+                                let r = brent(|v| Ok(disc(&a.eval(v)?)), v0, v1, fa, fb, ROOT_TOL)?;
+                                let at = a.eval(r)?;
+                                let crossing = if s1.1 {
+                                    Crossing::RealToComplex
+                                } else {
+                                    Crossing::ComplexToReal
+                                };
+                                let z = C::new(a.mode_value(m, &at).re, 0.0);
+                                out.push(ModeEvent::of(a, m, r, crossing, z));
+                            }
+                        }
+                    }
+                    if s0.0 * s1.0 < 0 {
+                        let (g0, g1) = (a.mode_real(m, x0), a.mode_real(m, x1));
+                        let (v0, v1) = (*v0, *v1);
+                        out.push(stability_change(a, m, (v0, g0), (v1, g1))?);
+                    }
+                }
+            }
+            k0 = k1;
+        }
+    }
+    Ok(out)
+}

@@ -99,7 +99,7 @@ pub use analysis::Analysis;
 pub use assign::hungarian;
 pub(crate) use events::stability_change;
 pub(crate) use events::ROOT_TOL;
-pub use events::{critical_events, ModeEvent};
+pub use events::{critical_events, critical_events_seen, ModeEvent};
 pub use label::Mode;
 pub use lu::{eigenvector, mac, normalise_max};
 pub use march::{march, Track};

@@ -2,7 +2,7 @@
 //! ([`frequency_response`]) of one model.
 
 use super::analysis::Analysis;
-use super::events::{critical_events, ModeEvent};
+use super::events::{critical_events, critical_events_seen, ModeEvent};
 use super::label::Mode;
 use super::lu::{lu_in_place, lu_solve};
 use super::ModeOptions;
@@ -29,7 +29,9 @@ pub struct Sweep {
 }
 
 /// Track and label `ss` at `speeds` (any order; repeated speeds allowed), with the
-/// critical speeds of every mode between the smallest and largest of them.
+/// critical speeds of every mode between the smallest and largest of them: those the
+/// skeleton brackets ([`critical_events`]) and those that only `speeds` show, a pair
+/// between two neighbouring skeleton nodes ([`critical_events_seen`]).
 pub fn sweep(ss: &StateSpace, speeds: &[f64], opts: &ModeOptions) -> Result<Sweep> {
     let mut a = Analysis::new(ss, speeds, opts)?;
     // Evaluated in increasing order of speed (a refinement depends on what was evaluated
@@ -43,7 +45,18 @@ pub fn sweep(ss: &StateSpace, speeds: &[f64], opts: &ModeOptions) -> Result<Swee
     let lo = speeds.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = speeds.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let critical = if lo < hi {
-        critical_events(&mut a, lo, hi)?
+        let mut events = critical_events(&mut a, lo, hi)?;
+        let seen: Vec<(f64, Vec<C>)> = speeds
+            .iter()
+            .copied()
+            .zip(eigenvalues.iter().cloned())
+            .collect();
+        let more = critical_events_seen(&mut a, lo, hi, &seen)?;
+        if !more.is_empty() {
+            events.extend(more);
+            events.sort_by(|x, y| x.speed.total_cmp(&y.speed).then(x.mode.cmp(&y.mode)));
+        }
+        events
     } else {
         vec![]
     };
