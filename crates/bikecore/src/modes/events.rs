@@ -162,7 +162,8 @@ pub fn critical_events(a: &mut Analysis<'_>, lo: f64, hi: f64) -> Result<Vec<Mod
 }
 
 /// Critical speeds that [`critical_events`] cannot see, found at speeds already evaluated
-/// (`seen`: speed and curve-ordered values, e.g. a sweep's): where a mode's real part or
+/// (`speeds` with their curve-ordered `values`, e.g. a sweep's; read in place, not
+/// copied): where a mode's real part or
 /// root structure is the same at two neighbouring skeleton nodes (or `lo`, `hi`) but
 /// changes at the speeds between them, an even number of events lies there (e.g. a mode
 /// that destabilises and stabilises again within one base step). Each change between two
@@ -173,26 +174,36 @@ pub fn critical_events_seen(
     a: &mut Analysis<'_>,
     lo: f64,
     hi: f64,
-    seen: &[(f64, Vec<C>)],
+    speeds: &[f64],
+    values: &[Vec<C>],
 ) -> Result<Vec<ModeEvent>> {
-    let mut pts: Vec<(f64, Vec<C>)> = seen
-        .iter()
-        .filter(|(v, _)| *v >= lo && *v <= hi)
-        .cloned()
-        .collect();
-    let ends: Vec<f64> = a
+    // The skeleton nodes inside (lo, hi), with their (tracked) values.
+    let inner: Vec<f64> = a
         .track
         .speeds
         .iter()
         .copied()
         .filter(|&v| v > lo && v < hi)
         .collect();
-    for v in ends {
-        pts.push((v, a.eval(v)?));
+    let mut skeleton = Vec::with_capacity(inner.len());
+    for &v in &inner {
+        skeleton.push((v, a.eval(v)?));
     }
-    pts.sort_by(|x, y| x.0.total_cmp(&y.0));
-    pts.dedup_by(|x, y| x.0 == y.0);
-    let node = |a: &Analysis<'_>, v: f64| v == lo || v == hi || a.track.speeds.contains(&v);
+    // Every point `(speed, values, is a node)` in speed order, one per speed (a node
+    // where the sweep has the same speed).
+    let mut pts: Vec<(f64, &[C], bool)> = speeds
+        .iter()
+        .zip(values)
+        .filter(|(v, _)| **v >= lo && **v <= hi)
+        .map(|(&v, x)| (v, &x[..], v == lo || v == hi))
+        .chain(skeleton.iter().map(|(v, x)| (*v, &x[..], true)))
+        .collect();
+    pts.sort_by(|x, y| x.0.total_cmp(&y.0).then(y.2.cmp(&x.2)));
+    pts.dedup_by(|later, first| {
+        let same = later.0 == first.0;
+        first.2 |= same && later.2;
+        same
+    });
     let mut out = vec![];
     for m in 0..a.modes.len() {
         let state = |a: &Analysis<'_>, vv: &[C]| {
@@ -210,12 +221,12 @@ pub fn critical_events_seen(
         let mut k0 = 0;
         while k0 + 1 < pts.len() {
             let mut k1 = k0 + 1;
-            while k1 < pts.len() - 1 && !node(a, pts[k1].0) {
+            while k1 < pts.len() - 1 && !pts[k1].2 {
                 k1 += 1;
             }
-            if k1 > k0 + 1 && state(a, &pts[k0].1) == state(a, &pts[k1].1) {
+            if k1 > k0 + 1 && state(a, pts[k0].1) == state(a, pts[k1].1) {
                 for k in k0..k1 {
-                    let ((v0, x0), (v1, x1)) = (&pts[k], &pts[k + 1]);
+                    let ((v0, x0, _), (v1, x1, _)) = (pts[k], pts[k + 1]);
                     let (s0, s1) = (state(a, x0), state(a, x1));
                     if s0.1 != s1.1 {
                         let side = if s1.1 { x1 } else { x0 };
@@ -223,7 +234,6 @@ pub fn critical_events_seen(
                             let disc = |vv: &[C]| ((vv[i] - vv[j]) * (vv[i] - vv[j])).re;
                             let (fa, fb) = (disc(x0), disc(x1));
                             if fa * fb < 0.0 {
-                                let (v0, v1) = (*v0, *v1);
                                 let r = brent(|v| Ok(disc(&a.eval(v)?)), v0, v1, fa, fb, ROOT_TOL)?;
                                 let at = a.eval(r)?;
                                 let crossing = if s1.1 {
@@ -238,7 +248,6 @@ pub fn critical_events_seen(
                     }
                     if s0.0 * s1.0 < 0 {
                         let (g0, g1) = (a.mode_real(m, x0), a.mode_real(m, x1));
-                        let (v0, v1) = (*v0, *v1);
                         out.push(stability_change(a, m, (v0, g0), (v1, g1))?);
                     }
                 }

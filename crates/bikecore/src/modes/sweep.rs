@@ -46,12 +46,7 @@ pub fn sweep(ss: &StateSpace, speeds: &[f64], opts: &ModeOptions) -> Result<Swee
     let hi = speeds.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let critical = if lo < hi {
         let mut events = critical_events(&mut a, lo, hi)?;
-        let seen: Vec<(f64, Vec<C>)> = speeds
-            .iter()
-            .copied()
-            .zip(eigenvalues.iter().cloned())
-            .collect();
-        let more = critical_events_seen(&mut a, lo, hi, &seen)?;
+        let more = critical_events_seen(&mut a, lo, hi, speeds, &eigenvalues)?;
         if !more.is_empty() {
             events.extend(more);
             events.sort_by(|x, y| x.speed.total_cmp(&y.speed).then(x.mode.cmp(&y.mode)));
