@@ -77,6 +77,16 @@ const WPK: [f64; 8] = [
     0.104_743_213_564_805_84,
 ];
 
+/// Kronrod node `k` of 15 on `[-1, 1]`, in increasing order (`XGK` holds the positive
+/// ones, decreasing, and the centre).
+fn kronrod_x(k: usize) -> f64 {
+    match k {
+        0..=6 => -XGK[k],
+        7 => 0.0,
+        _ => XGK[14 - k],
+    }
+}
+
 /// A smooth piece `[a, b]` with the square-root singularity (if any) at one end.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Piece {
@@ -201,16 +211,7 @@ fn gk15(f: &mut Integrand, a: &mut Analysis<'_>, p: &Piece, u0: f64, u1: f64) ->
     let c = 0.5 * (u0 + u1);
     let h = 0.5 * (u1 - u0);
     let mut fv = [[0.0; NI]; 15];
-    let node = |k: usize| {
-        let x = if k < 7 {
-            -XGK[k]
-        } else if k == 7 {
-            0.0
-        } else {
-            XGK[14 - k]
-        };
-        p.map(c + h * x)
-    };
+    let node = |k: usize| p.map(c + h * kronrod_x(k));
     a.prefetch(&(0..15).map(|k| node(k).0).collect::<Vec<f64>>());
     let mut centre = 0.0;
     let mut nodes = [Node::default(); 15];
@@ -337,11 +338,7 @@ fn patterson(f: &mut Integrand, a: &mut Analysis<'_>, p: &Piece, s: &mut Segment
 /// differences on the 15 nodes, in the panel's `x` in `[-1, 1]`) over the nodes of the
 /// left and of the right half. Only steers where a panel is split, never the estimate.
 fn curvature(fv: &[[f64; NI]; 15]) -> Bend {
-    let x = |k: usize| match k {
-        0..=6 => -XGK[k],
-        7 => 0.0,
-        _ => XGK[14 - k],
-    };
+    let x = kronrod_x;
     let mut out = [[0.0; 2]; NI];
     for (i, o) in out.iter_mut().enumerate() {
         for k in 1..14 {
@@ -414,8 +411,8 @@ pub(super) fn first_panel(
     k: usize,
 ) -> Result<(Segment, usize)> {
     let s0 = a.solver.solves;
-    let seg = gk15(f, a, p, 0.0, 1.0)?;
-    Ok((Segment { piece: k, ..seg }, a.solver.solves - s0))
+    let seg = gk15(f, a, p, 0.0, 1.0)?.of_piece(k);
+    Ok((seg, a.solver.solves - s0))
 }
 
 impl Segment {
@@ -426,13 +423,8 @@ impl Segment {
 
     /// Speed of Kronrod node `k` (in speed order) of this panel of piece `p`.
     fn node_speed(&self, p: &Piece, k: usize) -> f64 {
-        let x = match k {
-            0..=6 => -XGK[k],
-            7 => 0.0,
-            _ => XGK[14 - k],
-        };
-        p.map(0.5 * (self.u0 + self.u1) + 0.5 * (self.u1 - self.u0) * x)
-            .0
+        let (c, h) = (0.5 * (self.u0 + self.u1), 0.5 * (self.u1 - self.u0));
+        p.map(c + h * kronrod_x(k)).0
     }
 
     /// Where the least-damped mode of interest changes between two neighbouring nodes of
@@ -571,10 +563,7 @@ pub(super) fn integrate(
             let s0 = a.solver.solves;
             let seg = gk15(f, a, &p, u0, u1)?;
             piece_solves[s.piece] += a.solver.solves - s0;
-            segs.push(Segment {
-                piece: s.piece,
-                ..seg
-            });
+            segs.push(seg.of_piece(s.piece));
         }
     }
     // Deterministic summation order: by piece, then position.
