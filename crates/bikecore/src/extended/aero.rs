@@ -236,4 +236,4 @@ pub(super) fn apply(model: &mut Extended, bike: &Bicycle, h_beta: f64, aero: &Ae
 }
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;

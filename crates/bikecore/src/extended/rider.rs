@@ -196,4 +196,4 @@ impl RiderLean {
 }
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;

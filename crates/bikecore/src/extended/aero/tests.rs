@@ -5,7 +5,8 @@
 use super::*;
 use crate::params::{Compliance, Tyre};
 
-fn sample() -> Aero {
+/// A motorcycle-like aerodynamics with every term nonzero (also the derivative tests').
+pub(crate) fn sample() -> Aero {
     Aero {
         rho: 1.225,
         cd_area: 0.6,

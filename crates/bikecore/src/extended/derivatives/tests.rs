@@ -4,8 +4,6 @@
 
 use super::{complex_coefficients, Inputs};
 use crate::complex_step::Tangent;
-use crate::extended::aero::Aero;
-use crate::extended::rider::RiderLean;
 use crate::extended::{Extended, ExtendedOptions, Lag};
 use crate::params::{Bicycle, Compliance, Tyre};
 
@@ -126,17 +124,7 @@ fn benchmark_case() -> Case {
 }
 
 fn aero_nolag_case() -> Case {
-    let aero = Aero {
-        rho: 1.225,
-        cd_area: 0.6,
-        x: 0.5,
-        z: -0.8,
-        windshield_cd_area: 0.3,
-        windshield_x: 1.25,
-        windshield_z: -1.05,
-        cl_area: 0.05,
-        cm_volume: 0.02,
-    };
+    let aero = crate::extended::aero::tests::sample();
     Case {
         options: ExtendedOptions {
             lags: [Lag::None, Lag::Relaxation],
@@ -148,18 +136,7 @@ fn aero_nolag_case() -> Case {
 }
 
 fn rider_case() -> Case {
-    let rider = RiderLean {
-        mass: 40.0,
-        x: 0.3,
-        z: -1.1,
-        ixx: 1.5,
-        iyy: 1.4,
-        izz: 0.5,
-        ixz: 0.2,
-        hinge_height: 0.9,
-        stiffness: 300.0,
-        damping: 30.0,
-    };
+    let rider = crate::extended::rider::tests::torso(300.0, 30.0);
     Case {
         options: ExtendedOptions {
             rider: Some(rider),

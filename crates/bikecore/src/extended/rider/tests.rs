@@ -21,7 +21,7 @@ use crate::extended::tests::nearest;
 
 /// An upper body of the benchmark rider (check values: 40 kg, 0.2 m above a hinge at
 /// 0.9 m; the rest of the benchmark's rear frame keeps a valid inertia).
-fn torso(stiffness: f64, damping: f64) -> RiderLean {
+pub(crate) fn torso(stiffness: f64, damping: f64) -> RiderLean {
     RiderLean {
         mass: 40.0,
         x: 0.3,
