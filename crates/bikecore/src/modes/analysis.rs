@@ -2,7 +2,7 @@
 //! of any speed inside it (one solve assigned against the interpolated end values of its
 //! skeleton interval, or a local refinement of the skeleton).
 
-use super::assign::tracked_step;
+use super::assign::{assign, resolve_step};
 use super::label::{is_pair, label_modes, order_pair, representative, Mode};
 use super::march::{march, march_from, Track};
 use super::solver::{EigenSolver, Solver, MAX_SOLVES};
@@ -168,16 +168,19 @@ impl<'a> Analysis<'a> {
             .iter()
             .map(|x| x * 4.0 * r * (1.0 - r))
             .collect();
-        if let Some(mut values) = tracked_step(
-            &mut self.solver,
-            va,
+        let mut step = assign(
+            &mut self.solver.scratch,
             &a,
-            v,
             &pred,
             &raw,
             &self.frozen,
             Some(&e),
-        ) {
+        );
+        // A close pair of roots real at both nodes in one order is put in that order by
+        // `keep_real_order` whatever its eigenvectors say: they are not computed.
+        step.close_real
+            .retain(|&(i, o)| !ordered_real(&a, &b, i, o));
+        if let Some(mut values) = resolve_step(&mut self.solver, va, &a, v, step) {
             keep_real_order(&a, &b, &mut values);
             self.canonical(&mut values);
             if self.recent.len() == RECENT {
@@ -298,11 +301,22 @@ impl<'a> Analysis<'a> {
     }
 }
 
+/// Whether curves `i` and `o` are real at both ends `a`, `b` of a skeleton interval, in
+/// the same strict order.
+fn ordered_real(a: &[C], b: &[C], i: usize, o: usize) -> bool {
+    let real = |z: C| z.im == 0.0;
+    real(a[i])
+        && real(a[o])
+        && real(b[i])
+        && real(b[o])
+        && (a[i].re - a[o].re) * (b[i].re - b[o].re) > 0.0
+}
+
 /// Within a skeleton interval with end values `a`, `b`: two curves that are real at both
 /// ends in the same order keep that order at `vals` wherever both are real there (real
 /// roots of a real one-parameter family coalesce rather than cross, and the skeleton has
 /// already decided whether they cross in this interval). Without it the eigenvector test
-/// of [`tracked_step`] compares against the left node only and can swap two real roots
+/// of [`resolve_step`] compares against the left node only and can swap two real roots
 /// across an avoided crossing inside the interval, which makes the curves jump at an
 /// arbitrary speed that does not exist at the nodes.
 fn keep_real_order(a: &[C], b: &[C], vals: &mut [C]) {
@@ -312,15 +326,12 @@ fn keep_real_order(a: &[C], b: &[C], vals: &mut [C]) {
         let mut swapped = false;
         for i in 0..n {
             for o in i + 1..n {
-                if !(real(a[i]) && real(a[o]) && real(b[i]) && real(b[o])) {
+                if !(ordered_real(a, b, i, o) && real(vals[i]) && real(vals[o])) {
                     continue;
                 }
-                if !(real(vals[i]) && real(vals[o])) {
-                    continue;
-                }
-                let (da, db) = (a[i].re - a[o].re, b[i].re - b[o].re);
+                let da = a[i].re - a[o].re;
                 let dv = vals[i].re - vals[o].re;
-                if da * db > 0.0 && dv * da < 0.0 {
+                if dv * da < 0.0 {
                     vals.swap(i, o);
                     swapped = true;
                 }

@@ -82,11 +82,18 @@ pub fn hungarian(cost: &[f64], n: usize) -> Vec<usize> {
     perm
 }
 
+/// Distance of `a` and `b` folded onto the upper half plane, `|(a.re, |a.im|) - (b.re, |b.im|)|`.
 #[inline]
 fn fold_dist(a: C, b: C) -> f64 {
+    fold_sq(a, b).sqrt()
+}
+
+/// The square of [`fold_dist`].
+#[inline]
+fn fold_sq(a: C, b: C) -> f64 {
     let dr = a.re - b.re;
     let di = a.im.abs() - b.im.abs();
-    (dr * dr + di * di).sqrt()
+    dr * dr + di * di
 }
 
 /// Index of the conjugate of `z[j]` in `z` (None for a real `z[j]`): the first `k != j`
@@ -227,6 +234,13 @@ pub(super) fn assign(
     }
     let motion = &sc.motion;
     let mean = motion.iter().sum::<f64>() / n as f64;
+    // the squared folded distances of predictions (rows) and targets (columns); the cost
+    // is `(d / sigma_i)^2`
+    sc.dist_sq.clear();
+    sc.dist_sq.extend(
+        pred.iter()
+            .flat_map(|&p| raw.iter().map(move |&z| fold_sq(p, z))),
+    );
     sc.cost.clear();
     sc.cost.resize(n * n, 0.0);
     let cost = &mut sc.cost;
@@ -236,9 +250,9 @@ pub(super) fn assign(
         } else {
             motion[i].max(1e-3 * mean) + 1e-12 * scale0
         };
+        let w = 1.0 / (sigma * sigma);
         for j in 0..n {
-            let d = fold_dist(pred[i], raw[j]) / sigma;
-            cost[i * n + j] = d * d;
+            cost[i * n + j] = sc.dist_sq[i * n + j] * w;
         }
     }
     if !greedy_assignment(cost, n, &mut sc.perm, &mut sc.owner) {
@@ -272,14 +286,16 @@ pub(super) fn assign(
             owner[lo] = bottom;
         }
     }
-    let scale = raw.iter().fold(1.0_f64, |s, z| s.max(z.norm_sqr().sqrt()));
-    let floor = 1e-10 * scale;
+    // the ambiguity test in squares: `d(p_i, t_k) < d1 / 0.3` and `|t_j - t_k| < |c_i - c_o| / 2`
+    let scale_sq = raw.iter().fold(1.0_f64, |s, z| s.max(z.norm_sqr()));
+    let floor_sq = 1e-20 * scale_sq;
+    let dist_sq = &sc.dist_sq;
     let mut clear = true;
     let mut close_real = vec![];
     'outer: for i in 0..n {
         let j = perm[i];
-        let d1 = fold_dist(pred[i], raw[j]);
-        if d1 <= floor {
+        let d1 = dist_sq[i * n + j];
+        if d1 <= floor_sq {
             continue;
         }
         let jc = sc.raw_conj[j];
@@ -292,13 +308,12 @@ pub(super) fn assign(
             if Some(o) == partner {
                 continue;
             }
-            let close = 0.3 * fold_dist(pred[i], raw[k]) < d1;
+            let close = 0.09 * dist_sq[i * n + k] < d1;
             if cur[i].im == 0.0 && cur[o].im == 0.0 && raw[j].im == 0.0 && raw[k].im == 0.0 {
                 // Real roots: kept in order unless their eigenvectors say otherwise;
                 // checked when close or closing in (a crossing hides from distances
                 // when it falls between the nodes of a prediction).
-                let closing =
-                    (raw[j] - raw[k]).norm_sqr().sqrt() < 0.5 * (cur[i] - cur[o]).norm_sqr().sqrt();
+                let closing = (raw[j] - raw[k]).norm_sqr() < 0.25 * (cur[i] - cur[o]).norm_sqr();
                 if (close || closing) && !close_real.contains(&(i.min(o), i.max(o))) {
                     close_real.push((i.min(o), i.max(o)));
                 }
@@ -318,28 +333,11 @@ pub(super) fn assign(
     }
 }
 
-/// One tracking step from `(vc, cur)` to `vt` with predictions `pred` and the sorted
-/// eigenvalues `raw` at `vt`: the curve-ordered values, or None when ambiguous. Close
-/// real roots keep their order (generic real roots coalesce, they do not cross) unless
-/// the eigenvectors show a crossing: the pair is swapped when
+/// The end of one tracking step from `(vc, cur)` to `vt`, from the outcome of [`assign`]:
+/// None when ambiguous, else the curve-ordered values. Close real roots keep their order
+/// (generic real roots coalesce, they do not cross) unless the eigenvectors show a
+/// crossing: the pair is swapped when
 /// `MAC(x_i, y_o) + MAC(x_o, y_i) > MAC(x_i, y_i) + MAC(x_o, y_o) + 0.2`.
-#[allow(clippy::too_many_arguments)]
-pub(super) fn tracked_step(
-    solver: &mut Solver<'_>,
-    vc: f64,
-    cur: &[C],
-    vt: f64,
-    pred: &[C],
-    raw: &[C],
-    frozen: &[bool],
-    err: Option<&[f64]>,
-) -> Option<Vec<C>> {
-    let step = assign(&mut solver.scratch, cur, pred, raw, frozen, err);
-    resolve_step(solver, vc, cur, vt, step)
-}
-
-/// The second half of [`tracked_step`] from the outcome of [`assign`]: None when
-/// ambiguous, else the values with close real roots ordered by their eigenvectors.
 pub(super) fn resolve_step(
     solver: &mut Solver<'_>,
     vc: f64,

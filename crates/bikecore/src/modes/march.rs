@@ -153,7 +153,7 @@ fn real_order_flips(cur: &[C], next: &[C]) -> Vec<(usize, usize)> {
     out
 }
 
-/// One skeleton step (see [`tracked_step`]) that keeps real roots in order unless they
+/// One skeleton step (see [`assign`] and [`resolve_step`]) that keeps real roots in order unless they
 /// genuinely cross. Real roots of a real one-parameter family coalesce or pass at a
 /// distance (an avoided crossing) rather than cross, except in decoupled subsystems. A
 /// step whose assignment reorders two real curves `i`, `o` is accepted when the
@@ -173,7 +173,6 @@ fn checked_step(
     raw: &[C],
     h_flip: f64,
 ) -> Option<Vec<C>> {
-    // `tracked_step(.., &[], None)` would run the same (pure) assignment again.
     let by_distance = assign(&mut solver.scratch, cur, pred, raw, &[], None);
     let mut values = resolve_step(solver, vc, cur, vt, by_distance.clone())?;
     let predicted = |i: usize, o: usize, v: &[C]| {

@@ -53,6 +53,7 @@ pub struct Solver<'a> {
 pub(super) struct Scratch {
     pub(super) motion: Vec<f64>,
     pub(super) cost: Vec<f64>,
+    pub(super) dist_sq: Vec<f64>,
     pub(super) perm: Vec<usize>,
     pub(super) owner: Vec<usize>,
     pub(super) raw_conj: Vec<Option<usize>>,
