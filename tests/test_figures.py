@@ -19,7 +19,7 @@ from matplotlib.colors import to_hex  # noqa: E402
 import bikestab as bs  # noqa: E402
 from bikestab.plots import plot_eigenvalues, plot_sweep  # noqa: E402
 from bikestab.studies.doe import FactorialDesign, lenth  # noqa: E402
-from bikestab.studies.factorial_plots import INDEX_STYLES, plot_half_normal, plot_ofat  # noqa: E402
+from bikestab.studies.factorial_plots import INDEX_STYLES, OFAT_GAP, plot_half_normal, plot_ofat  # noqa: E402
 from bikestab.style import MODE_STYLES, SELF_STABLE, mode_style  # noqa: E402
 
 
@@ -105,19 +105,28 @@ def test_ofat_panels_have_physical_levels_units_and_index_colours():
                     for f in x])  # fmt: skip
     fig = plot_ofat(of, d, title="t")
     try:
-        grid = [ax for ax in fig.axes if ax.get_gid() is None and ax.get_lines()]
-        assert len(grid) == len(INDEX_STYLES) * 2
-        bottom = grid[-2:]
-        assert [ax.get_xlabel() for ax in bottom] == ["C_alpha [1/rad]", "k_beta [N m/rad]"]
-        assert [tuple(ax.get_xlim()) for ax in bottom] == [(10.0, 14.0), (2100.0, 3500.0)]
-        assert grid[0].get_ylabel() == "weave_area\n[1/s x m/s]"
-        # the coded level is a secondary axis on top: -1 at low, +1 at high
-        tops = [c for ax in grid[:2] for c in ax.child_axes]
-        assert len(tops) == 2 and all(t.get_xlabel().endswith("coded") for t in tops)
-        for ax in grid:
-            (line,) = [ln for ln in ax.get_lines() if (ln.get_gid() or "").startswith("index:")]
-            colour, ls, _ = INDEX_STYLES[line.get_gid()[6:]]
-            assert to_hex(line.get_color()) == to_hex(colour) and line.get_linestyle() == ls
+        rows = [ax for ax in fig.axes if (ax.get_gid() or "").startswith("row:")]
+        assert [ax.get_gid()[4:] for ax in rows] == list(INDEX_STYLES)
+        assert rows[0].get_ylabel() == "weave_area\n[1/s x m/s]"
+        # the bottom row: each factor's name and unit, and its low, nominal and high level
+        assert [t.get_text() for t in rows[-1].texts] == ["C_alpha [1/rad]", "k_beta [N m/rad]"]
+        assert [t.get_text() for t in rows[-1].get_xticklabels()] == ["10", "12", "14", "2100", "2800", "3500"]
+        # factor c's panel spans [c (1 + gap), c (1 + gap) + 1]: low at its left edge, high at its right
+        start = {"C_alpha": 0.0, "k_beta": 1.0 + OFAT_GAP}
+        for ax in rows:
+            assert ax.get_xlim() == (0.0, 2.0 + OFAT_GAP)
+            lines = [ln for ln in ax.get_lines() if (ln.get_gid() or "").startswith("index:")]
+            assert len(lines) == 2
+            for line in lines:
+                _, index, factor = line.get_gid().split(":")
+                assert index == ax.get_gid()[4:]
+                np.testing.assert_allclose(line.get_xdata(), start[factor] + np.array([0.0, 0.5, 1.0]), atol=1e-15)
+                colour, ls, _ = INDEX_STYLES[index]
+                assert to_hex(line.get_color()) == to_hex(colour) and line.get_linestyle() == ls
+        # the coded level on top of the first row: -1 at low, 0 between, +1 at high
+        (top,) = rows[0].child_axes
+        np.testing.assert_allclose(top.get_xticks(), [0.0, 0.5, 1.0, *(start["k_beta"] + np.array([0.0, 0.5, 1.0]))])
+        assert [t.get_text() for t in rows[0].texts] == ["C_alpha coded", "k_beta coded"]
         assert INDEX_STYLES["weave_area"][0] == MODE_STYLES["weave"].colour
         assert INDEX_STYLES["self_stability_area"][0] == SELF_STABLE
     finally:

@@ -16,7 +16,7 @@ from bikestab.quantities import unit
 from bikestab.studies.doe import FactorialDesign, Lenth
 from bikestab.style import SELF_STABLE, mode_style
 
-__all__ = ["INDEX_STYLES", "plot_correlations", "plot_half_normal", "plot_half_normal_grid", "plot_ofat"]
+__all__ = ["INDEX_STYLES", "OFAT_GAP", "plot_correlations", "plot_half_normal", "plot_half_normal_grid", "plot_ofat"]
 
 #: Index -> (colour, line style, axis): areas on the left axis [1/s x m/s], speeds on the right [m/s].
 INDEX_STYLES: dict[str, tuple[str, str, str]] = {
@@ -29,15 +29,27 @@ INDEX_STYLES: dict[str, tuple[str, str, str]] = {
 }
 
 
+#: Gap between two factors' panels of a row of :func:`plot_ofat`, in panel widths.
+OFAT_GAP = 0.16
+
+
 def plot_ofat(ofat: pd.DataFrame, design: FactorialDesign, title: str = "") -> Any:
-    """Main-effects grid of the one-factor-at-a-time curves: one row per index, one column
+    """Main-effects grid of the one-factor-at-a-time curves: one row per index, one panel
     per factor, the others at their nominal levels.
 
-    Each panel shows an index against the factor's physical level (its unit on the bottom
-    axis, the coded level -1 low / +1 high on the top axis of the first row), the nominal
+    Each panel shows an index against the factor's physical level (its unit under the
+    bottom row, the coded level -1 low / +1 high on top of the first row), the nominal
     level dotted; a row shares its y axis, in the index's unit, so that the factors'
-    influence on an index compares at a glance. The rows are labelled directly (no legend);
-    each line's ``gid`` is ``"index:NAME"`` and its colour that of :data:`INDEX_STYLES`.
+    influence on an index compares at a glance. The rows are labelled directly (no legend).
+
+    A row is one axes whose x axis lays the panels side by side: factor ``c`` (in the
+    order of the design) spans ``[c (1 + g), c (1 + g) + 1]`` with ``g`` =
+    :data:`OFAT_GAP`, its level mapped linearly from ``[low, high]``; the panels' frames
+    and grid lines are drawn per panel. (Fifty-four axes of their own took most of the
+    figure's drawing time.) Each row's axes has the ``gid`` ``"row:INDEX"``; each line's
+    ``gid`` is ``"index:INDEX:FACTOR"``, its colour and style those of
+    :data:`INDEX_STYLES`; a factor's label under the bottom row has the ``gid``
+    ``"factor:FACTOR"``.
 
     Parameters
     ----------
@@ -52,7 +64,7 @@ def plot_ofat(ofat: pd.DataFrame, design: FactorialDesign, title: str = "") -> A
     Returns
     -------
     matplotlib.figure.Figure
-        ``n_indexes x k`` panels.
+        One axes per index (``n_indexes``, top to bottom), then the first row's coded axis.
 
     Examples
     --------
@@ -61,82 +73,105 @@ def plot_ofat(ofat: pd.DataFrame, design: FactorialDesign, title: str = "") -> A
     ...                    "weave_speed": [5.0, 5.5, 6.0]})
     >>> fig = plot_ofat(of, d)
     >>> ax = fig.axes[0]
-    >>> ax.get_ylabel(), fig.axes[1].get_xlabel()
-    ('weave_area\\n[1/s x m/s]', 'C_alpha [1/rad]')
+    >>> ax.get_ylabel(), [t.get_text() for t in fig.axes[1].texts]
+    ('weave_area\\n[1/s x m/s]', ['C_alpha [1/rad]'])
+    >>> ax.get_lines()[0].get_xdata().tolist()  # the panel spans [0, 1]
+    [0.0, 0.5, 1.0]
     >>> import matplotlib.pyplot as plt; plt.close(fig)
     """
+    from matplotlib.collections import LineCollection, PolyCollection
+    from matplotlib.ticker import FixedLocator
+
     plt = _pyplot()
+    mpl = plt.matplotlib
     indexes = [i for i in INDEX_STYLES if i in ofat.columns]
-    k = design.k
-    fig, axes = plt.subplots(len(indexes), k, figsize=(1.9 * k + 1.4, 1.55 * len(indexes) + 1.4), sharex="col",
-                             sharey="row", squeeze=False)  # fmt: skip
-    # fixed margins: a constrained layout of n_indexes x k panels takes seconds to solve
-    fig.subplots_adjust(left=0.07, right=0.99, bottom=0.07, top=0.87, wspace=0.16, hspace=0.18)
-    for c, f in enumerate(design.factors):
+    k, n = design.k, len(indexes)
+    fig = plt.figure(figsize=(1.9 * k + 1.4, 1.55 * n + 1.4))
+    # fixed margins (a constrained layout takes seconds), the rows spaced as subplots' hspace
+    left, right, bottom, top, hspace = 0.07, 0.99, 0.07, 0.87, 0.18
+    height = (top - bottom) / (n + hspace * (n - 1))
+    start = [c * (1.0 + OFAT_GAP) for c in range(k)]  # each panel's left end on the row's x axis
+    span = (0.0, start[-1] + 1.0)
+    nominal = design.nominal()
+    curves = []
+    for f, x0 in zip(design.factors, start, strict=True):
         d = ofat[ofat["factor"] == f.name].sort_values("value")
-        x = d["value"].to_numpy(dtype=float)
-        nominal = design.nominal()[f.name]
-        for r, index in enumerate(indexes):
-            ax = axes[r, c]
-            colour, ls, _ = INDEX_STYLES[index]
-            ax.plot(x, d[index].to_numpy(dtype=float), color=colour, ls=ls, lw=1.5, gid=f"index:{index}")
-            # the nominal level: axvline's line without its autoscaling of the shared axes (54 panels)
-            ax.plot([nominal, nominal], [0.0, 1.0], color="0.6", lw=0.7, ls=":", transform=ax.get_xaxis_transform(),
-                    scalex=False, scaley=False)  # fmt: skip
-            if r < len(indexes) - 1:
-                # an inner panel's x axis is not drawn: its unlabelled ticks at low, nominal and high
-                # lie on the panel's edges and under the nominal line (a quarter of the drawing time)
-                ax.xaxis.set_visible(False)
-            for axis in (ax.xaxis, ax.yaxis) if r == len(indexes) - 1 else (ax.yaxis,):
-                axis.set_tick_params(which="major", labelsize=7, gridOn=True, grid_alpha=0.25)  # grid, tick_params
-            if c == 0:
-                ax.set_ylabel(f"{index}\n[{unit(index)}]", fontsize=8)
-        bottom = axes[-1, c]
-        bottom.set_xlim(f.low, f.high)
-        bottom.set_xticks([f.low, nominal, f.high])
-        labels = bottom.set_xticklabels([f"{v:.4g}" for v in (f.low, nominal, f.high)], fontsize=7)
-        labels[0].set_horizontalalignment("left")  # the end labels stay inside their panel
-        labels[-1].set_horizontalalignment("right")
-        bottom.set_xlabel(f"{f.name} [{unit(f.name)}]", fontsize=8)
-        mid, half = 0.5 * (f.low + f.high), 0.5 * (f.high - f.low)
-        top = axes[0, c].secondary_xaxis("top", functions=(lambda p, m=mid, h=half: (p - m) / h,
-                                                           lambda q, m=mid, h=half: m + h * q))  # fmt: skip
-        top.set_xticks([-1.0, 0.0, 1.0])
-        top.tick_params(labelsize=7)
-        top.set_xlabel(f"{f.name} coded", fontsize=7)
-    _row_ticks(axes)
+        u = x0 + (d["value"].to_numpy(dtype=float) - f.low) / (f.high - f.low)
+        curves.append((f, x0, u, d, x0 + (nominal[f.name] - f.low) / (f.high - f.low)))
+    axes = []
+    for r, index in enumerate(indexes):
+        ax = fig.add_axes((left, top - height * (r + 1 + hspace * r), right - left, height), gid=f"row:{index}")
+        axes.append(ax)
+        colour, ls, _ = INDEX_STYLES[index]
+        for f, _, u, d, _ in curves:
+            ax.plot(u, d[index].to_numpy(dtype=float), color=colour, ls=ls, lw=1.5, gid=f"index:{index}:{f.name}")
+        ax.set_xlim(span)
+        ax.set_ylabel(f"{index}\n[{unit(index)}]", fontsize=8)
+        ax.yaxis.set_tick_params(labelsize=7)
+        for spine in ax.spines.values():
+            spine.set_visible(False)
+        x_data_y_axes = _x_data_y_axes(ax)
+        # per panel: its frame, its nominal level (dotted) and the row's grid lines
+        frames = [[(x0, 0.0), (x0 + 1.0, 0.0), (x0 + 1.0, 1.0), (x0, 1.0)] for x0 in start]
+        ax.add_collection(PolyCollection(frames, transform=x_data_y_axes, facecolors="none",
+                                         edgecolors=mpl.rcParams["axes.edgecolor"],
+                                         linewidths=mpl.rcParams["axes.linewidth"], zorder=2.5, clip_on=False),
+                          autolim=False)  # fmt: skip
+        ax.add_collection(LineCollection([[(c[4], 0.0), (c[4], 1.0)] for c in curves], transform=x_data_y_axes,
+                                         colors="0.6", linewidths=0.7, linestyles=":"), autolim=False)  # fmt: skip
+        ax.set_ylim(ax.get_ylim())  # the data's limits, fixed
+        _ticks_in_view(ax)
+        locs = ax.yaxis.get_major_locator().locs
+        ax.add_collection(LineCollection([[(x0, y), (x0 + 1.0, y)] for x0 in start for y in locs],
+                                         colors=mpl.rcParams["grid.color"], linewidths=mpl.rcParams["grid.linewidth"],
+                                         alpha=0.25, zorder=0.5), autolim=False)  # fmt: skip
+        if r < n - 1:
+            ax.xaxis.set_visible(False)
+    # the bottom row: each factor's low, nominal and high level, and its name and unit
+    ax = axes[-1]
+    ticks = [x for _, x0, _, _, xn in curves for x in (x0, xn, x0 + 1.0)]
+    ax.xaxis.set_major_locator(FixedLocator(ticks))
+    labels = ax.set_xticklabels([f"{v:.4g}" for f, *_ in curves for v in (f.low, nominal[f.name], f.high)],
+                                fontsize=7)  # fmt: skip
+    for c in range(k):  # the end labels stay inside their panel
+        labels[3 * c].set_horizontalalignment("left")
+        labels[3 * c + 2].set_horizontalalignment("right")
+    ax.xaxis.set_tick_params(gridOn=True, grid_alpha=0.25)
+    x_data_y_axes = _x_data_y_axes(ax)
+    for f, x0, *_ in curves:
+        ax.annotate(f"{f.name} [{unit(f.name)}]", (x0 + 0.5, 0.0), xycoords=x_data_y_axes, xytext=(0.0, -19.0),
+                    textcoords="offset points", ha="center", va="top", fontsize=8, gid=f"factor:{f.name}")  # fmt: skip
+    # the first row's top: the coded level, -1 at low, 0 between, +1 at high
+    coded = axes[0].secondary_xaxis("top")
+    coded.set_xticks([x0 + q for x0 in start for q in (0.0, 0.5, 1.0)],
+                     ["\N{MINUS SIGN}1", "0", "1"] * k, fontsize=7)  # fmt: skip
+    coded.spines["top"].set_visible(False)
+    for f, x0, *_ in curves:
+        axes[0].annotate(f"{f.name} coded", (x0 + 0.5, 1.0), xycoords=_x_data_y_axes(axes[0]), xytext=(0.0, 13.0),
+                         textcoords="offset points", ha="center", va="bottom", fontsize=7)  # fmt: skip
     if title:
         fig.suptitle(f"{title}\n(dotted: nominal level; each row shares its axis)", fontsize=10)
     return fig
 
 
-def _row_ticks(axes: np.ndarray) -> None:
-    """Fix each row's y ticks to the ones drawn; the inner panels get the row's grid lines
-    as one line collection instead of a y axis.
-
-    A row of shared panels asks its locator for ticks, which include one beyond each limit
-    that is never drawn; every panel builds a tick object (five artists) for each, which was
-    the drawing's largest cost. The ticks inside the limits become a fixed locator of the
-    row; an inner panel's y axis has no labels (the row shares the first panel's), so it is
-    not drawn: its grid lines, at the same heights in the same style, are one collection
-    (its unlabelled tick marks on the left edge go)."""
-    from matplotlib.collections import LineCollection
+def _ticks_in_view(ax: Any) -> None:
+    """Fix both major locators of ``ax`` to the ticks its limits show (call once the
+    limits are final). A locator also returns a tick beyond each limit, which is never
+    drawn, but every tick is an object of five artists built at each draw: for a figure
+    of several panels, that was a third of the drawing time."""
     from matplotlib.ticker import FixedLocator
 
-    for row in axes:
-        lo, hi = sorted(row[0].get_ylim())
+    for axis, (lo, hi) in ((ax.xaxis, ax.get_xlim()), (ax.yaxis, ax.get_ylim())):
+        lo, hi = sorted((lo, hi))
         tol = 1e-10 * (hi - lo)  # the tolerance of matplotlib's own test for a tick in view
-        locs = [v for v in row[0].yaxis.get_major_locator()() if lo - tol <= v <= hi + tol]
-        row[0].yaxis.set_major_locator(FixedLocator(locs))  # shared by the row
-        grid = row[0].yaxis.get_gridlines()[0] if row[0].yaxis.get_gridlines() else None
-        for ax in row[1:]:
-            ax.yaxis.set_visible(False)
-            if grid is not None:
-                ax.add_collection(LineCollection([[(0.0, y), (1.0, y)] for y in locs],
-                                                 transform=ax.get_yaxis_transform(), colors=grid.get_color(),
-                                                 linewidths=grid.get_linewidth(), linestyles=grid.get_linestyle(),
-                                                 alpha=grid.get_alpha(), zorder=grid.get_zorder()),
-                                  autolim=False)  # fmt: skip
+        axis.set_major_locator(FixedLocator([v for v in axis.get_major_locator()() if lo - tol <= v <= hi + tol]))
+
+
+def _x_data_y_axes(ax: Any) -> Any:
+    """The transform of ``ax``'s data x and axes y (a blended transform)."""
+    from matplotlib.transforms import blended_transform_factory
+
+    return blended_transform_factory(ax.transData, ax.transAxes)
 
 
 def plot_half_normal(
@@ -271,6 +306,7 @@ def plot_half_normal_grid(effects: pd.DataFrame, indexes: list[str], title: str 
     for ax, index in zip(axes.ravel(), indexes, strict=False):
         e = effects[index].dropna()
         plot_half_normal(e, lenth(e.to_numpy()), title=index, ax=ax, main_terms=main, unit=unit(index))
+        _ticks_in_view(ax)
     for ax in axes.ravel()[len(indexes):]:
         ax.set_visible(False)
     if title:
