@@ -1,17 +1,59 @@
-//! Complex LU factorisation, inverse iteration for right eigenvectors, their
+//! LU factorisation (real or complex), inverse iteration for right eigenvectors, their
 //! normalisation and their similarity (the modal assurance criterion).
 
 use num_complex::Complex64 as C;
+use std::ops::{Div, Mul, Sub, SubAssign};
 
-/// Complex LU factorisation with partial pivoting of a row-major `n x n` matrix, in
-/// place (unit lower L below the diagonal, U on and above); pivots smaller than `tiny`
-/// are replaced by `tiny` (so a singular matrix gives a usable inverse-iteration solve).
-pub(super) fn lu_in_place(m: &mut [C], n: usize, piv: &mut [usize], tiny: f64) {
+/// The arithmetic of [`lu_in_place`] and [`lu_solve`]: `f64` (a real shift, a real
+/// matrix) or `Complex64`.
+pub(super) trait Field:
+    Copy + PartialEq + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + SubAssign
+{
+    /// The zero of the field.
+    const ZERO: Self;
+    /// `|x|^2`.
+    fn modulus_sq(self) -> f64;
+    /// The real number `x` in the field.
+    fn real(x: f64) -> Self;
+    /// `1 / x` (for `Complex64`, `num_complex`'s `inv`).
+    fn recip(self) -> Self;
+}
+
+impl Field for f64 {
+    const ZERO: Self = 0.0;
+    fn modulus_sq(self) -> f64 {
+        self * self
+    }
+    fn real(x: f64) -> Self {
+        x
+    }
+    fn recip(self) -> Self {
+        1.0 / self
+    }
+}
+
+impl Field for C {
+    const ZERO: Self = C::new(0.0, 0.0);
+    fn modulus_sq(self) -> f64 {
+        self.norm_sqr()
+    }
+    fn real(x: f64) -> Self {
+        C::new(x, 0.0)
+    }
+    fn recip(self) -> Self {
+        self.inv()
+    }
+}
+
+/// LU factorisation with partial pivoting of a row-major `n x n` matrix, in place (unit
+/// lower L below the diagonal, U on and above); pivots smaller than `tiny` are replaced by
+/// `tiny` (so a singular matrix gives a usable inverse-iteration solve).
+pub(super) fn lu_in_place<T: Field>(m: &mut [T], n: usize, piv: &mut [usize], tiny: f64) {
     for k in 0..n {
         let mut p = k;
-        let mut best = m[k * n + k].norm_sqr();
+        let mut best = m[k * n + k].modulus_sq();
         for i in k + 1..n {
-            let x = m[i * n + k].norm_sqr();
+            let x = m[i * n + k].modulus_sq();
             if x > best {
                 best = x;
                 p = i;
@@ -23,14 +65,14 @@ pub(super) fn lu_in_place(m: &mut [C], n: usize, piv: &mut [usize], tiny: f64) {
                 m.swap(k * n + j, p * n + j);
             }
         }
-        if m[k * n + k].norm_sqr().sqrt() < tiny {
-            m[k * n + k] = C::new(tiny, 0.0);
+        if m[k * n + k].modulus_sq().sqrt() < tiny {
+            m[k * n + k] = T::real(tiny);
         }
-        let inv = m[k * n + k].inv();
+        let inv = m[k * n + k].recip();
         for i in k + 1..n {
             let f = m[i * n + k] * inv;
             m[i * n + k] = f;
-            if f != C::new(0.0, 0.0) {
+            if f != T::ZERO {
                 for j in k + 1..n {
                     let u = m[k * n + j];
                     m[i * n + j] -= f * u;
@@ -41,7 +83,7 @@ pub(super) fn lu_in_place(m: &mut [C], n: usize, piv: &mut [usize], tiny: f64) {
 }
 
 /// Solve `L U x = P b` in place after [`lu_in_place`].
-pub(super) fn lu_solve(m: &[C], n: usize, piv: &[usize], x: &mut [C]) {
+pub(super) fn lu_solve<T: Field>(m: &[T], n: usize, piv: &[usize], x: &mut [T]) {
     for k in 0..n {
         x.swap(k, piv[k]);
     }
@@ -62,20 +104,17 @@ pub(super) fn lu_solve(m: &[C], n: usize, piv: &[usize], x: &mut [C]) {
 }
 
 /// Right eigenvector `x` of `A x = lambda x` (A row-major `n x n`) by two steps of
-/// inverse iteration `(A - lambda I) x_{k+1} = x_k` on one complex LU factorisation
-/// (near-zero pivots replaced by `eps ||A||`), from a fixed start vector. Normalised so
-/// that its largest component is exactly 1.
+/// inverse iteration `(A - lambda I) x_{k+1} = x_k` on one LU factorisation (near-zero
+/// pivots replaced by `eps ||A||`), from a fixed complex start vector. A real `lambda` is
+/// factorised in real arithmetic, the start vector's real and imaginary parts solved as two
+/// real right-hand sides (the same iteration at a quarter of the complex arithmetic).
+/// Normalised so that its largest component is exactly 1.
 pub fn eigenvector(a: &[f64], n: usize, lambda: C) -> Vec<C> {
-    let mut m: Vec<C> = a.iter().map(|&x| C::new(x, 0.0)).collect();
     let norm = a
         .iter()
         .fold(lambda.norm_sqr().sqrt(), |s, x| s.max(x.abs()))
         .max(1e-300);
-    for i in 0..n {
-        m[i * n + i] -= lambda;
-    }
     let mut piv = vec![0; n];
-    lu_in_place(&mut m, n, &mut piv, f64::EPSILON * norm);
     let mut x: Vec<C> = (0..n)
         .map(|i| {
             C::new(
@@ -84,6 +123,29 @@ pub fn eigenvector(a: &[f64], n: usize, lambda: C) -> Vec<C> {
             )
         })
         .collect();
+    if lambda.im == 0.0 {
+        let mut m = a.to_vec();
+        for i in 0..n {
+            m[i * n + i] -= lambda.re;
+        }
+        lu_in_place(&mut m, n, &mut piv, f64::EPSILON * norm);
+        for _ in 0..2 {
+            let mut re: Vec<f64> = x.iter().map(|z| z.re).collect();
+            let mut im: Vec<f64> = x.iter().map(|z| z.im).collect();
+            lu_solve(&m, n, &piv, &mut re);
+            lu_solve(&m, n, &piv, &mut im);
+            for (z, (r, i)) in x.iter_mut().zip(re.into_iter().zip(im)) {
+                *z = C::new(r, i);
+            }
+            normalise_max(&mut x);
+        }
+        return x;
+    }
+    let mut m: Vec<C> = a.iter().map(|&x| C::new(x, 0.0)).collect();
+    for i in 0..n {
+        m[i * n + i] -= lambda;
+    }
+    lu_in_place(&mut m, n, &mut piv, f64::EPSILON * norm);
     for _ in 0..2 {
         lu_solve(&m, n, &piv, &mut x);
         normalise_max(&mut x);
@@ -121,5 +183,64 @@ pub fn mac(x: &[C], y: &[C]) -> f64 {
         0.0
     } else {
         xy.norm_sqr() / (xx * yy)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The complex-arithmetic iteration of [`eigenvector`] for any shift (what a real shift
+    /// took before it had a real path).
+    fn eigenvector_complex(a: &[f64], n: usize, lambda: C) -> Vec<C> {
+        let norm = a
+            .iter()
+            .fold(lambda.norm_sqr().sqrt(), |s, x| s.max(x.abs()));
+        let mut m: Vec<C> = a.iter().map(|&x| C::new(x, 0.0)).collect();
+        for i in 0..n {
+            m[i * n + i] -= lambda;
+        }
+        let mut piv = vec![0; n];
+        lu_in_place(&mut m, n, &mut piv, f64::EPSILON * norm);
+        let mut x: Vec<C> = (0..n)
+            .map(|i| {
+                C::new(
+                    1.0 + 0.31 * i as f64 / n as f64,
+                    0.17 * ((i % 3) as f64 - 1.0),
+                )
+            })
+            .collect();
+        for _ in 0..2 {
+            lu_solve(&m, n, &piv, &mut x);
+            normalise_max(&mut x);
+        }
+        x
+    }
+
+    #[test]
+    fn a_real_shift_in_real_arithmetic_is_the_complex_iteration() {
+        // A 4x4 with real eigenvalues 1, 2 (a Jordan-free pair near each other) and a
+        // complex pair: the real path and the complex one give the same vector, and it is
+        // an eigenvector.
+        let a = [
+            2.0, 1.0, 0.0, 0.5, //
+            0.0, 1.0, 0.3, 0.0, //
+            0.0, 0.0, 0.0, -3.0, //
+            0.0, 0.0, 3.0, 0.0,
+        ];
+        for lam in [C::new(2.0, 0.0), C::new(1.0, 0.0), C::new(2.0 + 1e-9, 0.0)] {
+            let x = eigenvector(&a, 4, lam);
+            let y = eigenvector_complex(&a, 4, lam);
+            for (p, q) in x.iter().zip(&y) {
+                assert!((p - q).norm() < 1e-13, "{lam}: {p} vs {q}");
+            }
+            for i in 0..4 {
+                let ax: C = (0..4).map(|j| x[j] * a[i * 4 + j]).sum();
+                assert!((ax - lam * x[i]).norm() < 1e-8, "{lam}");
+            }
+        }
+        // a complex shift takes the complex path unchanged
+        let lam = C::new(0.0, 3.0);
+        assert_eq!(eigenvector(&a, 4, lam), eigenvector_complex(&a, 4, lam));
     }
 }
