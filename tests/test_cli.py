@@ -94,7 +94,8 @@ def test_eig_reads_parameter_files(tmp_path, capsys):
         assert main(["eig", str(DATA / f), "--speeds", "5", "--out", str(out)]) == 0
         _, ev = read_csv(out)
         np.testing.assert_array_equal(ev, Whipple(Bicycle.benchmark()).eigenvalues([5.0]))
-    assert "weave speed nan" in capsys.readouterr().err  # one speed: no range to search
+    err = capsys.readouterr().err  # one speed: no range to search, and no NaN printed
+    assert "weave speed none in [5, 5] m/s, capsize speed none in [5, 5] m/s" in err and "nan" not in err
 
 
 def test_list(capsys):

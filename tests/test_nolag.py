@@ -201,7 +201,9 @@ def test_cli_tyre_lag_and_cubic(capsys):
                  "--speed", "35.76", "--t-end", "2"])  # fmt: skip
     assert code == 0
     captured = capsys.readouterr()
-    assert "cubic tyres" in captured.err and "lag none (--tyre-lag)" in captured.err
+    # the lag is named once, by the description, and its source is the option
+    assert "cubic tyres" in captured.err and "with --tyre-lag (lag: front none, rear none)" in captured.err
+    assert captured.err.count("none, rear none") == 1 and "lag none" not in captured.err
     with pytest.raises(SystemExit):
         main(["eig", "electra_glide", "--tyre-lag", "lagless"])
 

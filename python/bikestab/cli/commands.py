@@ -58,7 +58,7 @@ def vehicle_from_args(args: argparse.Namespace) -> tuple[Vehicle, str]:
     lag = getattr(args, "tyre_lag", None)
     if lag is not None:
         veh = veh.with_tyre(veh.front_tyre.replace(lag=lag), veh.rear_tyre.replace(lag=lag),
-                            source=f"{veh.sources.get('tyres', 'given')}, lag {lag} (--tyre-lag)")  # fmt: skip
+                            source=f"{veh.sources.get('tyres', 'given')} with --tyre-lag")  # fmt: skip
     if args.compliance is not None:
         veh = veh.with_compliance(Compliance.level(args.compliance),
                                   source=f"Doria & Roa 2017 {args.compliance} (--compliance)")  # fmt: skip
@@ -102,6 +102,12 @@ def save_figure(fig: Any, path: str) -> None:
     print(f"wrote {path}", file=sys.stderr)
 
 
+def _speed_or_none(v: float, lo: float, hi: float) -> str:
+    """A critical speed for the terminal: ``"4.2923825363 m/s"``, or ``"none in [lo, hi] m/s"``
+    when the search found none (NaN; one speed is no range to search)."""
+    return f"{v:.10f} m/s" if np.isfinite(v) else f"none in [{lo:g}, {hi:g}] m/s"
+
+
 def _cmd_eig(args: argparse.Namespace) -> int:
     for option in ("out", "plot", "critical"):
         checks.output_file(getattr(args, option), f"--{option}")
@@ -110,13 +116,13 @@ def _cmd_eig(args: argparse.Namespace) -> int:
     speeds = parse_speeds(args.speeds)
     model = veh.model(kind)
     ev = model.eigenvalues(speeds, threads=args.jobs)
-    crit = critical_speeds(model, float(np.min(speeds)), float(np.max(speeds)))
+    crit = critical_speeds(model, float(np.min(speeds)), float(np.max(speeds)))  # NaN: none in the range
     print(f"{bike.name}: {kind} model; {veh.describe(kind)}", file=sys.stderr)
-    print(
-        f"{bike.name}: weave speed {crit['weave_speed']:.10f} m/s, capsize speed "
-        f"{crit['capsize_speed']:.10f} m/s, coalescence {crit['coalescence_speed']:.10f} m/s",
-        file=sys.stderr,
-    )
+    lo, hi = float(np.min(speeds)), float(np.max(speeds))
+    found = [f"{what} {_speed_or_none(crit[key], lo, hi)}" for what, key in
+             (("weave speed", "weave_speed"), ("capsize speed", "capsize_speed"),
+              ("coalescence", "coalescence_speed"))]  # fmt: skip
+    print(f"{bike.name}: {', '.join(found)}", file=sys.stderr)
     table = eigen_table(speeds, ev)
     if args.out:
         checks.write_text(args.out, table)
