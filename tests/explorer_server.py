@@ -35,14 +35,15 @@ class Server(str):
 
 
 @contextlib.contextmanager
-def running_server(timeout: float = 30.0) -> Iterator[Server]:
-    """Yield the base URL of a fresh explorer; stop it afterwards (SIGTERM, then kill).
+def running_server(timeout: float = 30.0, args: tuple[str, ...] = ()) -> Iterator[Server]:
+    """Yield the base URL of a fresh explorer (``bikestab serve`` with ``args`` too); stop it
+    afterwards (SIGTERM, then kill).
 
     Its output goes to a temporary file (a pipe nobody reads would fill and stall it)."""
     port = free_port()
     log = tempfile.TemporaryFile()
     proc = subprocess.Popen(
-        [sys.executable, "-m", "bikestab.cli", "serve", "--host", "127.0.0.1", "--port", str(port)],
+        [sys.executable, "-m", "bikestab.cli", "serve", "--host", "127.0.0.1", "--port", str(port), *args],
         stdout=log,
         stderr=subprocess.STDOUT,
     )

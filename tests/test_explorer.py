@@ -13,6 +13,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from bikestab import Bicycle, Compliance, Extended, Tyre, Vehicle, Whipple
+from bikestab.errors import ParameterFileWarning
 from bikestab.explorer import compute as C
 
 DATA = Path(__file__).parent / "data"
@@ -203,6 +204,26 @@ def test_uploads():
     assert "/tmp" not in bad["errors"]["bike"]
     odd = C.compute(form(bike={"filename": "bike.json", "text": "{}"}))
     assert "unknown parameter file type" in odd["errors"]["bike"]
+
+
+def not_rigid_toml() -> str:
+    """The benchmark with a rear frame that is no rigid body (Iyy 30 > Ixx + Izz, no
+    uncertainty): refused under the default rule, loaded (with a warning) by strict=False."""
+    text = Bicycle.benchmark().to_toml()
+    assert "Iyy = 11.0" in text
+    return text.replace("Iyy = 11.0", "Iyy = 30.0")
+
+
+def test_uploads_follow_the_servers_inertia_rule():
+    state = form(bike={"filename": "frame.toml", "text": not_rigid_toml()})
+    refused = C.compute(state)
+    assert not refused["ok"] and "frame.toml" in refused["errors"]["bike"]
+    assert "rear_frame" in refused["errors"]["bike"] and "--strict false" in refused["errors"]["bike"]
+    with pytest.warns(ParameterFileWarning, match="rear"):
+        assert C.compute(state, strict=False)["ok"]
+    with pytest.warns(ParameterFileWarning, match="rear"):
+        assert "Iyy = 30.0" in C.export_toml(form(bike={"filename": "frame2.toml", "text": not_rigid_toml()},
+                                                  params={}), strict=False)  # fmt: skip
 
 
 def test_export_toml_round_trip(tmp_path):

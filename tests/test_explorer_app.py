@@ -65,3 +65,16 @@ def test_downloads(url):
     assert status == 200 and body.startswith(b"v,re1,im1")
     status, _, body = post(url + "/api/export.toml", {"params": {"mB": "-5"}})
     assert status == 422 and json.loads(body)["errors"]["mB"] == "mB = -5: must be > 0"
+
+
+def test_serve_strict_is_the_rule_of_uploads(url):
+    # the benchmark with a rear frame that is no rigid body (tests/test_explorer.py)
+    from test_explorer import not_rigid_toml
+
+    body = {"bike": {"filename": "frame.toml", "text": not_rigid_toml()}}
+    refused = json.loads(post(url + "/api/bike", body)[2])
+    assert not refused["ok"] and "--strict false" in refused["errors"]["bike"]
+    with running_server(args=("--strict", "false")) as lenient:
+        r = json.loads(post(lenient + "/api/bike", body)[2])
+        assert r["ok"] and r["params"]["IByy"] == 30.0
+        assert "not a rigid body's inertia" in lenient.output()  # the warning, on the server's log

@@ -283,7 +283,7 @@ def _cmd_serve(args: argparse.Namespace) -> int:
     except ImportError as e:
         raise ValueError(f"the explorer needs the serve extra: pip install 'bikestab[serve]' ({e})") from None
     checks.listen_address(args.host, args.port)
-    serve(host=args.host, port=args.port)
+    serve(host=args.host, port=args.port, strict=args.strict)
     return 0
 
 
@@ -372,6 +372,7 @@ def build_parser() -> argparse.ArgumentParser:
                   "The live design explorer: a local web server (needs the serve extra).")  # fmt: skip
     sv.add_argument("--port", type=checks.port, default=8050, help="TCP port, 1..65535")
     sv.add_argument("--host", default="127.0.0.1", help="address to listen on")
+    strict_option(sv)  # of the files uploaded in the page
     sv.set_defaults(func=_cmd_serve)
     dc = _command(sub, "docs", "build the documentation site (in a source checkout)",
                   "The documentation site, built from a source checkout of bikestab.")  # fmt: skip

@@ -33,6 +33,7 @@ from starlette.responses import FileResponse, JSONResponse, PlainTextResponse, R
 from starlette.routing import Mount, Route
 from starlette.staticfiles import StaticFiles
 
+from bikestab._bpcompat import TRIANGLE_K
 from bikestab.explorer import compute as C
 
 STATIC = Path(str(resources.files("bikestab.explorer") / "static"))
@@ -139,23 +140,23 @@ async def api_defaults(request: Request) -> Response:
     return JSONResponse(C.defaults())
 
 
-def api_bike(body: bytes) -> Response:
+def api_bike(body: bytes, strict: bool | float) -> Response:
     """The controls' values of a bundled or uploaded vehicle: its bicycle, and its own
     tyre, compliance and damper (``params``, ``tyre``, ``compliance``, ``c_delta``)."""
     try:
-        veh = C.base_vehicle(_state(body).get("bike"))
+        veh = C.base_vehicle(_state(body).get("bike"), strict)
     except (ValueError, TypeError) as e:
         return JSONResponse({"ok": False, "errors": {"bike": "; ".join(_errors(e).values())}})
     return JSONResponse({"ok": True, "name": veh.bike.name, **C.vehicle_controls(veh)})
 
 
-def api_compute(body: bytes) -> Response:
+def api_compute(body: bytes, strict: bool | float) -> Response:
     t0 = time.perf_counter()
     try:
         state = _state(body)
     except (ValueError, TypeError) as e:
         return JSONResponse({"ok": False, "errors": _errors(e)}, status_code=400)
-    out = C.compute(state)
+    out = C.compute(state, strict)
     out["compute_ms"] = 1e3 * (time.perf_counter() - t0)
     return JSONResponse(out)
 
@@ -166,11 +167,11 @@ def _download(kind: str) -> Callable[[bytes], Response]:
         "csv": (C.export_csv, "text/csv", "csv"),
     }[kind]
 
-    def work(body: bytes) -> Response:
+    def work(body: bytes, strict: bool | float) -> Response:
         try:
             state = _state(body)
-            text = make(state)
-            name = C.parse(state).bike.name
+            text = make(state, strict)
+            name = C.parse(state, strict).bike.name
         except (ValueError, TypeError) as e:
             return JSONResponse({"ok": False, "errors": _errors(e)}, status_code=422)
         safe = "".join(ch if ch.isalnum() or ch in "-_" else "_" for ch in name) or "bicycle"
@@ -191,8 +192,31 @@ async def server_error(request: Request, exc: Exception) -> Response:
     return JSONResponse({"ok": False, "errors": {"form": f"internal error: {exc!r}"}}, status_code=500)
 
 
-def create_app() -> Starlette:
-    """The explorer as an ASGI app (``uvicorn bikestab.explorer.app:create_app --factory``)."""
+def create_app(strict: bool | float = TRIANGLE_K) -> Starlette:
+    """The explorer as an ASGI app (``uvicorn bikestab.explorer.app:create_app --factory``).
+
+    Parameters
+    ----------
+    strict : bool or float, default 3.0
+        How an uploaded file's inertias that violate a triangle inequality load (as for
+        :meth:`bikestab.Vehicle.load`): K standard uncertainties accepted, False any (with
+        a warning), True none.
+
+    Returns
+    -------
+    starlette.applications.Starlette
+        The app: the page, its static files and the ``/api/`` routes.
+
+    Examples
+    --------
+    >>> app = create_app(strict=False)
+    >>> sorted(r.path for r in app.routes if r.path.startswith("/api/"))
+    ['/api/bike', '/api/compute', '/api/defaults', '/api/export.csv', '/api/export.toml']
+    """
+
+    def post(path: str, work: Callable[..., Response]) -> Route:
+        return Route(path, _endpoint(functools.partial(work, strict=strict)), methods=["POST"], name=work.__name__)
+
     routes = [
         Route("/", index),
         Route("/healthz", healthz),
@@ -200,17 +224,18 @@ def create_app() -> Starlette:
         Route("/static/plotly.min.js", plotly),
         Mount("/static", StaticFiles(directory=STATIC), name="static"),
         Route("/api/defaults", api_defaults),
-        Route("/api/bike", _endpoint(api_bike), methods=["POST"]),
-        Route("/api/compute", _endpoint(api_compute), methods=["POST"]),
-        Route("/api/export.toml", _endpoint(_download("toml")), methods=["POST"]),
-        Route("/api/export.csv", _endpoint(_download("csv")), methods=["POST"]),
+        post("/api/bike", api_bike),
+        post("/api/compute", api_compute),
+        post("/api/export.toml", _download("toml")),
+        post("/api/export.csv", _download("csv")),
     ]
     return Starlette(routes=routes, exception_handlers={Exception: server_error})
 
 
-def serve(host: str = "127.0.0.1", port: int = 8050, log_level: str = "warning") -> None:
-    """Run the explorer until interrupted."""
+def serve(host: str = "127.0.0.1", port: int = 8050, log_level: str = "warning",
+          strict: bool | float = TRIANGLE_K) -> None:  # fmt: skip
+    """Run the explorer until interrupted (uploads read under ``strict``, :func:`create_app`)."""
     import uvicorn
 
     print(f"bikestab explorer on http://{host}:{port}/ (Ctrl-C stops)", flush=True)
-    uvicorn.run(create_app(), host=host, port=port, log_level=log_level)
+    uvicorn.run(create_app(strict), host=host, port=port, log_level=log_level)

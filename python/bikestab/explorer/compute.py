@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from bikestab._bpcompat import TRIANGLE_K
 from bikestab.bicycle import PARAMETER_NAMES, Bicycle, bundled_names
 from bikestab.errors import shorten
 from bikestab.explorer.controls import CONTROLS, control_table, slider_range
@@ -352,7 +353,7 @@ def _parts(veh: Vehicle, state: Mapping[str, Any], group: Any, num: Any, errors:
     return veh
 
 
-def parse(state: Mapping[str, Any]) -> Setup:
+def parse(state: Mapping[str, Any], strict: bool | float = TRIANGLE_K) -> Setup:
     """Validate a form's state into a :class:`Setup`.
 
     Parameters
@@ -372,6 +373,9 @@ def parse(state: Mapping[str, Any]) -> Setup:
         hinge's ``lean_hinge_height`` [m], ``lean_stiffness`` [N m/rad], ``lean_damping``
         [N m s/rad]). Numbers may be strings; absent values are the defaults (the
         vehicle's own parts and options, 0-25 m/s).
+    strict : bool or float, default 3.0
+        The inertia rule of an uploaded file (:func:`base_vehicle`; the server's
+        ``bikestab serve --strict``).
 
     Returns
     -------
@@ -425,7 +429,7 @@ def parse(state: Mapping[str, Any]) -> Setup:
 
     # The bicycle and the changes to its own parameters.
     try:
-        veh = base_vehicle(state.get("bike"))
+        veh = base_vehicle(state.get("bike"), strict)
     except (ValueError, TypeError) as e:
         raise InputError({"bike": str(e)}) from None
     bike = veh.bike
@@ -583,7 +587,7 @@ def _clean(x: float) -> float | None:
     return x if math.isfinite(x) else None
 
 
-def compute(state: Mapping[str, Any]) -> dict[str, Any]:
+def compute(state: Mapping[str, Any], strict: bool | float = TRIANGLE_K) -> dict[str, Any]:
     """Validate ``state`` and analyse it: the explorer's compute endpoint.
 
     Nothing a user types raises: bad values come back as ``errors``.
@@ -592,6 +596,9 @@ def compute(state: Mapping[str, Any]) -> dict[str, Any]:
     ----------
     state : Mapping[str, Any]
         The form's state, as for :func:`parse`.
+    strict : bool or float, default 3.0
+        The inertia rule of an uploaded file (:func:`base_vehicle`; the server's
+        ``bikestab serve --strict``).
 
     Returns
     -------
@@ -619,7 +626,7 @@ def compute(state: Mapping[str, Any]) -> dict[str, Any]:
     {'ok': False, 'errors': {'v_max': 'v_max = -1: must be > v_min = 0 m/s'}}
     """
     try:
-        setup = parse(state)
+        setup = parse(state, strict)
         res = modal_summary(setup)
     except InputError as e:
         return {"ok": False, "errors": e.errors}
@@ -669,7 +676,7 @@ def compute(state: Mapping[str, Any]) -> dict[str, Any]:
 
 
 # -- downloads --------------------------------------------------------------------------
-def export_toml(state: Mapping[str, Any]) -> str:
+def export_toml(state: Mapping[str, Any], strict: bool | float = TRIANGLE_K) -> str:
     """The current vehicle as a vehicle file (the explorer's TOML download).
 
     The bicycle after every change, with the tyres, compliance and damper used:
@@ -680,6 +687,9 @@ def export_toml(state: Mapping[str, Any]) -> str:
     ----------
     state : Mapping[str, Any]
         The form's state, as for :func:`parse`.
+    strict : bool or float, default 3.0
+        The inertia rule of an uploaded file (:func:`base_vehicle`; the server's
+        ``bikestab serve --strict``).
 
     Returns
     -------
@@ -699,7 +709,7 @@ def export_toml(state: Mapping[str, Any]) -> str:
     # bike: from benchmark; Whipple model (no tyres, compliance or damper)
     name = "benchmark"
     """
-    setup = parse(state)
+    setup = parse(state, strict)
     veh = setup.vehicle if setup.vehicle is not None else Vehicle.from_bicycle(setup.bike)
     head = [
         f"# bikestab explorer: model {setup.model_name}, speeds {setup.v_min:g}-{setup.v_max:g} m/s",
@@ -708,7 +718,7 @@ def export_toml(state: Mapping[str, Any]) -> str:
     return "\n".join(head) + "\n" + veh.to_toml()
 
 
-def export_csv(state: Mapping[str, Any]) -> str:
+def export_csv(state: Mapping[str, Any], strict: bool | float = TRIANGLE_K) -> str:
     """The eigenvalues at the plotted speeds as CSV, exactly what ``bikestab eig --out``
     writes.
 
@@ -716,6 +726,9 @@ def export_csv(state: Mapping[str, Any]) -> str:
     ----------
     state : Mapping[str, Any]
         The form's state, as for :func:`parse`.
+    strict : bool or float, default 3.0
+        The inertia rule of an uploaded file (:func:`base_vehicle`; the server's
+        ``bikestab serve --strict``).
 
     Returns
     -------
@@ -734,7 +747,7 @@ def export_csv(state: Mapping[str, Any]) -> str:
     >>> lines[0], len(lines)
     ('v,re1,im1,re2,im2,re3,im3,re4,im4', 252)
     """
-    setup = parse(state)
+    setup = parse(state, strict)
     speeds = np.linspace(setup.v_min, setup.v_max, setup.n_speeds)
     try:
         ev = setup.model.eigenvalues(speeds)

@@ -1,8 +1,9 @@
 """Where the explorer's vehicle comes from: a bundled name or an uploaded file.
 
 :func:`base_vehicle` reads it as :meth:`bikestab.Vehicle.load` does; an uploaded file is
-written to a temporary directory and read with :meth:`Vehicle.from_file`, and messages
-name the uploaded file, not the temporary path.
+written to a temporary directory and read with :meth:`Vehicle.from_file` under the
+server's inertia rule (``strict``, ``bikestab serve --strict``), and messages name the
+uploaded file, not the temporary path.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from bikestab._bpcompat import TRIANGLE_K
 from bikestab.bicycle import Bicycle
 from bikestab.vehicle import Vehicle
 
@@ -21,7 +23,7 @@ MAX_UPLOAD = 1_000_000
 
 
 @functools.lru_cache(maxsize=16)
-def _parse_upload(filename: str, text: str) -> Vehicle:
+def _parse_upload(filename: str, text: str, strict: bool | float) -> Vehicle:
     suffix = Path(filename).suffix.lower()
     if suffix not in (".toml", ".yml", ".yaml", ".txt"):
         raise ValueError(f"{filename}: unknown parameter file type {suffix!r} (use .toml, .yml or .txt)")
@@ -32,7 +34,7 @@ def _parse_upload(filename: str, text: str) -> Vehicle:
         path = Path(tmp) / f"{stem}{suffix}"
         path.write_text(text, encoding="utf-8")
         try:
-            veh = Vehicle.from_file(path)
+            veh = Vehicle.from_file(path, strict=strict)
         except (ValueError, TypeError) as e:
             raise ValueError(str(e).replace(str(path), filename)) from None
         except RecursionError:
@@ -41,7 +43,7 @@ def _parse_upload(filename: str, text: str) -> Vehicle:
     return veh.replace(sources=said)
 
 
-def base_vehicle(source: Mapping[str, Any] | None) -> Vehicle:
+def base_vehicle(source: Mapping[str, Any] | None, strict: bool | float = TRIANGLE_K) -> Vehicle:
     """The vehicle chosen in the page, as :meth:`Vehicle.load` reads it.
 
     Parameters
@@ -51,6 +53,10 @@ def base_vehicle(source: Mapping[str, Any] | None) -> Vehicle:
         ``{"filename": "my.toml", "text": "..."}`` (an uploaded vehicle TOML,
         BicycleParameters YAML or ``*Benchmark.txt`` file, at most :data:`MAX_UPLOAD`
         characters).
+    strict : bool or float, default 3.0
+        An uploaded file's inertias that violate a triangle inequality, as for
+        :meth:`Vehicle.load`: K standard uncertainties accepted, False any (with a
+        warning), True none.
 
     Returns
     -------
@@ -74,7 +80,7 @@ def base_vehicle(source: Mapping[str, Any] | None) -> Vehicle:
         raise ValueError("bike: expected a bundled name or an uploaded file")
     if "text" in source:
         filename = str(source.get("filename") or "uploaded.toml")
-        return _parse_upload(filename, str(source["text"]))
+        return _parse_upload(filename, str(source["text"]), strict)
     return Vehicle.named(str(source.get("name", "benchmark")))
 
 
