@@ -218,7 +218,8 @@ def test_uploads_follow_the_servers_inertia_rule():
     state = form(bike={"filename": "frame.toml", "text": not_rigid_toml()})
     refused = C.compute(state)
     assert not refused["ok"] and "frame.toml" in refused["errors"]["bike"]
-    assert "rear_frame" in refused["errors"]["bike"] and "--strict false" in refused["errors"]["bike"]
+    message = refused["errors"]["bike"]
+    assert "rear_frame" in message and message.endswith("started with 'bikestab serve --strict false' loads it")
     with pytest.warns(ParameterFileWarning, match="rear"):
         assert C.compute(state, strict=False)["ok"]
     with pytest.warns(ParameterFileWarning, match="rear"):

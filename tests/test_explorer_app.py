@@ -73,7 +73,7 @@ def test_serve_strict_is_the_rule_of_uploads(url):
 
     body = {"bike": {"filename": "frame.toml", "text": not_rigid_toml()}}
     refused = json.loads(post(url + "/api/bike", body)[2])
-    assert not refused["ok"] and "--strict false" in refused["errors"]["bike"]
+    assert not refused["ok"] and "bikestab serve --strict false" in refused["errors"]["bike"]
     with running_server(args=("--strict", "false")) as lenient:
         r = json.loads(post(lenient + "/api/bike", body)[2])
         assert r["ok"] and r["params"]["IByy"] == 30.0

@@ -14,9 +14,13 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from bikestab._bpcompat import TRIANGLE_K
+from bikestab._bpcompat import HOW_TO_ACCEPT, TRIANGLE_K
 from bikestab.bicycle import Bicycle
 from bikestab.vehicle import Vehicle
+
+#: How a refused upload loads, in an error message of the page (:data:`HOW_TO_ACCEPT`
+#: names the API's keyword and the command-line option of the other commands).
+SERVER_ACCEPTS = "an explorer started with 'bikestab serve --strict false' loads it"
 
 #: Most characters accepted for an uploaded parameter file.
 MAX_UPLOAD = 1_000_000
@@ -36,7 +40,9 @@ def _parse_upload(filename: str, text: str, strict: bool | float) -> Vehicle:
         try:
             veh = Vehicle.from_file(path, strict=strict)
         except (ValueError, TypeError) as e:
-            raise ValueError(str(e).replace(str(path), filename)) from None
+            # the remedy in the page's terms: the server's rule, not a keyword of the API
+            msg = str(e).replace(str(path), filename).replace(HOW_TO_ACCEPT, SERVER_ACCEPTS)
+            raise ValueError(msg) from None
         except RecursionError:
             raise ValueError(f"{filename}: nested too deeply to be a parameter file") from None
     said = {k: v.replace(str(path), filename) for k, v in veh.sources.items()}
