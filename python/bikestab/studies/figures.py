@@ -143,7 +143,7 @@ def plot_battery_map(
     plt = _pyplot()
     xs, zs = np.sort(df.x.unique()), np.sort(df.z.unique())
     grid = df.pivot(index="z", columns="x", values="self_stable_range").loc[zs, xs].to_numpy()
-    fig, ax = plt.subplots(figsize=(8, 6))
+    fig, ax = plt.subplots(figsize=(8, 6.6))
     mesh = ax.pcolormesh(xs, -zs, grid, shading="nearest", cmap="viridis")
     fig.colorbar(mesh, ax=ax, label="self-stable speed range [m/s]")
     for xc, r in ((0.0, bike["rR"]), (bike["w"], bike["rF"])):
@@ -168,7 +168,8 @@ def plot_battery_map(
     ax.set_xlabel("battery centre x [m]")
     ax.set_ylabel("battery centre height -z [m]")
     ax.set_title(f"{bike.name} + {m:g} kg battery: self-stable range (Whipple)")
-    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.25, 1.0), frameon=False)
+    # the legend under the axes (outside the data): beside the colour bar it squeezed the map
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.11), ncol=3, frameon=False)
     fig.tight_layout()
     return fig
 
