@@ -114,40 +114,61 @@ pub fn eigenvector(a: &[f64], n: usize, lambda: C) -> Vec<C> {
         .iter()
         .fold(lambda.norm_sqr().sqrt(), |s, x| s.max(x.abs()))
         .max(1e-300);
-    let mut piv = vec![0; n];
-    let mut x: Vec<C> = (0..n)
+    let tiny = f64::EPSILON * norm;
+    if lambda.im == 0.0 {
+        real_iteration(a, n, lambda.re, tiny)
+    } else {
+        complex_iteration(a, n, lambda, tiny)
+    }
+}
+
+/// The fixed start vector of [`eigenvector`]'s inverse iteration.
+fn start_vector(n: usize) -> Vec<C> {
+    (0..n)
         .map(|i| {
             C::new(
                 1.0 + 0.31 * i as f64 / n as f64,
                 0.17 * ((i % 3) as f64 - 1.0),
             )
         })
-        .collect();
-    if lambda.im == 0.0 {
-        let mut m = a.to_vec();
-        for i in 0..n {
-            m[i * n + i] -= lambda.re;
-        }
-        lu_in_place(&mut m, n, &mut piv, f64::EPSILON * norm);
-        for _ in 0..2 {
-            let mut re: Vec<f64> = x.iter().map(|z| z.re).collect();
-            let mut im: Vec<f64> = x.iter().map(|z| z.im).collect();
-            lu_solve(&m, n, &piv, &mut re);
-            lu_solve(&m, n, &piv, &mut im);
-            for (z, (r, i)) in x.iter_mut().zip(re.into_iter().zip(im)) {
-                *z = C::new(r, i);
-            }
-            normalise_max(&mut x);
-        }
-        return x;
-    }
+        .collect()
+}
+
+/// [`eigenvector`]'s two steps on the complex LU of `A - lambda I` (pivots below `tiny`
+/// replaced).
+fn complex_iteration(a: &[f64], n: usize, lambda: C, tiny: f64) -> Vec<C> {
     let mut m: Vec<C> = a.iter().map(|&x| C::new(x, 0.0)).collect();
     for i in 0..n {
         m[i * n + i] -= lambda;
     }
-    lu_in_place(&mut m, n, &mut piv, f64::EPSILON * norm);
+    let mut piv = vec![0; n];
+    lu_in_place(&mut m, n, &mut piv, tiny);
+    let mut x = start_vector(n);
     for _ in 0..2 {
         lu_solve(&m, n, &piv, &mut x);
+        normalise_max(&mut x);
+    }
+    x
+}
+
+/// [`eigenvector`]'s two steps for a real `shift`: the real LU of `A - shift I`, the start
+/// vector's real and imaginary parts solved as two real right-hand sides.
+fn real_iteration(a: &[f64], n: usize, shift: f64, tiny: f64) -> Vec<C> {
+    let mut m = a.to_vec();
+    for i in 0..n {
+        m[i * n + i] -= shift;
+    }
+    let mut piv = vec![0; n];
+    lu_in_place(&mut m, n, &mut piv, tiny);
+    let mut x = start_vector(n);
+    for _ in 0..2 {
+        let mut re: Vec<f64> = x.iter().map(|z| z.re).collect();
+        let mut im: Vec<f64> = x.iter().map(|z| z.im).collect();
+        lu_solve(&m, n, &piv, &mut re);
+        lu_solve(&m, n, &piv, &mut im);
+        for (z, (r, i)) in x.iter_mut().zip(re.into_iter().zip(im)) {
+            *z = C::new(r, i);
+        }
         normalise_max(&mut x);
     }
     x
@@ -190,33 +211,6 @@ pub fn mac(x: &[C], y: &[C]) -> f64 {
 mod tests {
     use super::*;
 
-    /// The complex-arithmetic iteration of [`eigenvector`] for any shift (what a real shift
-    /// took before it had a real path).
-    fn eigenvector_complex(a: &[f64], n: usize, lambda: C) -> Vec<C> {
-        let norm = a
-            .iter()
-            .fold(lambda.norm_sqr().sqrt(), |s, x| s.max(x.abs()));
-        let mut m: Vec<C> = a.iter().map(|&x| C::new(x, 0.0)).collect();
-        for i in 0..n {
-            m[i * n + i] -= lambda;
-        }
-        let mut piv = vec![0; n];
-        lu_in_place(&mut m, n, &mut piv, f64::EPSILON * norm);
-        let mut x: Vec<C> = (0..n)
-            .map(|i| {
-                C::new(
-                    1.0 + 0.31 * i as f64 / n as f64,
-                    0.17 * ((i % 3) as f64 - 1.0),
-                )
-            })
-            .collect();
-        for _ in 0..2 {
-            lu_solve(&m, n, &piv, &mut x);
-            normalise_max(&mut x);
-        }
-        x
-    }
-
     #[test]
     fn a_real_shift_in_real_arithmetic_is_the_complex_iteration() {
         // A 4x4 with real eigenvalues 1, 2 (a Jordan-free pair near each other) and a
@@ -230,7 +224,9 @@ mod tests {
         ];
         for lam in [C::new(2.0, 0.0), C::new(1.0, 0.0), C::new(2.0 + 1e-9, 0.0)] {
             let x = eigenvector(&a, 4, lam);
-            let y = eigenvector_complex(&a, 4, lam);
+            let tiny = f64::EPSILON * 3.0;
+            let y = complex_iteration(&a, 4, lam, tiny);
+            assert_eq!(x, real_iteration(&a, 4, lam.re, tiny));
             for (p, q) in x.iter().zip(&y) {
                 assert!((p - q).norm() < 1e-13, "{lam}: {p} vs {q}");
             }
@@ -241,6 +237,9 @@ mod tests {
         }
         // a complex shift takes the complex path unchanged
         let lam = C::new(0.0, 3.0);
-        assert_eq!(eigenvector(&a, 4, lam), eigenvector_complex(&a, 4, lam));
+        assert_eq!(
+            eigenvector(&a, 4, lam),
+            complex_iteration(&a, 4, lam, f64::EPSILON * 3.0)
+        );
     }
 }
