@@ -116,9 +116,9 @@ def _cmd_eig(args: argparse.Namespace) -> int:
     speeds = parse_speeds(args.speeds)
     model = veh.model(kind)
     ev = model.eigenvalues(speeds, threads=args.jobs)
-    crit = critical_speeds(model, float(np.min(speeds)), float(np.max(speeds)))  # NaN: none in the range
-    print(f"{bike.name}: {kind} model; {veh.describe(kind)}", file=sys.stderr)
     lo, hi = float(np.min(speeds)), float(np.max(speeds))
+    crit = critical_speeds(model, lo, hi)  # NaN: none in the range
+    print(f"{bike.name}: {kind} model; {veh.describe(kind)}", file=sys.stderr)
     found = [f"{what} {_speed_or_none(crit[key], lo, hi)}" for what, key in
              (("weave speed", "weave_speed"), ("capsize speed", "capsize_speed"),
               ("coalescence", "coalescence_speed"))]  # fmt: skip

@@ -161,7 +161,7 @@ def api_compute(body: bytes, strict: bool | float) -> Response:
     return JSONResponse(out)
 
 
-def _download(kind: str) -> Callable[[bytes], Response]:
+def _download(kind: str) -> Callable[[bytes, bool | float], Response]:
     make, media, suffix = {
         "toml": (C.export_toml, "application/toml", "toml"),
         "csv": (C.export_csv, "text/csv", "csv"),
