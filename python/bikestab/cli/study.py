@@ -66,10 +66,10 @@ def _motorcycle(args: argparse.Namespace) -> int:
         raise ValueError("--only needs --variations")
     if args.config != "relaxation":
         raise ValueError("--config needs --variations")
-    veh = Vehicle.load(args.vehicle)
+    veh = Vehicle.load(args.vehicle, strict=args.strict)
     for kind in ("rigid", "extended"):
         print(f"{veh.bike.name}: {kind} model; {veh.describe(kind)}", file=sys.stderr)
-    tables = motorcycle.run(args.out, name=args.vehicle, quick=args.quick)
+    tables = motorcycle.run(args.out, name=veh, quick=args.quick)
     print(motorcycle.summary(tables))
     from bikestab.studies import calspan_models
 
@@ -218,6 +218,7 @@ def register(sub: Any) -> None:
     m.add_argument("--vehicle", default="electra_glide", help="bundled vehicle or vehicle file with a [tyre] table")
     m.add_argument("--out", default="study_motorcycle", help="output directory")
     m.add_argument("--quick", action="store_true", help="coarse speed grid")
+    strict_option(m)
     m.add_argument("--variations", action="store_true",
                    help="the Calspan variation study instead (calspan_variations.csv, .png)")  # fmt: skip
     m.add_argument("--only", default=None,

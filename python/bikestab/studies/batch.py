@@ -26,6 +26,7 @@ def parameter_arrays(
     sigma_gamma_follows: bool | tuple[bool, bool] = True,
     aero: Mapping[str, float] | None = None,
     rider_lean: Mapping[str, float] | None = None,
+    triangle_tolerance: float = 0.0,
 ) -> dict[str, np.ndarray | None]:
     """Stacked arguments of :func:`evaluate_points` for ``n`` parameter sets.
 
@@ -68,11 +69,16 @@ def parameter_arrays(
         The rider's lean hinge of every set by name
         (:data:`bikestab.rider_lean.RIDER_LEAN_NAMES`, SI units), e.g. ``RiderLean.to_dict()``;
         None: a rigid rider. Read by the tyre models only.
+    triangle_tolerance : float, default 0.0
+        The excess over a triangle inequality the inertias may have [kg m^2]
+        (:attr:`bikestab.Bicycle.triangle_tolerance` of a bicycle loaded with ``strict``
+        other than True; ``inf``: any); nonzero adds it as a last column of ``bikes``.
 
     Returns
     -------
     dict of str to numpy.ndarray or None
-        ``bikes`` ``(n, 26)``, ``front`` and ``rear`` ``(n, 7)``, ``compliance``
+        ``bikes`` ``(n, 26)`` (``(n, 27)`` with a nonzero ``triangle_tolerance``), ``front``
+        and ``rear`` ``(n, 7)``, ``compliance``
         ``(n, 3)`` (``None`` unless ``model == "extended"``) and ``c_delta`` ``(n,)``,
         columns in the order of the name lists, and ``lags``, the ``(front, rear)`` tyre
         lag of every set (``"relaxation"`` or ``"none"``, from the tyres' ``lag``): the
@@ -119,7 +125,7 @@ def parameter_arrays(
         tyres.append(t)
     c = overrides["c_delta"] if "c_delta" in overrides else np.full(n, float(c_delta))
     return {
-        "bikes": table(PARAMETER_NAMES, bike),
+        "bikes": _with_tolerance(table(PARAMETER_NAMES, bike), triangle_tolerance),
         "front": tyres[0],
         "rear": tyres[1],
         "compliance": table(COMPLIANCE_NAMES, compliance) if model == "extended" else None,
@@ -128,6 +134,13 @@ def parameter_arrays(
         "aero": None if aero is None or model == "whipple" else _aero_row(aero),
         "rider": None if rider_lean is None or model == "whipple" else _rider_rows(rider_lean, overrides, n),
     }
+
+
+def _with_tolerance(bikes: np.ndarray, tolerance: float) -> np.ndarray:
+    """``bikes`` with the triangle tolerance as a last column (the core's ``(n, 27)`` form), if nonzero."""
+    if tolerance == 0.0:
+        return bikes
+    return np.hstack([bikes, np.full((len(bikes), 1), float(tolerance))])
 
 
 def _aero_row(aero: Mapping[str, float]) -> np.ndarray:

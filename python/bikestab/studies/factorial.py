@@ -113,7 +113,8 @@ def _parameter_arrays(bike: Bicycle | Vehicle, values: pd.DataFrame, model: str)
     return parameter_arrays(model, veh.bike.to_dict(), veh.front_tyre.to_dict(), veh.rear_tyre.to_dict(), comp,
                             veh.c_delta, overrides, len(values),
                             aero=None if veh.aero is None else veh.aero.to_dict(),
-                            rider_lean=None if veh.rider_lean is None else veh.rider_lean.to_dict())  # fmt: skip
+                            rider_lean=None if veh.rider_lean is None else veh.rider_lean.to_dict(),
+                            triangle_tolerance=veh.bike.triangle_tolerance)  # fmt: skip
 
 
 def run_factorial(

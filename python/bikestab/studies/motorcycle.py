@@ -303,7 +303,7 @@ def sensitivity(veh: Vehicle, speeds: Any) -> pd.DataFrame:
     return pd.concat(frames, ignore_index=True)
 
 
-def run(out: str | Path, name: str = "electra_glide", quick: bool = False) -> dict[str, pd.DataFrame]:
+def run(out: str | Path, name: str | Path | Vehicle = "electra_glide", quick: bool = False) -> dict[str, pd.DataFrame]:
     """The motorcycle study: CSV tables and a figure in ``out``; returns the tables.
 
     Weave and wobble of every :func:`variants` model at 20-45 m/s and at the Calspan speeds
@@ -315,8 +315,9 @@ def run(out: str | Path, name: str = "electra_glide", quick: bool = False) -> di
     out : str or pathlib.Path
         Output directory, created if missing: ``motorcycle_{modes,marks,calspan,sensitivity,
         saddle_pulse}.csv`` and ``motorcycle_modes.png``.
-    name : str, default "electra_glide"
-        Bundled vehicle name or vehicle file (:meth:`Vehicle.load`).
+    name : str, pathlib.Path or Vehicle, default "electra_glide"
+        Bundled vehicle name or vehicle file (:meth:`Vehicle.load`), or a vehicle (one
+        loaded with its own inertia rule, ``Vehicle.load(file, strict=...)``).
     quick : bool, default False
         26 speeds instead of 251 (for tests).
 
