@@ -571,3 +571,47 @@ def test_strict_option_loads_bp_browser(tmp_path, capsys):
     for bad in ("0", "-1", "inf", "nan", "yes"):
         with pytest.raises(argparse.ArgumentTypeError, match="--strict"):
             parse_strict(bad)
+
+
+def _not_rigid(tmp_path, name: str, iyy: str, bad: str) -> Path:
+    """``name``'s vehicle file with its rear frame's ``Iyy`` set to ``bad``: no rigid body's
+    inertia (Iyy > Ixx + Izz, no uncertainty given)."""
+    text = bikestab.Vehicle.named(name).to_toml()
+    assert text.count(f"Iyy = {iyy}") == 1
+    path = tmp_path / f"{name}_not_rigid.toml"
+    path.write_text(text.replace(f"Iyy = {iyy}", f"Iyy = {bad}"))
+    return path
+
+
+@pytest.mark.parametrize("command", ["factorial", "motorcycle"])
+def test_studies_read_a_vehicle_file_under_strict(tmp_path, capsys, command):
+    # refused by default with the remedy named; with --strict false the study runs, the
+    # factorial's batch of runs included (the inertias' tolerance goes with the parameters)
+    if command == "motorcycle":
+        bike = _not_rigid(tmp_path, "electra_glide", "98.67851808779557", "500.0")
+        args = ["study", "motorcycle", "--vehicle", str(bike), "--quick", "--out", str(tmp_path / "m")]
+    else:
+        bike = _not_rigid(tmp_path, "benchmark", "11.0", "30.0")
+        factors = tmp_path / "two.toml"
+        factors.write_text("[factors.C_alpha]\nlow = 10.0\nhigh = 14.0\n"
+                           "[factors.k_beta]\nlow = 2100.0\nhigh = 3500.0\n")
+        args = ["study", "factorial", "--bikes", str(bike), "--factors", str(factors), "--out", str(tmp_path / "f")]
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert "not_rigid.toml: rear_frame" in err and "--strict false" in err and "Traceback" not in err
+    with pytest.warns(bikestab.errors.ParameterFileWarning, match="rear"):
+        assert main([*args, "--strict", "false"]) == 0
+    if command == "factorial":  # every run evaluated (the core refused each one before)
+        lines = (tmp_path / "f" / "runs.csv").read_text().splitlines()
+        header = lines[0].split(",")
+        areas = [float(r.split(",")[header.index("weave_area")]) for r in lines[1:]]
+        assert len(areas) == 4 and all(np.isfinite(areas)) and min(areas) > 0
+
+
+def test_a_parameter_file_warning_is_one_line(tmp_path):
+    bike = _not_rigid(tmp_path, "benchmark", "11.0", "30.0")
+    r = subprocess.run([sys.executable, "-m", "bikestab.cli", "eig", str(bike), "--strict", "false", "--speeds", "5"],
+                       capture_output=True, text=True, check=True)  # fmt: skip
+    first = r.stderr.splitlines()[0]
+    assert first.startswith("bikestab: warning: benchmark: rear frame (IBxx, IByy, IBzz, IBxz)")
+    assert "not a rigid body's inertia" in first and "from_dict" not in r.stderr

@@ -17,8 +17,10 @@ the first line on stderr says which tyres, compliance and damper were used. Spee
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import sys
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -393,6 +395,29 @@ def _command(sub: Any, name: str, summary: str, description: str) -> argparse.Ar
     return sub.add_parser(name, help=summary, description=description)
 
 
+@contextlib.contextmanager
+def _one_line_warnings() -> Iterator[None]:
+    """Print a warning of a parameter file as ``bikestab: warning: ...`` on stderr, without
+    the source line Python shows (``warnings.formatwarning``: a warning that is recorded,
+    e.g. by a test, is still recorded)."""
+    import warnings
+
+    from bikestab.errors import ParameterFileWarning
+
+    default = warnings.formatwarning
+
+    def one_line(message: Any, category: type[Warning], *rest: Any, **kw: Any) -> str:
+        if issubclass(category, ParameterFileWarning):
+            return f"bikestab: warning: {checks.one_line(message)}\n"
+        return default(message, category, *rest, **kw)
+
+    warnings.formatwarning = one_line  # type: ignore[assignment]
+    try:
+        yield
+    finally:
+        warnings.formatwarning = default
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point: any error is the one line ``bikestab: error: ...`` on stderr and exit
     status 2 (argparse's own errors too, through :meth:`Parser.error`), never a traceback:
@@ -401,7 +426,8 @@ def main(argv: list[str] | None = None) -> int:
     (a bug) is one line with status 1 (``BIKESTAB_TRACEBACK=1`` re-raises it)."""
     args = build_parser().parse_args(argv)
     try:
-        code = int(args.func(args))
+        with _one_line_warnings():
+            code = int(args.func(args))
         sys.stdout.flush()
         return code
     except BrokenPipeError:  # the reader went away (bikestab eig benchmark | head): not an error of ours
