@@ -273,8 +273,24 @@ mod missed_breakpoints {
     use super::support::{factor_levels, factorial_run, reference_bicycle};
     use bikecore::critical::Crossing;
     use bikecore::indexes::{indexes, IndexOptions};
-    use bikecore::modes::{sweep, Label, ModeOptions};
+    use bikecore::model::StateSpace;
+    use bikecore::modes::{sweep, Label, ModeEvent, ModeOptions};
     use bikecore::Bicycle;
+
+    /// Pista_rider factorial run 58 (below).
+    fn run_58() -> StateSpace {
+        factorial_run(&reference_bicycle("pista_rider"), &factor_levels(), 58)
+    }
+
+    /// The wobble's events among `events`, in order: two, the first destabilising and the
+    /// second stabilising (asserted).
+    fn wobble_pair(events: &[ModeEvent]) -> Vec<&ModeEvent> {
+        let w: Vec<&ModeEvent> = events.iter().filter(|e| e.label == Label::Wobble).collect();
+        assert_eq!(w.len(), 2, "{events:?}");
+        assert_eq!(w[0].crossing, Crossing::Destabilises);
+        assert_eq!(w[1].crossing, Crossing::Stabilises);
+        w
+    }
 
     /// Pista_rider factorial run 58: the wobble destabilises near 8.85 m/s and
     /// stabilises near 9.92 m/s, both inside the skeleton interval [8.75, 10] m/s where
@@ -283,16 +299,9 @@ mod missed_breakpoints {
     /// wobble unstable between them.
     #[test]
     fn a_pair_of_wobble_critical_speeds_in_one_skeleton_interval() {
-        let ss = factorial_run(&reference_bicycle("pista_rider"), &factor_levels(), 58);
+        let ss = run_58();
         let ix = indexes(&ss, &IndexOptions::default()).unwrap();
-        let wobble: Vec<_> = ix
-            .critical
-            .iter()
-            .filter(|e| e.label == Label::Wobble)
-            .collect();
-        assert_eq!(wobble.len(), 2, "{:?}", ix.critical);
-        assert_eq!(wobble[0].crossing, Crossing::Destabilises);
-        assert_eq!(wobble[1].crossing, Crossing::Stabilises);
+        let wobble = wobble_pair(&ix.critical);
         let (v0, v1) = (wobble[0].speed, wobble[1].speed);
         assert!(8.75 < v0 && v0 < v1 && v1 < 10.0, "{v0} {v1}");
         assert_eq!(ix.wobble_unstable, Some(true));
@@ -325,26 +334,20 @@ mod missed_breakpoints {
     /// 10.5 m/s only around it) reports none.
     #[test]
     fn a_sweep_reports_the_pair_its_speeds_show() {
-        let ss = factorial_run(&reference_bicycle("pista_rider"), &factor_levels(), 58);
+        let ss = run_58();
         let ix = indexes(&ss, &IndexOptions::default()).unwrap();
-        let want: Vec<f64> = ix
-            .critical
-            .iter()
-            .filter(|e| e.label == Label::Wobble)
-            .map(|e| e.speed)
-            .collect();
         let fine: Vec<f64> = (0..=250).map(|k| 0.1 * k as f64).collect();
         let s = sweep(&ss, &fine, &ModeOptions::default()).unwrap();
-        let got: Vec<_> = s
-            .critical
+        for (e, w) in wobble_pair(&s.critical)
             .iter()
-            .filter(|e| e.label == Label::Wobble)
-            .collect();
-        assert_eq!(got.len(), 2, "{:?}", s.critical);
-        assert_eq!(got[0].crossing, Crossing::Destabilises);
-        assert_eq!(got[1].crossing, Crossing::Stabilises);
-        for (e, w) in got.iter().zip(&want) {
-            assert!((e.speed - w).abs() < 1e-10, "{} vs {w}", e.speed);
+            .zip(wobble_pair(&ix.critical))
+        {
+            assert!(
+                (e.speed - w.speed).abs() < 1e-10,
+                "{} vs {}",
+                e.speed,
+                w.speed
+            );
         }
         let coarse = sweep(&ss, &[0.0, 8.5, 10.5, 25.0], &ModeOptions::default()).unwrap();
         assert!(

@@ -7,7 +7,9 @@ use super::gk15::{Piece, Segment};
 use crate::brent::brent;
 use crate::critical::Crossing;
 use crate::error::Result;
-use crate::modes::{stability_change, Analysis, ModeEvent, ROOT_TOL};
+use crate::modes::{
+    coalescence_event, coalescence_speed, stability_change, Analysis, ModeEvent, ROOT_TOL,
+};
 use num_complex::Complex64 as C;
 
 /// The breakpoints of `[lo, hi]`: its ends and the critical speeds of the modes of
@@ -181,13 +183,7 @@ pub(super) fn missed_breakpoints(
                     cuts.push((x, true));
                     if own {
                         let at = a.eval(x)?;
-                        let crossing = if to_complex {
-                            Crossing::RealToComplex
-                        } else {
-                            Crossing::ComplexToReal
-                        };
-                        let z = C::new(a.mode_value(m, &at).re, 0.0);
-                        events.push(ModeEvent::of(a, m, x, crossing, z));
+                        events.push(coalescence_event(a, m, x, to_complex, &at));
                     }
                 }
             }
@@ -212,8 +208,8 @@ pub(super) fn missed_breakpoints(
 /// The coalescence in `(v0, v1)` of a curve of mode `m` with another curve: one side has
 /// a complex curve `i` of `m`, paired with the curve `j` nearest its conjugate, and the
 /// local discriminant `Re (lambda_i - lambda_j)^2` (positive where both are real,
-/// negative where they are a pair) changes sign; its zero by Brent to [`ROOT_TOL`], as
-/// for the critical speeds ([`crate::modes::critical_events`]). Returns the speed,
+/// negative where they are a pair) changes sign; its zero as for the critical speeds
+/// ([`coalescence_speed`]). Returns the speed,
 /// whether the other curve is one of `m`'s own (a critical speed of `m`) and whether the
 /// pair forms (rather than splits) as the speed increases; None if the curves involved do
 /// not bracket a zero.
@@ -237,13 +233,8 @@ fn coalescence(
     }) else {
         return Ok(None);
     };
-    let disc = |vv: &[C]| ((vv[i] - vv[j]) * (vv[i] - vv[j])).re;
-    let (fa, fb) = (disc(&x0), disc(&x1));
-    if fa * fb >= 0.0 || fa.is_nan() || fb.is_nan() {
-        return Ok(None);
-    }
-    let x = brent(|v| Ok(disc(&a.eval(v)?)), v0, v1, fa, fb, ROOT_TOL)?;
-    Ok(Some((x, curves.contains(&j), to_complex)))
+    let x = coalescence_speed(a, (i, j), (v0, v1), (&x0, &x1))?;
+    Ok(x.map(|x| (x, curves.contains(&j), to_complex)))
 }
 
 /// Piece `p` cut at the sorted `cuts` strictly inside it, `true` marking a coalescence

@@ -97,6 +97,42 @@ pub(crate) fn stability_change(
     Ok(ModeEvent::of(a, m, v0, crossing, a.mode_value(m, &at)))
 }
 
+/// The coalescence of curves `i` and `j` in `(v0, v1)`, whose eigenvalues are `x0`
+/// and `x1`: the zero of the local discriminant `Re (lambda_i - lambda_j)^2` (see the
+/// module documentation) by Brent to [`ROOT_TOL`]; None if its end values do not bracket
+/// one (or one is NaN).
+pub(crate) fn coalescence_speed(
+    a: &mut Analysis<'_>,
+    (i, j): (usize, usize),
+    (v0, v1): (f64, f64),
+    (x0, x1): (&[C], &[C]),
+) -> Result<Option<f64>> {
+    let disc = |vv: &[C]| ((vv[i] - vv[j]) * (vv[i] - vv[j])).re;
+    let (fa, fb) = (disc(x0), disc(x1));
+    if fa * fb < 0.0 {
+        brent(|v| Ok(disc(&a.eval(v)?)), v0, v1, fa, fb, ROOT_TOL).map(Some)
+    } else {
+        Ok(None)
+    }
+}
+
+/// The event of mode `m`'s real roots forming a pair (`to_complex`) or a pair splitting
+/// at `v`, with the eigenvalues `at` there: its eigenvalue is the real double root.
+pub(crate) fn coalescence_event(
+    a: &Analysis<'_>,
+    m: usize,
+    v: f64,
+    to_complex: bool,
+    at: &[C],
+) -> ModeEvent {
+    let crossing = if to_complex {
+        Crossing::RealToComplex
+    } else {
+        Crossing::ComplexToReal
+    };
+    ModeEvent::of(a, m, v, crossing, C::new(a.mode_value(m, at).re, 0.0))
+}
+
 /// Every critical speed of every mode in `[lo, hi]`, sorted by speed.
 pub fn critical_events(a: &mut Analysis<'_>, lo: f64, hi: f64) -> Result<Vec<ModeEvent>> {
     let mut nodes: Vec<f64> = vec![lo];
@@ -120,19 +156,11 @@ pub fn critical_events(a: &mut Analysis<'_>, lo: f64, hi: f64) -> Result<Vec<Mod
                 if ca != cb {
                     let side = if cb { &vals[k] } else { &vals[k - 1] };
                     if let Some((i, j)) = pair_curves(a, m, side) {
-                        let disc = |vv: &[C]| ((vv[i] - vv[j]) * (vv[i] - vv[j])).re;
                         let (va, vb) = (nodes[k - 1], nodes[k]);
-                        let (fa, fb) = (disc(&vals[k - 1]), disc(&vals[k]));
-                        if fa * fb < 0.0 {
-                            let v0 = brent(|v| Ok(disc(&a.eval(v)?)), va, vb, fa, fb, ROOT_TOL)?;
+                        let ends = (&vals[k - 1][..], &vals[k][..]);
+                        if let Some(v0) = coalescence_speed(a, (i, j), (va, vb), ends)? {
                             let at = a.eval(v0)?;
-                            let crossing = if cb {
-                                Crossing::RealToComplex
-                            } else {
-                                Crossing::ComplexToReal
-                            };
-                            let z = C::new(a.mode_value(m, &at).re, 0.0);
-                            out.push(ModeEvent::of(a, m, v0, crossing, z));
+                            out.push(coalescence_event(a, m, v0, cb, &at));
                             pts.push((v0, at));
                         }
                     }

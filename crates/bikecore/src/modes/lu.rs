@@ -134,15 +134,21 @@ fn start_vector(n: usize) -> Vec<C> {
         .collect()
 }
 
-/// [`eigenvector`]'s two steps on the complex LU of `A - lambda I` (pivots below `tiny`
-/// replaced).
-fn complex_iteration(a: &[f64], n: usize, lambda: C, tiny: f64) -> Vec<C> {
-    let mut m: Vec<C> = a.iter().map(|&x| C::new(x, 0.0)).collect();
+/// The LU factorisation ([`lu_in_place`], pivots below `tiny` replaced) of `m - shift I`
+/// (`m` row-major `n x n`) and its pivots.
+fn shifted_lu<T: Field>(mut m: Vec<T>, n: usize, shift: T, tiny: f64) -> (Vec<T>, Vec<usize>) {
     for i in 0..n {
-        m[i * n + i] -= lambda;
+        m[i * n + i] -= shift;
     }
     let mut piv = vec![0; n];
     lu_in_place(&mut m, n, &mut piv, tiny);
+    (m, piv)
+}
+
+/// [`eigenvector`]'s two steps on the complex LU of `A - lambda I` (pivots below `tiny`
+/// replaced).
+fn complex_iteration(a: &[f64], n: usize, lambda: C, tiny: f64) -> Vec<C> {
+    let (m, piv) = shifted_lu(a.iter().map(|&x| C::new(x, 0.0)).collect(), n, lambda, tiny);
     let mut x = start_vector(n);
     for _ in 0..2 {
         lu_solve(&m, n, &piv, &mut x);
@@ -154,12 +160,7 @@ fn complex_iteration(a: &[f64], n: usize, lambda: C, tiny: f64) -> Vec<C> {
 /// [`eigenvector`]'s two steps for a real `shift`: the real LU of `A - shift I`, the start
 /// vector's real and imaginary parts solved as two real right-hand sides.
 fn real_iteration(a: &[f64], n: usize, shift: f64, tiny: f64) -> Vec<C> {
-    let mut m = a.to_vec();
-    for i in 0..n {
-        m[i * n + i] -= shift;
-    }
-    let mut piv = vec![0; n];
-    lu_in_place(&mut m, n, &mut piv, tiny);
+    let (m, piv) = shifted_lu(a.to_vec(), n, shift, tiny);
     let mut x = start_vector(n);
     for _ in 0..2 {
         let mut re: Vec<f64> = x.iter().map(|z| z.re).collect();
