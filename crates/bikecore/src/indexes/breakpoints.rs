@@ -1,9 +1,9 @@
 //! The smooth pieces of the index integrands: breakpoints at the ends and the critical
 //! speeds of weave, capsize and wobble (singular at a coalescence), cuts where the
-//! least-damped of them changes (zeros of `g_a - g_b` by Brent's method), and graded cuts
-//! around each avoided crossing of a real root (see the [module documentation](super)).
+//! least-damped of them changes (zeros of `g_a - g_b` by Brent's method), and panels warped
+//! about each avoided crossing of a real root (see the [module documentation](super)).
 
-use super::gk15::{Piece, Segment};
+use super::gk15::{Piece, Segment, Warp};
 use crate::brent::brent;
 use crate::critical::Crossing;
 use crate::error::Result;
@@ -103,38 +103,61 @@ pub(super) fn switch_pieces(
     Ok(pieces)
 }
 
-/// Avoided crossings: `pieces` cut at graded breakpoints around each sharp bend of a real
-/// root of a mode of `interest` ([`avoided_crossing`], [`graded`]). Returns the graded
-/// pieces and, for each, the index of the piece of `pieces` it lies in (same stability:
-/// no critical speed inside).
-pub(super) fn graded_pieces(
+/// Avoided crossings: `pieces` cut around each sharp bend of a real root of a mode of
+/// `interest` ([`avoided_crossing`]) into panels of one width in the warped variable
+/// ([`Warp`], [`warped`]); a piece holding several is first cut midway between
+/// consecutive ones, each part warped about its own. Returns the pieces and, for each,
+/// the index of the piece of `pieces` it lies in (same stability: no critical speed
+/// inside).
+pub(super) fn crossing_pieces(
     a: &mut Analysis<'_>,
     interest: &[Option<usize>; 3],
     pieces: &[Piece],
 ) -> Result<(Vec<Piece>, Vec<usize>)> {
-    let mut graded_pieces: Vec<Piece> = Vec::with_capacity(pieces.len());
+    let mut out: Vec<Piece> = Vec::with_capacity(pieces.len());
     let mut parent: Vec<usize> = Vec::with_capacity(pieces.len());
     for (kp, p) in pieces.iter().enumerate() {
-        let mut cuts: Vec<f64> = vec![];
+        let mut found: Vec<Warp> = vec![];
         for m in interest.iter().flatten() {
-            for (v, w) in avoided_crossing(a, *m, p.a, p.b)? {
-                cuts.extend(graded(v, w, p.a, p.b));
-            }
+            found.extend(
+                avoided_crossing(a, *m, p.a, p.b)?
+                    .into_iter()
+                    .map(|(v, w)| Warp { v, w }),
+            );
         }
-        if cuts.is_empty() {
-            graded_pieces.push(*p);
-            parent.push(kp);
-            continue;
-        }
-        cuts.sort_by(f64::total_cmp);
-        cuts.dedup();
-        let cuts: Vec<(f64, bool)> = cuts.into_iter().map(|x| (x, false)).collect();
-        for q in split(p, &cuts) {
-            graded_pieces.push(q);
+        for q in warped_pieces(p, found) {
+            out.push(q);
             parent.push(kp);
         }
     }
-    Ok((graded_pieces, parent))
+    Ok((out, parent))
+}
+
+/// Piece `p` cut for the avoided crossings `found` inside it: midway between consecutive
+/// crossings, then each part warped about its crossing and cut at [`warped`]; `p` itself
+/// when there is none.
+fn warped_pieces(p: &Piece, mut found: Vec<Warp>) -> Vec<Piece> {
+    if found.is_empty() {
+        return vec![*p];
+    }
+    found.sort_by(|x, y| x.v.total_cmp(&y.v));
+    let mids: Vec<(f64, bool)> = found
+        .windows(2)
+        .map(|w| (0.5 * (w[0].v + w[1].v), false))
+        .collect();
+    let mut out = vec![];
+    for (q, wp) in split(p, &mids).into_iter().zip(found) {
+        let q = Piece {
+            warp: Some(wp),
+            ..q
+        };
+        let cuts: Vec<(f64, bool)> = warped(&wp, q.a, q.b)
+            .into_iter()
+            .map(|x| (x, false))
+            .collect();
+        out.extend(split(&q, &cuts));
+    }
+    out
 }
 
 /// Cuts inside one piece: `(speed, singular)`, sorted (`true` at a coalescence).
@@ -245,7 +268,11 @@ pub(super) fn split(p: &Piece, cuts: &[(f64, bool)]) -> Vec<Piece> {
     let mut ends = vec![(p.a, p.sing == 1)];
     ends.extend_from_slice(cuts);
     ends.push((p.b, p.sing == 2));
-    pieces_between(&ends)
+    let mut out = pieces_between(&ends);
+    for q in &mut out {
+        q.warp = p.warp;
+    }
+    out
 }
 
 /// The pieces between consecutive `ends` (`true`: a coalescence, where the substitution
@@ -260,16 +287,8 @@ fn pieces_between(ends: &[(f64, bool)]) -> Vec<Piece> {
         }
         if s0 && s1 {
             let xm = 0.5 * (x0 + x1);
-            out.push(Piece {
-                a: x0,
-                b: xm,
-                sing: 1,
-            });
-            out.push(Piece {
-                a: xm,
-                b: x1,
-                sing: 2,
-            });
+            out.push(Piece::new(x0, xm, 1));
+            out.push(Piece::new(xm, x1, 2));
         } else {
             let sing = if s0 {
                 1
@@ -278,7 +297,7 @@ fn pieces_between(ends: &[(f64, bool)]) -> Vec<Piece> {
             } else {
                 0
             };
-            out.push(Piece { a: x0, b: x1, sing });
+            out.push(Piece::new(x0, x1, sing));
         }
     }
     out
@@ -371,9 +390,6 @@ fn vertex(p: &[(f64, f64); 3]) -> Option<(f64, f64, f64)> {
     Some((v, d, c))
 }
 
-/// Grading ratio of the panels around an avoided crossing (widths `w, r w, r^2 w, ...`).
-const GRADE: f64 = 4.0;
-
 /// An avoided crossing of the real root of mode `m` with another real root inside
 /// `(pa, pb)`: there the squared gap `d(v) = (lambda_m - lambda_j)^2` of a locally
 /// 2 x 2 coupling is analytic and close to `d* + c (v - v*)^2`, so the roots (and
@@ -454,29 +470,31 @@ fn avoided_crossing(a: &mut Analysis<'_>, m: usize, pa: f64, pb: f64) -> Result<
     Ok(out)
 }
 
-/// Breakpoints graded around a near-kink at `v` of scale `w` inside `(pa, pb)`:
-/// `v` and `v +- w (1 + r + ... + r^(k-1))` (`r = GRADE`, panel widths `w, r w, r^2 w`)
-/// while the rest of the piece beyond a cut is more than `r` times the panel it ends,
-/// so every panel's distance from the branch points `v +- i w` is comparable to its
-/// width and GK15 converges on it in one or two evaluations.
-fn graded(v: f64, w: f64, pa: f64, pb: f64) -> Vec<f64> {
-    let mut out = vec![v];
-    for dir in [-1.0, 1.0] {
-        let end = if dir < 0.0 { pa } else { pb };
-        let (mut x, mut width) = (v, w);
-        loop {
-            let next = x + dir * width;
-            if (end - next) * dir <= width * GRADE {
-                break;
-            }
-            out.push(next);
-            x = next;
-            width *= GRADE;
+/// Width in `t` of the panels around an avoided crossing ([`warped`]). The nearest
+/// branch points are at about `t = +- i pi / 2`, so the central panel (half-width 2) lies
+/// in a Bernstein ellipse of parameter about 2.06: Gauss-Kronrod 15 alone converges to
+/// about `2.06^-23 = 6e-8` of the panel, Patterson 31 far below the tolerance. Measured
+/// on the factorial (`solves_probe`, `docs/performance.md`): 3 and 5 cost more solves.
+const WARP_STEP: f64 = 4.0;
+
+/// Cuts of `(pa, pb)` warped about an avoided crossing (`v = v* + w sinh t`): panels of
+/// width [`WARP_STEP`] in `t`, the first centred on `v*`; the last on each side between
+/// half and one and a half of it.
+fn warped(wp: &Warp, pa: f64, pb: f64) -> Vec<f64> {
+    let (ta, tb) = (wp.t(pa), wp.t(pb));
+    let mut ts = vec![];
+    for (dir, end) in [(-1.0, ta), (1.0, tb)] {
+        let mut x = 0.5 * WARP_STEP * dir;
+        while (end - x) * dir > 0.5 * WARP_STEP {
+            ts.push(x);
+            x += WARP_STEP * dir;
         }
     }
-    out.retain(|&x| x > pa + 0.5 * w && x < pb - 0.5 * w);
-    out.sort_by(f64::total_cmp);
-    out
+    ts.sort_by(f64::total_cmp);
+    ts.into_iter()
+        .map(|t| wp.v + wp.w * t.sinh())
+        .filter(|&x| x > pa && x < pb)
+        .collect()
 }
 
 #[cfg(test)]
@@ -498,17 +516,91 @@ mod tests {
         assert!(vertex(&[(0.0, 1.0), (1.0, 2.0), (2.0, 1.0)]).is_none());
     }
 
-    /// Graded cuts: widths `w, 4w, 16w` away from `v` on both sides, inside the piece,
-    /// and the last panel on each side at least `GRADE` times the one before it.
+    /// Warped cuts lie at `t = +- 2, +- 6, ...` (`WARP_STEP` 4, the first panel centred on
+    /// `v*`), the last panel on each side between 2 and 6 wide in `t`.
     #[test]
-    fn graded_cuts() {
-        let (v, w) = (0.0229, 0.002);
-        let cuts = graded(v, w, 0.0, 0.8119);
-        // Left: [0, v - w] is 10.4 w, so a cut at v - 5 w would leave 6.4 w < 4 * 4 w.
-        let expect = [v - w, v, v + w, v + 5.0 * w, v + 21.0 * w, v + 85.0 * w];
-        assert_eq!(cuts.len(), expect.len(), "{cuts:?}");
-        for (x, y) in cuts.iter().zip(expect) {
-            assert!((x - y).abs() < 1e-15, "{cuts:?}");
+    fn warped_cuts() {
+        let wp = Warp {
+            v: 0.0229,
+            w: 0.002,
+        };
+        // [0, 0.8119] is t in [-3.13, 6.67]: no cut on the left (-2 leaves 1.13 < 2),
+        // one at t = 2 (6 would leave 0.67).
+        let cuts = warped(&wp, 0.0, 0.8119);
+        assert_eq!(cuts.len(), 1, "{cuts:?}");
+        assert!((cuts[0] - (0.0229 + 0.002 * 2.0f64.sinh())).abs() < 1e-15);
+        // A wide symmetric piece, t in [-8.29, 8.29]: cuts at -6, -2, 2, 6; at +- 1000 w
+        // (t in [-7.6, 7.6]) only at -2 and 2.
+        let ts = |x: Vec<f64>| -> Vec<f64> { x.iter().map(|&x| wp.t(x)).collect() };
+        assert_eq!(ts(warped(&wp, 0.0229 - 2.0, 0.0229 + 2.0)).len(), 2);
+        let cuts = warped(&wp, 0.0229 - 4.0, 0.0229 + 4.0);
+        let ts = ts(cuts);
+        assert_eq!(ts.len(), 4, "{ts:?}");
+        for (t, e) in ts.iter().zip([-6.0, -2.0, 2.0, 6.0]) {
+            assert!((t - e).abs() < 1e-9, "{ts:?}");
         }
+    }
+
+    /// A warped piece maps `u` in `[0, 1]` onto `[a, b]` with the Jacobian `dv/du`
+    /// (the 15-point Kronrod rule of `dv/du` gives `b - a`), and with a singular end the
+    /// square-root substitution still vanishes there.
+    #[test]
+    fn warped_map() {
+        let wp = Warp {
+            v: 0.0229,
+            w: 0.002,
+        };
+        for sing in [0, 1, 2] {
+            let p = Piece {
+                warp: Some(wp),
+                ..Piece::new(0.030_154, 0.8119, sing)
+            };
+            assert!((p.map(0.0).0 - p.a).abs() < 1e-15 && (p.map(1.0).0 - p.b).abs() < 1e-15);
+            // Composite Gauss-Legendre (5 points on 64 panels) of dv/du.
+            let (x, w) = (
+                [0.0, 0.538_469_310_105_683, 0.906_179_845_938_664],
+                [
+                    0.568_888_888_888_889,
+                    0.478_628_670_499_366,
+                    0.236_926_885_056_189,
+                ],
+            );
+            let mut sum = 0.0;
+            for k in 0..64 {
+                let (c, h) = ((k as f64 + 0.5) / 64.0, 0.5 / 64.0);
+                for (xi, wi) in x.iter().zip(w) {
+                    for s in [-1.0, 1.0] {
+                        let f = p.map(c + s * h * xi).1;
+                        sum += if *xi == 0.0 { 0.5 } else { 1.0 } * wi * h * f;
+                    }
+                }
+            }
+            assert!(
+                (sum - (p.b - p.a)).abs() < 1e-10 * (p.b - p.a),
+                "{sing}: {sum}"
+            );
+        }
+        let p = Piece {
+            warp: Some(wp),
+            ..Piece::new(0.030_154, 0.8119, 2)
+        };
+        assert_eq!(p.map(1.0).1, 0.0);
+    }
+
+    /// Two avoided crossings in one piece: cut midway, each part warped about its own
+    /// crossing, the piece's singular end kept.
+    #[test]
+    fn two_crossings() {
+        let p = Piece::new(0.0, 10.0, 2);
+        let (w1, w2) = (Warp { v: 1.0, w: 0.01 }, Warp { v: 5.0, w: 0.02 });
+        let out = warped_pieces(&p, vec![w2, w1]);
+        let mid = out.iter().position(|q| q.a == 3.0).expect("a cut at 3");
+        assert!(out[..mid].iter().all(|q| q.warp == Some(w1) && q.sing == 0));
+        assert!(out[mid..].iter().all(|q| q.warp == Some(w2)));
+        assert_eq!(out.last().unwrap().sing, 2);
+        assert!(out.windows(2).all(|q| q[0].b == q[1].a));
+        assert_eq!((out[0].a, out.last().unwrap().b), (0.0, 10.0));
+        // No crossing: the piece itself.
+        assert_eq!(warped_pieces(&p, vec![]).len(), 1);
     }
 }

@@ -3,8 +3,8 @@
 //! Doncker-Kapenga, Ueberhuber & Kahaner, *QUADPACK*, Springer 1983), a panel refined in
 //! place to Patterson's 31-point extension of the Kronrod rule (T. N. L. Patterson, "The
 //! optimum addition of points to quadrature formulae", *Math. Comp.* 22, 1968), with the
-//! substitution `v = a + (b - a) u^2` (or its mirror) at a coalescence end and the
-//! bend-steered split of the worst panel (see the [module documentation](super)).
+//! substitution `v = a + (b - a) u^2` (or its mirror) at a coalescence end, the warp
+//! `v = v* + w sinh t` about an avoided crossing ([`Warp`]) and the bend-steered split of the worst panel (see the [module documentation](super)).
 
 use crate::error::Result;
 use crate::modes::Analysis;
@@ -87,23 +87,68 @@ fn kronrod_x(k: usize) -> f64 {
     }
 }
 
-/// A smooth piece `[a, b]` with the square-root singularity (if any) at one end.
+/// A smooth piece `[a, b]` with the square-root singularity (if any) at one end, and
+/// optionally warped about an avoided crossing ([`Warp`]).
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Piece {
     pub(super) a: f64,
     pub(super) b: f64,
     /// 0 none, 1 at a, 2 at b.
     pub(super) sing: u8,
+    /// The substitution `v = v* + w sinh t` of an avoided crossing at `v*`.
+    pub(super) warp: Option<Warp>,
+}
+
+/// An avoided crossing at `v` whose branch points are `v +- i w`: the substitution
+/// `v + w sinh t` maps them to `t = +- i pi / 2` (to first order), so in `t` the integrand
+/// is analytic in a strip of half-width about `pi / 2` all along the piece, and panels of
+/// one width in `t` (geometric ones in speed away from `v`) see the same convergence.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Warp {
+    pub(super) v: f64,
+    pub(super) w: f64,
+}
+
+impl Warp {
+    /// `t` of speed `x`.
+    pub(super) fn t(&self, x: f64) -> f64 {
+        ((x - self.v) / self.w).asinh()
+    }
 }
 
 impl Piece {
-    /// `(v(u), dv/du)` for `u` in `[0, 1]`.
+    /// A piece without warp.
+    pub(super) fn new(a: f64, b: f64, sing: u8) -> Self {
+        Self {
+            a,
+            b,
+            sing,
+            warp: None,
+        }
+    }
+
+    /// `(v(u), dv/du)` for `u` in `[0, 1]`: the square-root substitution `s(u)` (`u^2`
+    /// at a singular `a`, its mirror at `b`, else `u`), then `v = a + (b - a) s` or,
+    /// warped, `v = v* + w sinh(t_a + (t_b - t_a) s)`.
     pub(super) fn map(&self, u: f64) -> (f64, f64) {
-        let l = self.b - self.a;
-        match self.sing {
-            1 => (self.a + l * u * u, 2.0 * l * u),
-            2 => (self.b - l * (1.0 - u) * (1.0 - u), 2.0 * l * (1.0 - u)),
-            _ => (self.a + l * u, l),
+        let (s, ds) = match self.sing {
+            1 => (u * u, 2.0 * u),
+            2 => (1.0 - (1.0 - u) * (1.0 - u), 2.0 * (1.0 - u)),
+            _ => (u, 1.0),
+        };
+        match self.warp {
+            None => {
+                let l = self.b - self.a;
+                match self.sing {
+                    2 => (self.b - l * (1.0 - u) * (1.0 - u), l * ds),
+                    _ => (self.a + l * s, l * ds),
+                }
+            }
+            Some(wp) => {
+                let (ta, tb) = (wp.t(self.a), wp.t(self.b));
+                let t = ta + (tb - ta) * s;
+                (wp.v + wp.w * t.sinh(), wp.w * t.cosh() * (tb - ta) * ds)
+            }
         }
     }
 }

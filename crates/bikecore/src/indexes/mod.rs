@@ -36,9 +36,12 @@
 //! integrand), and split at the middle only once refined. Before that, a piece where the
 //! real root of a mode passes another real root at an avoided crossing (a sharp bend of
 //! `g_m`: the squared gap `d(v) = (lambda_m - lambda_j)^2` close to
-//! `d* + c (v - v*)^2`, branch points at `v* +- i w`, `w = sqrt(d* / c)`) is cut at `v*`
-//! located from the skeleton and a few solves, and at `v* +- w, +- 5w, +- 21w, ...`
-//! (panels `w, 4w, 16w, ...`), so each panel is smooth on its own scale. Subdivision
+//! `d* + c (v - v*)^2`, branch points at `v* +- i w`, `w = sqrt(d* / c)`, with `v*`
+//! located from the skeleton and a few solves) is integrated in `t` with
+//! `v = v* + w sinh t`, which takes the branch points to about `t = +- i pi / 2`: in `t`
+//! the integrand is analytic in a strip of that half-width all along the piece, which is
+//! cut into panels 4 wide in `t`, the first centred on `v*` (geometric panels in speed
+//! away from it). Subdivision
 //! stops when every area's summed error estimate is at most `rtol / 2` times its value
 //! (absolute floor `1e-6 rtol (v_max - v_min)` 1/s m/s; the margin of 2 because the
 //! estimates are empirical); the largest relative estimate reached is reported with the
@@ -49,8 +52,8 @@
 //! crossing) against a fine composite rule. Costs and the history of the method:
 //! `docs/performance.md`.
 //!
-//! **Layout**: `breakpoints` (least-damped switches, avoided crossings and their graded
-//! cuts: the smooth pieces) and `gk15` (the Gauss-Kronrod and Patterson rules, the
+//! **Layout**: `breakpoints` (least-damped switches, avoided crossings and their warped
+//! panels: the smooth pieces) and `gk15` (the Gauss-Kronrod and Patterson rules, the
 //! integrands and the globally adaptive subdivision); [`indexes`] runs the phases in
 //! order. The critical speeds are [`crate::modes::critical_events`] (re-exported here),
 //! shared with [`crate::modes::sweep`].
@@ -255,7 +258,7 @@ pub fn indexes(ss: &StateSpace, opts: &IndexOptions) -> Result<Indexes> {
     let ends = breakpoints::breakpoints(&critical, &interest, lo, hi);
     let whole = breakpoints::switch_pieces(&mut a, &interest, &ends)?;
     // Graded pieces' solves are counted in the `switches` phase.
-    let (mut pieces, mut parent) = breakpoints::graded_pieces(&mut a, &interest, &whole)?;
+    let (mut pieces, mut parent) = breakpoints::crossing_pieces(&mut a, &interest, &whole)?;
     phases.end("switches", &a);
     let mut f = Integrand::new(interest, lo, hi);
     let mut first = Vec::with_capacity(pieces.len());
@@ -327,12 +330,12 @@ pub fn indexes(ss: &StateSpace, opts: &IndexOptions) -> Result<Indexes> {
     })
 }
 
-/// The self-stable intervals: the (graded) `pieces` whose parent piece (one of `parents`) is
-/// stable, merged where they touch. A piece of `whole` holds no critical speed, so the sign
-/// of the least-damped real part `max_m g_m` at one speed inside decides it for all its
-/// graded pieces: the centre (in its own variable `u`, i.e. away from a coalescence end)
-/// of its widest graded piece, the centre node of that piece's first quadrature panel
-/// (`centre`), so the decision costs no solve (for an ungraded piece, its own centre).
+/// The self-stable intervals: the `pieces` (a piece of `whole` cut at its avoided
+/// crossings) whose parent piece (one of `parents`) is stable, merged where they touch. A
+/// piece of `whole` holds no critical speed, so the sign of the least-damped real part
+/// `max_m g_m` at one speed inside decides it for all its parts: the centre (in its own
+/// variable `u`, i.e. away from a coalescence end) of its widest part, the centre node of
+/// that part's first quadrature panel (`centre`), so the decision costs no solve.
 fn stable_intervals(
     parents: usize,
     pieces: &[Piece],
@@ -348,7 +351,7 @@ fn stable_intervals(
     }
     let mut intervals: Vec<(f64, f64)> = vec![];
     for (p, &kp) in pieces.iter().zip(parent) {
-        let k = widest[kp].expect("every whole piece has a graded piece");
+        let k = widest[kp].expect("every whole piece has a part");
         if centre[k] < 0.0 {
             match intervals.last_mut() {
                 Some(last) if last.1 == p.a => last.1 = p.b,
