@@ -189,11 +189,23 @@ def test_weave_and_wobble(eg: Vehicle) -> None:
     assert np.sign(r["exponent"]) == np.sign(weave.real)
 
 
-def test_cli_quick(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_cli_quick(tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch) -> None:
+    from bikestab.studies import figures
+
+    titles = []
+    plot = figures.plot_motorcycle
+
+    def recording(*args, **kwargs):
+        titles.append(kwargs["title"])
+        return plot(*args, **kwargs)
+
+    monkeypatch.setattr(figures, "plot_motorcycle", recording)
     assert main(["study", "motorcycle", "--out", str(tmp_path), "--quick"]) == 0
     for name in ("modes", "marks", "calspan", "sensitivity", "saddle_pulse"):
         assert (tmp_path / f"motorcycle_{name}.csv").stat().st_size > 0
     assert (tmp_path / "motorcycle_modes.png").stat().st_size > 0
+    # The CLI passes the loaded vehicle: the title names it, not its whole description.
+    assert titles == ["electra_glide: weave and wobble, extended model"]
     assert "80.0 mph weave" in capsys.readouterr().out
     assert main(["study", "motorcycle", "--vehicle", "nosuch", "--out", str(tmp_path)]) == 2
 

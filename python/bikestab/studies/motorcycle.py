@@ -393,7 +393,7 @@ def run(out: str | Path, name: str | Path | Vehicle = "electra_glide", quick: bo
         modes,
         {f"{m:g} mph": m * MPH for m in MARKS_MPH},
         data=data.dropna(subset=["freq_hz"]).assign(real=data.real.astype(float)),
-        title=f"{name}: weave and wobble, extended model",
+        title=f"{veh.bike.name}: weave and wobble, extended model",
     )
     fig.savefig(out / "motorcycle_modes.png", dpi=130)
     plt.close(fig)
