@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 
 import bikestab
@@ -583,13 +584,26 @@ def _not_rigid(tmp_path, name: str, iyy: str, bad: str) -> Path:
     return path
 
 
-@pytest.mark.parametrize("command", ["factorial", "motorcycle"])
+@pytest.mark.parametrize("command", ["factorial", "motorcycle", "grid", "sobol"])
 def test_studies_read_a_vehicle_file_under_strict(tmp_path, capsys, command):
     # refused by default with the remedy named; with --strict false the study runs, the
-    # factorial's batch of runs included (the inertias' tolerance goes with the parameters)
+    # factorial's and the grid's batches of runs included (the inertias' tolerance goes
+    # with the parameters)
     if command == "motorcycle":
         bike = _not_rigid(tmp_path, "electra_glide", "98.67851808779557", "500.0")
         args = ["study", "motorcycle", "--vehicle", str(bike), "--quick", "--out", str(tmp_path / "m")]
+    elif command == "sobol":  # a Morris screen of 2 trajectories: 4 runs
+        bike = _not_rigid(tmp_path, "benchmark", "11.0", "30.0")
+        spec = tmp_path / "morris.toml"
+        spec.write_text(f'bike = {str(bike)!r}\nmethod = "morris"\nn = 2\noutputs = ["weave_speed"]\n'
+                        "speeds = [1.0, 10.0]\n[factors]\nc = { low = 0.07, high = 0.09 }\n")  # fmt: skip
+        args = ["study", "sobol", str(spec), "--out", str(tmp_path / "s"), "--checkpoint", str(tmp_path / "ck")]
+    elif command == "grid":
+        bike = _not_rigid(tmp_path, "benchmark", "11.0", "30.0")
+        spec = tmp_path / "grid.toml"
+        spec.write_text(f"bike = {str(bike)!r}\nspeeds = [1.0, 10.0]\n[params]\nc = [0.06, 0.08]\n")
+        args = ["study", "grid", str(spec), "--out", str(tmp_path / "g.csv"),
+                "--checkpoint", str(tmp_path / "ck")]  # fmt: skip
     else:
         bike = _not_rigid(tmp_path, "benchmark", "11.0", "30.0")
         factors = tmp_path / "two.toml"
@@ -606,6 +620,26 @@ def test_studies_read_a_vehicle_file_under_strict(tmp_path, capsys, command):
         header = lines[0].split(",")
         areas = [float(r.split(",")[header.index("weave_area")]) for r in lines[1:]]
         assert len(areas) == 4 and all(np.isfinite(areas)) and min(areas) > 0
+    if command == "sobol":  # every run evaluated, and the base vehicle rebuilt without a second warning
+        samples = pd.read_csv(tmp_path / "s" / "samples.csv")
+        assert len(samples) == 4 and samples["weave_speed"].between(1.0, 10.0).all()
+        from bikestab.studies.samples import base_vehicle, sample_spec
+
+        with pytest.warns(bikestab.errors.ParameterFileWarning):
+            loaded = bikestab.Vehicle.load(bike, strict=False)
+        spec_of = sample_spec(loaded, ["c"], np.array([[0.08]]))
+        assert dict(spec_of.extra)["triangle_tolerance"] == loaded.bike.triangle_tolerance
+        assert base_vehicle(spec_of).bike.to_dict() == loaded.bike.to_dict()
+    if command == "grid":  # both points evaluated, and the tolerance is part of the checkpoint's identity
+        frame = pd.read_csv(tmp_path / "g.csv")
+        assert len(frame) == 2 and frame["weave_speed"].between(1.0, 10.0).all()
+        from bikestab.studies.grid import make_spec
+
+        with pytest.warns(bikestab.errors.ParameterFileWarning):
+            loaded = bikestab.Vehicle.load(bike, strict=False)
+        spec_of = make_spec(loaded, {"c": [0.06, 0.08]}, speeds=(1.0, 10.0))
+        assert dict(spec_of.extra)["triangle_tolerance"] == loaded.bike.triangle_tolerance > 0
+        assert make_spec(bikestab.Vehicle.load("benchmark"), {"c": [0.06]}).extra == ()
 
 
 def test_a_parameter_file_warning_is_one_line(tmp_path):

@@ -1,4 +1,4 @@
-"""``bikestab study sobol SPEC.toml [--out DIR] [--checkpoint DIR] [--jobs N] [--workers N]``:
+"""``bikestab study sobol SPEC.toml [--out DIR] [--checkpoint DIR] [--strict K] [--jobs N] [--workers N]``:
 a Sobol' or Morris study (:mod:`bikestab.studies.sensitivity_spec`), tables and figures in DIR."""
 
 from __future__ import annotations
@@ -9,6 +9,7 @@ import time
 from typing import Any
 
 import bikestab.cli.checks as checks
+from bikestab.cli.vocabulary import strict_option
 
 
 def _sobol(args: argparse.Namespace) -> int:
@@ -16,7 +17,7 @@ def _sobol(args: argparse.Namespace) -> int:
 
     checks.output_dir(args.out, "--out")
     checks.output_dir(args.checkpoint, "--checkpoint")
-    spec = sensitivity_spec.load_spec(args.spec)  # every value checked before any work
+    spec = sensitivity_spec.load_spec(args.spec, strict=args.strict)  # every value checked before any work
     client = cluster = None
     if args.workers is not None:
         from distributed import Client, LocalCluster
@@ -25,7 +26,7 @@ def _sobol(args: argparse.Namespace) -> int:
         client = Client(cluster)
     try:
         t0 = time.perf_counter()
-        result = sensitivity_spec.run_spec(args.spec, checkpoint=args.checkpoint, client=client, threads=args.jobs)
+        result = sensitivity_spec.run_spec(spec, checkpoint=args.checkpoint, client=client, threads=args.jobs)
         seconds = time.perf_counter() - t0
     finally:
         if client is not None:
@@ -63,6 +64,7 @@ def register(kinds: Any) -> None:
     s.add_argument("spec", help="sensitivity specification (TOML)")
     s.add_argument("--out", default="study_sobol", help="output directory")
     s.add_argument("--checkpoint", default=None, help="folder for resumable chunks (default: none)")
+    strict_option(s)
     s.add_argument("--jobs", type=checks.jobs, default=None,
                    help=f"threads, 1..{checks.MAX_JOBS} (default: all cores)")  # fmt: skip
     s.add_argument("--workers", type=checks.jobs, default=None,

@@ -152,7 +152,7 @@ def _grid(args: argparse.Namespace) -> int:
     with warnings.catch_warnings():
         warnings.simplefilter("always", CheckpointWarning)  # shown, never an error: the chunk is recomputed
         warnings.showwarning = one_line  # a recomputed chunk is one line on stderr
-        frame = grid_from_spec(args.spec, checkpoint=args.checkpoint, threads=args.jobs)
+        frame = grid_from_spec(args.spec, checkpoint=args.checkpoint, threads=args.jobs, strict=args.strict)
     print(f"{frame.attrs['model']} model; {frame.attrs['vehicle']}", file=sys.stderr)
     checks.write_text(args.out, frame.to_csv(float_format="%.12g"))
     print(f"{len(frame)} grid points -> {args.out}")
@@ -198,6 +198,7 @@ def register(sub: Any) -> None:
     g.add_argument("spec", help="grid specification (TOML)")
     g.add_argument("--out", default="grid.csv", help="CSV output (one row per point)")
     g.add_argument("--checkpoint", default=None, help="folder for resumable chunks (default: none, not resumable)")
+    strict_option(g)
     g.add_argument("--jobs", type=checks.jobs, default=None,
                    help=f"threads, 1..{checks.MAX_JOBS} (default: all cores)")  # fmt: skip
     g.set_defaults(func=_grid)

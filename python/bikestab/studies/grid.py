@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from bikestab._bpcompat import TRIANGLE_K
 from bikestab.bicycle import PARAMETER_NAMES, Bicycle
 from bikestab.errors import invalid, shorten
 from bikestab.kinds import MODEL_KINDS, check_kind
@@ -69,7 +70,9 @@ class GridSpec:
     chunk_size : int
         Points per chunk.
     extra : tuple of (str, Any), default ()
-        Further settings that change the results (part of the digest).
+        Further settings that change the results (part of the digest): ``triangle_tolerance``,
+        the inertia excess the base bicycle was loaded with (:attr:`Bicycle.triangle_tolerance`;
+        present only when nonzero, so a grid of a rigid-body bicycle keeps its digest).
     aero : dict of str to float or None, default None
         The base vehicle's aerodynamics (:data:`bikestab.aero.AERO_NAMES`), or None.
     rider_lean : dict of str to float or None, default None
@@ -226,7 +229,8 @@ def evaluate_chunk(spec: GridSpec, i: int, threads: int | None = None) -> dict[s
     follows = tuple(bool(t.get("_sigma_gamma_default")) for t in (spec.front_tyre, spec.rear_tyre))
     arrays = parameter_arrays(spec.model, spec.bike, spec.front_tyre, spec.rear_tyre, spec.compliance, spec.c_delta,
                               values, len(flat), sigma_gamma_follows=follows, aero=spec.aero,
-                              rider_lean=spec.rider_lean)  # fmt: skip
+                              rider_lean=spec.rider_lean,
+                              triangle_tolerance=dict(spec.extra).get("triangle_tolerance", 0.0))  # fmt: skip
     out = evaluate_points(spec.model, **arrays, v_min=spec.v_min, v_max=spec.v_max, rtol=spec.rtol,
                           threads=threads)  # fmt: skip
     out = {k: v for k, v in out.items() if not k.startswith("event_")}  # per point only
@@ -430,6 +434,7 @@ def make_spec(
         chunk_size=int(chunk_size),
         aero=None if veh.aero is None else veh.aero.to_dict(),
         rider_lean=None if veh.rider_lean is None else veh.rider_lean.to_dict(),
+        extra=(("triangle_tolerance", veh.bike.triangle_tolerance),) if veh.bike.triangle_tolerance else (),
     )
 
 
@@ -572,7 +577,12 @@ def grid(
     return _assemble(spec, merged, as_frame, veh.describe())
 
 
-def grid_from_spec(path: str | Path, checkpoint: str | Path | None = None, threads: int | None = None) -> pd.DataFrame:
+def grid_from_spec(
+    path: str | Path,
+    checkpoint: str | Path | None = None,
+    threads: int | None = None,
+    strict: bool | float = TRIANGLE_K,
+) -> pd.DataFrame:
     """Run the grid described by a TOML file and return it as a DataFrame (one row per point).
 
     Layout::
@@ -595,6 +605,9 @@ def grid_from_spec(path: str | Path, checkpoint: str | Path | None = None, threa
         Checkpoint folder, as for :func:`grid`.
     threads : int or None, default None
         Worker threads.
+    strict : bool or float, default 3.0
+        The inertia rule for a parameter file named by ``bike``, as for :meth:`Vehicle.load`
+        (``False``: any inertias, with a warning; a number K: K standard uncertainties).
 
     Returns
     -------
@@ -668,7 +681,7 @@ def grid_from_spec(path: str | Path, checkpoint: str | Path | None = None, threa
     kind = check_kind(model, f"{p}: model")
     rtol = float(number(doc.get("rtol", 1e-8), "rtol"))
     chunk_size = int(number(doc.get("chunk_size", 4096), "chunk_size", integer=True))
-    vehicle = Vehicle.load(bike)
+    vehicle = Vehicle.load(bike, strict=strict)
     try:
         return grid(vehicle, params, model=kind, speeds=tuple(speeds), rtol=rtol, chunk_size=chunk_size,
                     checkpoint=checkpoint, threads=threads, as_frame=True, progress=None)  # fmt: skip

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -86,7 +87,10 @@ class SampleSpec:
     chunk_size : int
         Rows per core call and per checkpoint file.
     extra : tuple of (str, Any)
-        Further settings recorded in the checkpoint (e.g. the sampling method and seed).
+        Further settings recorded in the checkpoint (e.g. the sampling method and seed), and
+        ``triangle_tolerance``, the inertia excess the base bicycle was loaded with
+        (:attr:`Bicycle.triangle_tolerance`; present only when nonzero, so a sample of a
+        rigid-body bicycle keeps its digest).
     aero : dict of str to float or None, default None
         The base vehicle's aerodynamics (:data:`bikestab.aero.AERO_NAMES`), or None.
     rider_lean : dict of str to float or None, default None
@@ -270,11 +274,15 @@ def sample_spec(
     comp = (veh.compliance or Compliance.nominal()).to_dict()
     from bikestab.studies.grid import _tyre_dict
 
+    settings = dict(extra or {})
+    if veh.bike.triangle_tolerance:
+        settings["triangle_tolerance"] = veh.bike.triangle_tolerance
+
     return SampleSpec(
         model=veh.kind, bike=veh.bike.to_dict(), front_tyre=_tyre_dict(veh.front_tyre),
         rear_tyre=_tyre_dict(veh.rear_tyre), compliance=comp, c_delta=veh.c_delta, names=names,
         samples=np.ascontiguousarray(x), v_min=v_min, v_max=v_max, rtol=float(rtol), chunk_size=int(chunk_size),
-        extra=tuple(sorted((extra or {}).items())), aero=None if veh.aero is None else veh.aero.to_dict(),
+        extra=tuple(sorted(settings.items())), aero=None if veh.aero is None else veh.aero.to_dict(),
         rider_lean=None if veh.rider_lean is None else veh.rider_lean.to_dict(),
     )  # fmt: skip
 
@@ -343,8 +351,8 @@ def arrays_of(spec: SampleSpec, values: Mapping[str, np.ndarray], n: int) -> dic
 
     follows = tuple(bool(t.get("_sigma_gamma_default")) for t in (spec.front_tyre, spec.rear_tyre))
     return parameter_arrays(spec.model, spec.bike, spec.front_tyre, spec.rear_tyre, spec.compliance, spec.c_delta,
-                            values, n, sigma_gamma_follows=follows, aero=spec.aero,
-                            rider_lean=spec.rider_lean)  # fmt: skip
+                            values, n, sigma_gamma_follows=follows, aero=spec.aero, rider_lean=spec.rider_lean,
+                            triangle_tolerance=dict(spec.extra).get("triangle_tolerance", 0.0))  # fmt: skip
 
 
 def _first_event(out: Mapping[str, np.ndarray], n: int, mode: str, direction: str) -> np.ndarray:
@@ -513,7 +521,17 @@ def base_vehicle(spec: SampleSpec) -> Vehicle:
     def tyre(d: Mapping[str, float]) -> Tyre:
         return Tyre.from_dict({k: d[k] for k in (*TYRE_NAMES, *EXTRA_NAMES) if k in d})
 
-    veh = Vehicle.from_bicycle(Bicycle.from_dict(dict(spec.bike)))
+    if dict(spec.extra).get("triangle_tolerance"):
+        # loaded from a file whose inertias are no rigid body's, under a relaxed rule (which
+        # warned then): rebuilt accepting them, without warning again
+        from bikestab.errors import ParameterFileWarning
+
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ParameterFileWarning)
+            bike = Bicycle.from_dict(dict(spec.bike), strict=False)
+    else:
+        bike = Bicycle.from_dict(dict(spec.bike))
+    veh = Vehicle.from_bicycle(bike)
     veh = veh.with_tyre(tyre(spec.front_tyre), tyre(spec.rear_tyre))
     veh = veh.with_compliance(Compliance.from_dict(spec.compliance) if spec.model == "extended" else None)
     veh = veh.with_aero(None if spec.aero is None else Aero.from_dict(spec.aero))

@@ -22,26 +22,32 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from bikestab._bpcompat import TRIANGLE_K
 from bikestab.errors import invalid, shorten
 from bikestab.loading import read_toml
 from bikestab.studies import sensitivity
+from bikestab.vehicle import Vehicle
 
 ALLOWED = ("bike", "model", "method", "n", "seed", "speeds", "outputs", "preset", "relative", "chunk_size", "factors",
            "rtol")  # fmt: skip
 
 
-def load_spec(path: str | Path) -> dict[str, Any]:
+def load_spec(path: str | Path, strict: bool | float = TRIANGLE_K) -> dict[str, Any]:
     """Read and check a sensitivity specification.
 
     Parameters
     ----------
     path : str or pathlib.Path
         The TOML file.
+    strict : bool or float, default 3.0
+        The inertia rule for a parameter file named by ``bike``, as for :meth:`Vehicle.load`
+        (``False``: any inertias, with a warning; a number K: K standard uncertainties).
 
     Returns
     -------
     dict
-        Keyword arguments: ``method``, ``vehicle``, ``factors`` (list of Factor) and the
+        Keyword arguments: ``method``, ``vehicle`` (the ``bike`` as written), ``base`` (the
+        loaded :class:`~bikestab.vehicle.Vehicle`), ``factors`` (list of Factor) and the
         options of :func:`~bikestab.studies.sensitivity.sobol` or ``morris``.
 
     Raises
@@ -79,6 +85,7 @@ def load_spec(path: str | Path) -> dict[str, Any]:
         raise invalid(f"{p}: method", method, ("sobol", "morris"))
     factors: list[sensitivity.Factor] = []
     bike = typed("bike", str, "benchmark")
+    base = Vehicle.load(bike, strict=strict)
     model = typed("model", str, None)
     preset = typed("preset", str, None)
     if preset is not None:
@@ -93,7 +100,7 @@ def load_spec(path: str | Path) -> dict[str, Any]:
         r = rel.get("rel", 0.02)
         if isinstance(r, bool) or not isinstance(r, (int, float)) or not 0 < r < 1:
             raise invalid(f"{p}: relative.rel", r, "a number in (0, 1)")
-        factors += sensitivity.factors_from(sensitivity.relative_factors(bike, names, float(r), model))
+        factors += sensitivity.factors_from(sensitivity.relative_factors(base, names, float(r), model))
     table = typed("factors", dict, {})
     if table:
         try:
@@ -111,7 +118,7 @@ def load_spec(path: str | Path) -> dict[str, Any]:
     if len(speeds) != 2 or not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in speeds):
         raise invalid(f"{p}: speeds", speeds, "[v_min, v_max] in m/s")
     outputs = typed("outputs", list, None)
-    out = {"method": method, "vehicle": bike, "factors": factors, "model": model,
+    out = {"method": method, "vehicle": bike, "base": base, "factors": factors, "model": model,
            "n": typed("n", int, 1024 if method == "sobol" else 20), "seed": typed("seed", int, 0),
            "speeds": (float(speeds[0]), float(speeds[1])), "outputs": outputs,
            "chunk_size": typed("chunk_size", int, 2048),
@@ -119,16 +126,19 @@ def load_spec(path: str | Path) -> dict[str, Any]:
     return out
 
 
-def run_spec(path: str | Path, checkpoint: Any = None, client: Any = None, threads: int | None = None,
-             progress: bool | None = None) -> sensitivity.SensitivityResult:  # fmt: skip
+def run_spec(path: str | Path | dict[str, Any], checkpoint: Any = None, client: Any = None,
+             threads: int | None = None, progress: bool | None = None,
+             strict: bool | float = TRIANGLE_K) -> sensitivity.SensitivityResult:  # fmt: skip
     """Run the study of a specification file (:func:`load_spec`).
 
     Parameters
     ----------
-    path : str or pathlib.Path
-        The TOML file.
+    path : str or pathlib.Path or dict
+        The TOML file, or what :func:`load_spec` read from one (not read again).
     checkpoint, client, threads, progress
         As :func:`~bikestab.studies.sensitivity.sobol`.
+    strict : bool or float, default 3.0
+        The inertia rule for the spec's ``bike`` file (:func:`load_spec`; unused with a dict).
 
     Returns
     -------
@@ -145,11 +155,12 @@ def run_spec(path: str | Path, checkpoint: Any = None, client: Any = None, threa
     >>> r.method, r.meta["runs"]
     ('morris', 4)
     """
-    s = load_spec(path)
+    s = dict(path) if isinstance(path, dict) else load_spec(path, strict)
+    s.pop("vehicle")
     method, n = s.pop("method"), s.pop("n")
     fn = sensitivity.sobol if method == "sobol" else sensitivity.morris
     kw = {"n": n} if method == "sobol" else {"trajectories": n}
-    return fn(s.pop("vehicle"), s.pop("factors"), **kw, **s, checkpoint=checkpoint, client=client, threads=threads,
+    return fn(s.pop("base"), s.pop("factors"), **kw, **s, checkpoint=checkpoint, client=client, threads=threads,
               progress=progress)  # fmt: skip
 
 
