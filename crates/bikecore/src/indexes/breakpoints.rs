@@ -541,9 +541,9 @@ mod tests {
         }
     }
 
-    /// A warped piece maps `u` in `[0, 1]` onto `[a, b]` with the Jacobian `dv/du`
-    /// (the 15-point Kronrod rule of `dv/du` gives `b - a`), and with a singular end the
-    /// square-root substitution still vanishes there.
+    /// A warped piece maps `u` in `[0, 1]` onto `[a, b]` with the Jacobian `dv/du` (a
+    /// composite 5-point Gauss rule of `dv/du` gives `b - a` for each kind of end), and at
+    /// a singular end the square-root substitution's `dv/du` still vanishes.
     #[test]
     fn warped_map() {
         let wp = Warp {

@@ -4,7 +4,8 @@
 //! place to Patterson's 31-point extension of the Kronrod rule (T. N. L. Patterson, "The
 //! optimum addition of points to quadrature formulae", *Math. Comp.* 22, 1968), with the
 //! substitution `v = a + (b - a) u^2` (or its mirror) at a coalescence end, the warp
-//! `v = v* + w sinh t` about an avoided crossing ([`Warp`]) and the bend-steered split of the worst panel (see the [module documentation](super)).
+//! `v = v* + w sinh t` about an avoided crossing ([`Warp`]) and the bend-steered split of
+//! the worst panel (see the [module documentation](super)).
 
 use crate::error::Result;
 use crate::modes::Analysis;
@@ -137,6 +138,8 @@ impl Piece {
             _ => (u, 1.0),
         };
         match self.warp {
+            // Unwarped: the arithmetic of the plain map (`b - l (1 - u)^2` at a singular
+            // `b`), so that such pieces give the same bits as before the warp existed.
             None => {
                 let l = self.b - self.a;
                 match self.sing {
