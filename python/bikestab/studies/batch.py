@@ -9,7 +9,7 @@ import numpy as np
 
 from bikestab import _core
 from bikestab.arguments import speed_value, threads_value
-from bikestab.bicycle import PARAMETER_NAMES
+from bikestab.bicycle import PARAMETER_NAMES, Bicycle
 from bikestab.kinds import check_kind
 from bikestab.tyres import COMPLIANCE_NAMES, TYRE_NAMES
 
@@ -134,6 +134,56 @@ def parameter_arrays(
         "aero": None if aero is None or model == "whipple" else _aero_row(aero),
         "rider": None if rider_lean is None or model == "whipple" else _rider_rows(rider_lean, overrides, n),
     }
+
+
+#: The key of a base bicycle's triangle tolerance in the ``extra`` of a grid's or a
+#: sample's specification (:func:`tolerance_setting`).
+TOLERANCE_KEY = "triangle_tolerance"
+
+
+def tolerance_setting(bike: Bicycle) -> dict[str, float]:
+    """What a grid or sample specification records of its base bicycle's inertia rule.
+
+    Parameters
+    ----------
+    bike : Bicycle
+        The base bicycle.
+
+    Returns
+    -------
+    dict of str to float
+        ``{TOLERANCE_KEY: bike.triangle_tolerance}`` [kg m^2] when the bicycle was loaded
+        accepting inertias that are no rigid body's, else empty (so the specification of a
+        rigid-body bicycle, and the digest that identifies its checkpoint, are unchanged).
+
+    Examples
+    --------
+    >>> from bikestab import Bicycle
+    >>> tolerance_setting(Bicycle.benchmark())
+    {}
+    """
+    return {TOLERANCE_KEY: bike.triangle_tolerance} if bike.triangle_tolerance else {}
+
+
+def recorded_tolerance(extra: Sequence[tuple[str, object]]) -> float:
+    """The triangle tolerance a specification's ``extra`` records (:func:`tolerance_setting`).
+
+    Parameters
+    ----------
+    extra : sequence of (str, object)
+        The ``extra`` of a ``GridSpec`` or ``SampleSpec``.
+
+    Returns
+    -------
+    float
+        The tolerance [kg m^2], 0.0 where none is recorded (a rigid-body bicycle).
+
+    Examples
+    --------
+    >>> recorded_tolerance(()), recorded_tolerance((("triangle_tolerance", 0.5),))
+    (0.0, 0.5)
+    """
+    return float(dict(extra).get(TOLERANCE_KEY, 0.0))
 
 
 def _with_tolerance(bikes: np.ndarray, tolerance: float) -> np.ndarray:

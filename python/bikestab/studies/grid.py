@@ -29,6 +29,7 @@ from bikestab.errors import invalid, shorten
 from bikestab.kinds import MODEL_KINDS, check_kind
 from bikestab.limits import check_allocation
 from bikestab.loading import read_toml
+from bikestab.studies.batch import recorded_tolerance, tolerance_setting
 from bikestab.studies.checkpoint import CHECKPOINT_FORMAT, CheckpointWarning, _Checkpoint
 from bikestab.tyres import COMPLIANCE_NAMES, TYRE_NAMES, Compliance, Tyre
 from bikestab.vehicle import Vehicle
@@ -230,7 +231,7 @@ def evaluate_chunk(spec: GridSpec, i: int, threads: int | None = None) -> dict[s
     arrays = parameter_arrays(spec.model, spec.bike, spec.front_tyre, spec.rear_tyre, spec.compliance, spec.c_delta,
                               values, len(flat), sigma_gamma_follows=follows, aero=spec.aero,
                               rider_lean=spec.rider_lean,
-                              triangle_tolerance=dict(spec.extra).get("triangle_tolerance", 0.0))  # fmt: skip
+                              triangle_tolerance=recorded_tolerance(spec.extra))  # fmt: skip
     out = evaluate_points(spec.model, **arrays, v_min=spec.v_min, v_max=spec.v_max, rtol=spec.rtol,
                           threads=threads)  # fmt: skip
     out = {k: v for k, v in out.items() if not k.startswith("event_")}  # per point only
@@ -434,7 +435,7 @@ def make_spec(
         chunk_size=int(chunk_size),
         aero=None if veh.aero is None else veh.aero.to_dict(),
         rider_lean=None if veh.rider_lean is None else veh.rider_lean.to_dict(),
-        extra=(("triangle_tolerance", veh.bike.triangle_tolerance),) if veh.bike.triangle_tolerance else (),
+        extra=tuple(tolerance_setting(veh.bike).items()),
     )
 
 

@@ -25,6 +25,7 @@ import pandas as pd
 
 from bikestab.bicycle import PARAMETER_NAMES
 from bikestab.kinds import check_kind
+from bikestab.studies.batch import recorded_tolerance, tolerance_setting
 from bikestab.tyres import COMPLIANCE_NAMES, EXTRA_NAMES, TYRE_NAMES, Compliance
 from bikestab.vehicle import Vehicle
 
@@ -274,9 +275,7 @@ def sample_spec(
     comp = (veh.compliance or Compliance.nominal()).to_dict()
     from bikestab.studies.grid import _tyre_dict
 
-    settings = dict(extra or {})
-    if veh.bike.triangle_tolerance:
-        settings["triangle_tolerance"] = veh.bike.triangle_tolerance
+    settings = {**(extra or {}), **tolerance_setting(veh.bike)}
 
     return SampleSpec(
         model=veh.kind, bike=veh.bike.to_dict(), front_tyre=_tyre_dict(veh.front_tyre),
@@ -352,7 +351,7 @@ def arrays_of(spec: SampleSpec, values: Mapping[str, np.ndarray], n: int) -> dic
     follows = tuple(bool(t.get("_sigma_gamma_default")) for t in (spec.front_tyre, spec.rear_tyre))
     return parameter_arrays(spec.model, spec.bike, spec.front_tyre, spec.rear_tyre, spec.compliance, spec.c_delta,
                             values, n, sigma_gamma_follows=follows, aero=spec.aero, rider_lean=spec.rider_lean,
-                            triangle_tolerance=dict(spec.extra).get("triangle_tolerance", 0.0))  # fmt: skip
+                            triangle_tolerance=recorded_tolerance(spec.extra))  # fmt: skip
 
 
 def _first_event(out: Mapping[str, np.ndarray], n: int, mode: str, direction: str) -> np.ndarray:
@@ -521,7 +520,7 @@ def base_vehicle(spec: SampleSpec) -> Vehicle:
     def tyre(d: Mapping[str, float]) -> Tyre:
         return Tyre.from_dict({k: d[k] for k in (*TYRE_NAMES, *EXTRA_NAMES) if k in d})
 
-    if dict(spec.extra).get("triangle_tolerance"):
+    if recorded_tolerance(spec.extra):
         # loaded from a file whose inertias are no rigid body's, under a relaxed rule (which
         # warned then): rebuilt accepting them, without warning again
         from bikestab.errors import ParameterFileWarning
