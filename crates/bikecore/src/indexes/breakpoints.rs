@@ -14,7 +14,10 @@ use num_complex::Complex64 as C;
 
 /// The breakpoints of `[lo, hi]`: its ends and the critical speeds of the modes of
 /// `interest`, sorted, with those closer than `1e-14 (1 + |v|)` merged; `true` marks a
-/// coalescence (a square-root singularity of the real branch).
+/// coalescence (a square-root singularity of the real branch). A coalescence of a mode
+/// that is unstable there (`Re lambda > 0`) is none: on both sides, up to the next
+/// critical speed, its area's integrand `max(0, -g_m)` and the self-stability integrand
+/// are zero, and the other modes' roots are analytic across it.
 pub(super) fn breakpoints(
     critical: &[ModeEvent],
     interest: &[Option<usize>; 3],
@@ -29,6 +32,9 @@ pub(super) fn breakpoints(
                 e.crossing,
                 Crossing::RealToComplex | Crossing::ComplexToReal
             );
+            if sing && e.eigenvalue.re > 0.0 {
+                continue;
+            }
             bps.push((e.speed, sing));
         }
     }
@@ -585,6 +591,40 @@ mod tests {
             ..Piece::new(0.030_154, 0.8119, 2)
         };
         assert_eq!(p.map(1.0).1, 0.0);
+    }
+
+    /// A coalescence is a singular breakpoint where its mode is stable (`Re lambda < 0`:
+    /// the area's integrand has the real branch's square root) and no breakpoint where it
+    /// is unstable (every integrand that involves the mode is zero on both sides); changes
+    /// of stability are plain breakpoints, and events of modes of no interest none.
+    #[test]
+    fn unstable_coalescence_is_no_breakpoint() {
+        let ev = |mode: usize, speed: f64, crossing: Crossing, re: f64| ModeEvent {
+            mode,
+            name: String::new(),
+            label: crate::modes::Label::Weave,
+            speed,
+            crossing,
+            eigenvalue: C::new(re, 0.0),
+        };
+        let critical = [
+            ev(0, 0.81, Crossing::RealToComplex, 4.7),
+            ev(0, 7.7, Crossing::Stabilises, 0.0),
+            ev(1, 10.0, Crossing::ComplexToReal, -3.0),
+            ev(1, 12.0, Crossing::RealToComplex, 0.0),
+            ev(3, 14.0, Crossing::RealToComplex, -1.0),
+        ];
+        let interest = [Some(0), Some(1), Some(2)];
+        assert_eq!(
+            breakpoints(&critical, &interest, 0.0, 25.0),
+            vec![
+                (0.0, false),
+                (7.7, false),
+                (10.0, true),
+                (12.0, true),
+                (25.0, false)
+            ]
+        );
     }
 
     /// Two avoided crossings in one piece: cut midway, each part warped about its own

@@ -528,8 +528,11 @@ impl Segment {
     /// Where a curve of a mode of `interest` turns complex or real between two
     /// neighbouring nodes of this panel of piece `p`: `(v0, v1, m)`. Inside a piece that
     /// is a coalescence with a curve of another mode (the mode's own coalescences are
-    /// breakpoints already), a square-root singularity of `g_m` that the skeleton missed
-    /// (a pair that forms and splits again between neighbouring skeleton nodes).
+    /// breakpoints already, or unstable ones), a square-root singularity of `g_m` that the
+    /// skeleton missed (a pair that forms and splits again between neighbouring skeleton
+    /// nodes). Not where `m` is unstable at both nodes (`g_m > 0`): its integrands are
+    /// zero there, and the other curve's mode, if it is of interest, shows the change
+    /// itself.
     pub(super) fn complex_changes(
         &self,
         p: &Piece,
@@ -539,7 +542,8 @@ impl Segment {
         for k in 0..14 {
             for (slot, m) in interest.iter().enumerate() {
                 if let Some(m) = *m {
-                    if self.nodes[k].complex[slot] != self.nodes[k + 1].complex[slot] {
+                    let unstable = self.nodes[k].g[slot] > 0.0 && self.nodes[k + 1].g[slot] > 0.0;
+                    if !unstable && self.nodes[k].complex[slot] != self.nodes[k + 1].complex[slot] {
                         out.push((self.node_speed(p, k), self.node_speed(p, k + 1), m));
                     }
                 }

@@ -14,8 +14,10 @@
 //! - a mode is *unstable in the range* when `g_m > 1e-9` 1/s at any evaluated speed.
 //!
 //! The integrands are smooth between breakpoints: the ends, the critical speeds of the
-//! three modes, and the speeds where the least-damped of them changes (zeros of
-//! `g_a - g_b`, Brent again), each bracketed between neighbouring skeleton nodes. Two
+//! three modes (but not a coalescence of a mode unstable there, where every integrand
+//! that involves it is zero on both sides), and the speeds where the least-damped of
+//! them changes (zeros of `g_a - g_b`, Brent again), each bracketed between neighbouring
+//! skeleton nodes. Two
 //! events between the same neighbouring skeleton nodes leave both nodes alike, so the
 //! nodes of each piece's first quadrature panel are screened too: a least-damped switch,
 //! a change of stability (a critical speed, added to the list) or a coalescence of a
