@@ -21,18 +21,30 @@ pub struct Track {
 
 /// Track every eigenvalue curve from `forced[0]` through all speeds of `forced`
 /// (sorted, distinct), stepping at most `base_step` and halving ambiguous steps down to
-/// `base_step * 2^-24`, where eigenvector similarity decides.
+/// `base_step * 2^-24`, where eigenvector similarity decides. The forced speeds are
+/// solved together by the batch kernel ([`Solver::eigenvalues_batch`]: each row a function
+/// of the model and its speed alone), the speeds between them one by one.
 pub fn march(solver: &mut Solver<'_>, forced: &[f64], base_step: f64) -> Result<Track> {
     let first = *forced
         .first()
         .ok_or_else(|| BikestabError::Shape("no speeds to track".into()))?;
-    let l0 = solver.eigenvalues(first)?;
+    let mut steps = Steps::new(base_step, base_step);
+    // Every forced speed becomes a node whatever the march refuses on the way, so all of
+    // them are solved up front in one call of the batch kernel (about half the cost of a
+    // single solve each); the march takes them from `ahead` when it lands on them.
+    let l0 = match solver.eigenvalues_batch(forced) {
+        Some(mut rows) => {
+            let rest = rows.split_off(1);
+            steps.ahead = forced[1..].iter().map(|v| v.to_bits()).zip(rest).collect();
+            rows.pop().expect("one row per forced speed")
+        }
+        None => solver.eigenvalues(first)?,
+    };
     let mut t = Track {
         speeds: vec![first],
         values: vec![l0],
         fallbacks: 0,
     };
-    let mut steps = Steps::new(base_step, base_step);
     for &target in &forced[1..] {
         advance(solver, &mut t, target, &mut steps)?;
     }
@@ -67,8 +79,9 @@ struct Steps {
     snap: f64,
     /// Whether the last attempt was refused (the next accepted step keeps its length).
     refused: bool,
-    /// The eigenvalues solved at refused speeds ahead of the last node, keyed by the
-    /// speed's bits: the halved steps land on them again.
+    /// The eigenvalues solved at refused speeds ahead of the last node (the halved steps
+    /// land on them again) and at the forced speeds not yet reached, keyed by the
+    /// speed's bits.
     ahead: Vec<(u64, Vec<C>)>,
 }
 

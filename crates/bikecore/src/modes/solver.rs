@@ -135,6 +135,26 @@ impl<'a> Solver<'a> {
         eigenvalues_with(&self.a, self.ss.n, self.kind)
     }
 
+    /// Eigenvalues of `A(v)` at every speed of `speeds`, sorted, in one call of the batch
+    /// kernel [`crate::hqr::eigenvalues_batch`] (one counted solve each); None for
+    /// [`EigenSolver::Nalgebra`], `n > 12`, a failing row or too many solves (then solve
+    /// them one by one with [`Solver::eigenvalues`], which reports the errors).
+    pub fn eigenvalues_batch(&mut self, speeds: &[f64]) -> Option<Vec<Vec<C>>> {
+        let n = self.ss.n;
+        if self.kind != EigenSolver::Hqr
+            || n == 0
+            || n > crate::hqr::MAX_N
+            || speeds.iter().any(|&v| checks::speed("speed", v).is_err())
+            || self.solves + speeds.len() > MAX_SOLVES
+        {
+            return None;
+        }
+        let mut out = vec![C::new(0.0, 0.0); n * speeds.len()];
+        crate::hqr::eigenvalues_batch(self.ss, speeds, &mut out).ok()?;
+        self.solves += speeds.len();
+        Some(out.chunks_exact(n).map(<[C]>::to_vec).collect())
+    }
+
     /// Right eigenvectors of `A(v)` for the given eigenvalues (see [`eigenvector`]).
     pub fn eigenvectors(&mut self, v: f64, lams: &[C]) -> Vec<Vec<C>> {
         let mut built = false;
