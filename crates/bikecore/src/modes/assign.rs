@@ -17,11 +17,13 @@ pub fn hungarian(cost: &[f64], n: usize) -> Vec<usize> {
     let mut w = vec![0.0; n + 1];
     let mut p = vec![0usize; n + 1];
     let mut way = vec![0usize; n + 1];
+    let mut minv = vec![inf; n + 1];
+    let mut used = vec![false; n + 1];
     for i in 1..=n {
         p[0] = i;
         let mut j0 = 0;
-        let mut minv = vec![inf; n + 1];
-        let mut used = vec![false; n + 1];
+        minv.fill(inf);
+        used.fill(false);
         loop {
             used[j0] = true;
             let i0 = p[j0];
@@ -105,22 +107,63 @@ pub(super) fn conj_index(z: &[C], j: usize) -> Option<usize> {
     if z[j].im == 0.0 {
         return None;
     }
-    let c = z[j].conj();
+    let (cr, ci) = (z[j].re, -z[j].im);
+    // `(z_k - c).norm_sqr()` spelled out; a sum of two squares is never NaN or -0.0, so
+    // `<` orders it as `total_cmp` does (the first minimum kept)
     let mut best: Option<(usize, f64)> = None;
     for (k, zk) in z.iter().enumerate() {
+        let (dr, di) = (zk.re - cr, zk.im - ci);
+        let d = dr * dr + di * di;
         if k == j {
             continue;
         }
-        let d = (zk - c).norm_sqr();
         if d == 0.0 {
             return Some(k);
         }
         match best {
-            Some((_, bd)) if !d.total_cmp(&bd).is_lt() => {}
+            Some((_, bd)) if d >= bd => {}
             _ => best = Some((k, d)),
         }
     }
     best.map(|(k, _)| k)
+}
+
+/// [`conj_index`] of every `j`, into `out`. When `z` is sorted by real part (the kernels'
+/// order) the entries at squared real distance 0 from `z[j]` (the only ones that can be
+/// at distance 0 from its conjugate) are contiguous about `j`, so the first of them at
+/// distance 0 is found there without a scan of the whole slice; the full search runs for
+/// an unsorted `z` or where none is.
+pub(super) fn conj_indices(z: &[C], out: &mut Vec<Option<usize>>) {
+    out.clear();
+    let sorted = z.windows(2).all(|w| w[0].re <= w[1].re);
+    for j in 0..z.len() {
+        if !sorted || z[j].im == 0.0 {
+            out.push(conj_index(z, j));
+            continue;
+        }
+        let (cr, ci) = (z[j].re, -z[j].im);
+        let re0 = |k: usize| {
+            let dr = z[k].re - cr;
+            dr * dr == 0.0
+        };
+        let mut lo = j;
+        while lo > 0 && re0(lo - 1) {
+            lo -= 1;
+        }
+        let mut found = None;
+        for k in lo..z.len() {
+            let dr = z[k].re - cr;
+            if dr * dr != 0.0 {
+                break;
+            }
+            let di = z[k].im - ci;
+            if k != j && dr * dr + di * di == 0.0 {
+                found = Some(k);
+                break;
+            }
+        }
+        out.push(found.or_else(|| conj_index(z, j)));
+    }
 }
 
 /// The Hungarian assignment of [`hungarian`], found without it when every row's minimum
@@ -224,7 +267,10 @@ pub(super) fn assign(
     // `|p_i - c_i|` when marching or the interpolation error estimate within a skeleton
     // interval, so a curve that is predicted well (a root linear in v, an exactly zero
     // root) keeps its root where another one crosses it.
-    let scale0 = raw.iter().fold(1.0_f64, |s, z| s.max(z.norm_sqr().sqrt()));
+    // (`max` commutes with the correctly rounded, monotone square root: the same bits as
+    // the largest modulus)
+    let scale_sq = raw.iter().fold(1.0_f64, |s, z| s.max(z.norm_sqr()));
+    let scale0 = scale_sq.sqrt();
     sc.motion.clear();
     match err {
         Some(e) => sc.motion.extend_from_slice(e),
@@ -237,32 +283,32 @@ pub(super) fn assign(
     // the squared folded distances of predictions (rows) and targets (columns); the cost
     // is `(d / sigma_i)^2`
     sc.dist_sq.clear();
-    sc.dist_sq.extend(
-        pred.iter()
-            .flat_map(|&p| raw.iter().map(move |&z| fold_sq(p, z))),
-    );
+    sc.dist_sq.resize(n * n, 0.0);
     sc.cost.clear();
     sc.cost.resize(n * n, 0.0);
     let cost = &mut sc.cost;
-    for i in 0..n {
+    for (i, &p) in pred.iter().enumerate().take(n) {
         let sigma = if frozen.get(i) == Some(&true) {
             1e-12 * scale0
         } else {
             motion[i].max(1e-3 * mean) + 1e-12 * scale0
         };
         let w = 1.0 / (sigma * sigma);
-        for j in 0..n {
-            cost[i * n + j] = sc.dist_sq[i * n + j] * w;
+        let (drow, crow) = (
+            &mut sc.dist_sq[i * n..(i + 1) * n],
+            &mut cost[i * n..(i + 1) * n],
+        );
+        for ((d, c), &z) in drow.iter_mut().zip(crow.iter_mut()).zip(raw) {
+            *d = fold_sq(p, z);
+            *c = *d * w;
         }
     }
     if !greedy_assignment(cost, n, &mut sc.perm, &mut sc.owner) {
         sc.perm = hungarian(cost, n);
     }
     let perm = &mut sc.perm;
-    sc.raw_conj.clear();
-    sc.raw_conj.extend((0..n).map(|j| conj_index(raw, j)));
-    sc.cur_conj.clear();
-    sc.cur_conj.extend((0..n).map(|i| conj_index(cur, i)));
+    conj_indices(raw, &mut sc.raw_conj);
+    conj_indices(cur, &mut sc.cur_conj);
     let owner = &mut sc.owner;
     owner.clear();
     owner.resize(n, 0);
@@ -287,7 +333,6 @@ pub(super) fn assign(
         }
     }
     // the ambiguity test in squares: `d(p_i, t_k) < d1 / 0.3` and `|t_j - t_k| < |c_i - c_o| / 2`
-    let scale_sq = raw.iter().fold(1.0_f64, |s, z| s.max(z.norm_sqr()));
     let floor_sq = 1e-20 * scale_sq;
     let dist_sq = &sc.dist_sq;
     let mut clear = true;
@@ -300,6 +345,18 @@ pub(super) fn assign(
         }
         let jc = sc.raw_conj[j];
         let partner = sc.cur_conj[i];
+        let row = &dist_sq[i * n..(i + 1) * n];
+        if cur[i].im != 0.0 || raw[j].im != 0.0 {
+            // No real pair with this curve: only a close competitor matters (the loop
+            // below with its real-root branch never taken, the cheap test first).
+            for (k, &dk) in row.iter().enumerate() {
+                if 0.09 * dk < d1 && k != j && Some(k) != jc && Some(owner[k]) != partner {
+                    clear = false;
+                    break 'outer;
+                }
+            }
+            continue;
+        }
         for k in 0..n {
             if k == j || Some(k) == jc {
                 continue;
@@ -308,8 +365,8 @@ pub(super) fn assign(
             if Some(o) == partner {
                 continue;
             }
-            let close = 0.09 * dist_sq[i * n + k] < d1;
-            if cur[i].im == 0.0 && cur[o].im == 0.0 && raw[j].im == 0.0 && raw[k].im == 0.0 {
+            let close = 0.09 * row[k] < d1;
+            if cur[o].im == 0.0 && raw[k].im == 0.0 {
                 // Real roots: kept in order unless their eigenvectors say otherwise;
                 // checked when close or closing in (a crossing hides from distances
                 // when it falls between the nodes of a prediction).
@@ -475,7 +532,8 @@ mod tests {
     }
 
     /// `conj_index` is the first nearest `k != j` to `conj(z[j])` (the full search it
-    /// replaces), also with repeated pairs and inexact partners.
+    /// replaces), also with repeated pairs and inexact partners; `conj_indices` gives the
+    /// same on the slice and on it sorted by real part (its shortcut).
     #[test]
     fn conj_index_is_the_first_nearest() {
         let mut rnd = rng(0x9E3779B97F4A7C15);
@@ -498,6 +556,14 @@ mod tests {
             z.truncate(n);
             if n > 4 && trial % 5 == 0 {
                 z[n - 1] = z[1]; // a repeated root
+            }
+            let mut sorted = z.clone();
+            sorted.sort_by(|a, b| a.re.total_cmp(&b.re));
+            for zz in [&z, &sorted] {
+                let mut all = vec![];
+                conj_indices(zz, &mut all);
+                let each: Vec<_> = (0..n).map(|j| conj_index(zz, j)).collect();
+                assert_eq!(all, each, "{zz:?}");
             }
             for j in 0..n {
                 let want = if z[j].im == 0.0 {
