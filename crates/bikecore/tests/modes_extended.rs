@@ -265,6 +265,41 @@ mod with_extended {
             assert_area_close(&got, &reference, k);
         }
     }
+
+    /// The weave's coalescence of the compliant benchmark (about 0.81 m/s) lies where the
+    /// weave is unstable: it is a critical speed of the results but no breakpoint, since
+    /// every integrand that involves the weave is zero on both sides (the areas against
+    /// the fine composite rule: `extended_areas_match_a_fine_composite_rule`). No piece
+    /// ends there; the first piece above the low-speed avoided crossing's warped panels
+    /// runs on to the weave's change of stability.
+    #[test]
+    fn an_unstable_coalescence_is_no_breakpoint() {
+        let ix = indexes(
+            &model(Some(&Compliance::nominal())),
+            &IndexOptions::default(),
+        )
+        .unwrap();
+        let split = ix
+            .critical
+            .iter()
+            .find(|e| e.label == Label::Weave && e.crossing == Crossing::RealToComplex)
+            .expect("the weave's coalescence");
+        let stable = ix
+            .critical
+            .iter()
+            .find(|e| e.label == Label::Weave && e.crossing == Crossing::Stabilises)
+            .expect("the weave's change of stability");
+        assert!(
+            (split.speed - 0.812).abs() < 1e-3 && split.eigenvalue.re > 0.0,
+            "{split:?}"
+        );
+        let piece = ix
+            .piece_solves
+            .iter()
+            .find(|p| p.0 < split.speed && p.1 > split.speed)
+            .unwrap_or_else(|| panic!("a piece ends at the coalescence: {:?}", ix.piece_solves));
+        assert_eq!(piece.1, stable.speed, "{:?}", ix.piece_solves);
+    }
 }
 
 /// Breakpoints that lie between two neighbouring skeleton nodes with another one of the
