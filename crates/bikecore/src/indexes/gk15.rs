@@ -412,6 +412,16 @@ fn curvature(fv: &[[f64; NI]; 15]) -> Bend {
 /// feature lands in the small child and the large one is smooth; else the midpoint.
 const SKEW: f64 = 16.0;
 
+/// Ratio of a GK15 panel's estimate to its component's tolerance above which the panel is
+/// split rather than refined to 31 points: the 15 nodes do not resolve the integrand
+/// there, and the refinement almost never meets the tolerance, its 31 values then lost
+/// with the split. Measured on the 2 x 512 factorial (`solves_probe`): of the panels
+/// refined at a ratio above `1e5`, 8 met the tolerance and 200 were split afterwards
+/// (above `1e6` all 184 were); thresholds `1e4`, `3e4`, `1e5`, `2e5`, `1e6`, none gave
+/// 254.0, 252.6, 248.9, 249.4, 250.7 and 253.5 solves per run, every area within the same
+/// 5.2e-11 of the rtol-1e-12 reference.
+const UNRESOLVED: f64 = 1e5;
+
 /// Margin of the stopping test: the summed estimates must reach `rtol / SAFETY`. The
 /// estimates are empirical: with the accurate estimates of the refined panels in the sum,
 /// a rough Gauss-Kronrod panel's underestimate is no longer covered by the others'
@@ -557,9 +567,9 @@ impl Segment {
 /// in order, with their solves: [`first_panel`]): the panel with the largest error
 /// relative to its component's tolerance `max(rtol |I_k| / SAFETY, atol)` is split at a
 /// quarter towards the half where that component bends [`SKEW`] times more; one that
-/// bends evenly is refined to 31 points ([`patterson`]) if it is still a GK15 panel, else
-/// split at the middle; until every component meets its tolerance or there are
-/// `max_segments` panels.
+/// bends evenly is refined to 31 points ([`patterson`]) if it is still a GK15 panel whose
+/// estimate is at most [`UNRESOLVED`] times the tolerance, else split at the middle;
+/// until every component meets its tolerance or there are `max_segments` panels.
 pub(super) fn integrate(
     f: &mut Integrand,
     a: &mut Analysis<'_>,
@@ -603,7 +613,8 @@ pub(super) fn integrate(
         } else {
             0.5
         };
-        if !segs[worst].refined && frac == 0.5 {
+        let unresolved = segs[worst].err[kw] > UNRESOLVED * tol[kw];
+        if !segs[worst].refined && frac == 0.5 && !unresolved {
             let s0 = a.solver.solves;
             patterson(f, a, &p, &mut segs[worst])?;
             piece_solves[segs[worst].piece] += a.solver.solves - s0;

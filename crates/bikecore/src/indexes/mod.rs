@@ -35,7 +35,9 @@
 //! `|P31 - K15|`, the Kronrod value's error, raised to QUADPACK's transform of it where
 //! that is larger, and kept at the Gauss-Kronrod estimate where `|P31 - K15|` exceeds
 //! `|K15 - G7| / 100`, i.e. where the panel does not converge like an analytic
-//! integrand), and split at the middle only once refined. Before that, a piece where the
+//! integrand), and split at the middle only once refined (or at once where the GK15
+//! estimate exceeds `1e5` times the tolerance: the 15 nodes do not resolve it, and the
+//! refinement would almost never meet it). Before that, a piece where the
 //! real root of a mode passes another real root at an avoided crossing (a sharp bend of
 //! `g_m`: the squared gap `d(v) = (lambda_m - lambda_j)^2` close to
 //! `d* + c (v - v*)^2`, branch points at `v* +- i w`, `w = sqrt(d* / c)`, with `v*`
