@@ -7,9 +7,7 @@ use super::gk15::{Piece, Segment, Warp};
 use crate::brent::brent;
 use crate::critical::Crossing;
 use crate::error::Result;
-use crate::modes::{
-    coalescence_event, coalescence_speed, stability_change, Analysis, ModeEvent, ROOT_TOL,
-};
+use crate::modes::{coalescence_event, coalescence_speed, stability_change, Analysis, ModeEvent};
 use num_complex::Complex64 as C;
 
 /// The breakpoints of `[lo, hi]`: its ends and the critical speeds of the modes of
@@ -181,7 +179,8 @@ pub(super) type Cuts = Vec<(f64, bool)>;
 ///   (a square-root singularity of the real side), and a critical speed of the mode
 ///   when the other curve is its own;
 /// - changes of stability: `g_m` changes sign between two neighbouring nodes
-///   ([`Segment::sign_changes`]), located by Brent to [`ROOT_TOL`]; a critical speed.
+///   ([`Segment::sign_changes`]), located by Brent to `ROOT_TOL` (`modes/events.rs`);
+///   a critical speed.
 ///
 /// Returns, per piece, the sorted cuts strictly inside it (empty where none), and the
 /// critical speeds found.
@@ -325,9 +324,18 @@ fn least_damped(
     best
 }
 
+/// Bracket width [m/s] to which a least-damped switch is located. A switch is a kink of
+/// the self-stability integrand only (no critical speed is reported there), so a cut `d`
+/// off the kink leaves a panel with a kink `d` inside its end, an area error of at most
+/// `|jump of slope| d^2 / 2`: 5e-13 1/s m/s even for a jump of 1e6 1/s per m/s, far
+/// inside the tolerance of any area. Against `ROOT_TOL` (2e-12, `modes/events.rs`) it
+/// saves about one Brent step per switch: 248.9 -> 247.7 solves per factorial run (1e-10:
+/// 248.1; 1e-8: 247.4), every area within the same 5.2e-11 of the rtol-1e-12 reference.
+const SWITCH_TOL: f64 = 1e-9;
+
 /// Speeds in `(x0, x1)` where the least-damped mode changes from `m0` (at x0) to `m1`
-/// (at x1): the zero of `g_m0 - g_m1` by Brent; if a third mode leads there, the two
-/// halves are searched again (at most `depth` levels).
+/// (at x1): the zero of `g_m0 - g_m1` by Brent to [`SWITCH_TOL`]; if a third mode leads
+/// there, the two halves are searched again (at most `depth` levels).
 #[allow(clippy::too_many_arguments)]
 fn switches(
     a: &mut Analysis<'_>,
@@ -354,7 +362,7 @@ fn switches(
         x1,
         fa,
         fb,
-        ROOT_TOL,
+        SWITCH_TOL,
     )?;
     let vr = a.eval(r)?;
     let (gmax, mr) = least_damped(a, interest, &vr);

@@ -97,7 +97,6 @@ mod sweep;
 
 pub use analysis::Analysis;
 pub use assign::hungarian;
-pub(crate) use events::ROOT_TOL;
 pub(crate) use events::{coalescence_event, coalescence_speed, stability_change};
 pub use events::{critical_events, critical_events_seen, ModeEvent};
 pub use label::Mode;
