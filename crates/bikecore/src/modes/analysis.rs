@@ -5,7 +5,7 @@
 use super::assign::{assign, resolve_step};
 use super::label::{is_pair, label_modes, order_pair, representative, Mode};
 use super::march::{march, march_from, Track};
-use super::solver::{EigenSolver, Solver, MAX_SOLVES};
+use super::solver::Solver;
 use super::{Label, ModeOptions};
 use crate::checks;
 use crate::error::{BikestabError, Result};
@@ -227,8 +227,7 @@ impl<'a> Analysis<'a> {
     /// Replaces the speeds solved ahead by any earlier call.
     pub fn prefetch(&mut self, speeds: &[f64]) {
         self.prefetched.clear();
-        let n = self.solver.ss.n;
-        if self.solver.kind != EigenSolver::Hqr || n == 0 || n > crate::hqr::MAX_N {
+        if !self.solver.batches(0) {
             return;
         }
         let s = &self.track.speeds;
@@ -244,26 +243,19 @@ impl<'a> Analysis<'a> {
             }
             need.push(v);
         }
-        if need.is_empty() || self.solver.solves + need.len() > MAX_SOLVES {
+        if need.is_empty() || !self.solver.batches(need.len()) {
             return;
         }
-        let mut out = vec![C::new(0.0, 0.0); n * need.len()];
-        if crate::hqr::eigenvalues_batch(self.solver.ss, &need, &mut out).is_ok() {
-            self.solver.solves += need.len();
-            self.prefetched = need
-                .iter()
-                .zip(out.chunks_exact(n))
-                .map(|(v, row)| (v.to_bits(), row.to_vec()))
-                .collect();
+        if let Some(rows) = self.solver.eigenvalues_batch(&need) {
+            self.prefetched = need.iter().map(|v| v.to_bits()).zip(rows).collect();
             return;
         }
         // One failing row fails the batch: solve the speeds one by one, so that whether a
         // speed is solved ahead does not depend on the others.
         for v in need {
-            let mut row = vec![C::new(0.0, 0.0); n];
-            if crate::hqr::eigenvalues_batch(self.solver.ss, &[v], &mut row).is_ok() {
-                self.solver.solves += 1;
-                self.prefetched.push((v.to_bits(), row));
+            if let Some(mut row) = self.solver.eigenvalues_batch(&[v]) {
+                self.prefetched
+                    .push((v.to_bits(), row.pop().expect("one row")));
             }
         }
     }

@@ -135,17 +135,21 @@ impl<'a> Solver<'a> {
         eigenvalues_with(&self.a, self.ss.n, self.kind)
     }
 
+    /// Whether [`Solver::eigenvalues_batch`] solves `count` speeds: the [`EigenSolver::Hqr`]
+    /// kernel, `1 <= n <= 12`, and the solves within [`MAX_SOLVES`].
+    pub fn batches(&self, count: usize) -> bool {
+        self.kind == EigenSolver::Hqr
+            && (1..=crate::hqr::MAX_N).contains(&self.ss.n)
+            && self.solves + count <= MAX_SOLVES
+    }
+
     /// Eigenvalues of `A(v)` at every speed of `speeds`, sorted, in one call of the batch
     /// kernel [`crate::hqr::eigenvalues_batch`] (one counted solve each); None for
     /// [`EigenSolver::Nalgebra`], `n > 12`, a failing row or too many solves (then solve
     /// them one by one with [`Solver::eigenvalues`], which reports the errors).
     pub fn eigenvalues_batch(&mut self, speeds: &[f64]) -> Option<Vec<Vec<C>>> {
         let n = self.ss.n;
-        if self.kind != EigenSolver::Hqr
-            || n == 0
-            || n > crate::hqr::MAX_N
-            || speeds.iter().any(|&v| checks::speed("speed", v).is_err())
-            || self.solves + speeds.len() > MAX_SOLVES
+        if !self.batches(speeds.len()) || speeds.iter().any(|&v| checks::speed("speed", v).is_err())
         {
             return None;
         }
