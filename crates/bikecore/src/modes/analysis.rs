@@ -222,8 +222,9 @@ impl<'a> Analysis<'a> {
     /// speeds are solved with it, on threads or on the order of runs; they differ from
     /// [`Solver::eigenvalues`] at rounding level only (the batch kernel balances once per
     /// model), and labels, which are taken at skeleton nodes, not at all. The solves are
-    /// counted here. A no-op for [`EigenSolver::Nalgebra`] and `n > 12`, and for a speed
-    /// whose batch solve fails (`eval` then solves it, and reports errors, as without it).
+    /// counted here. A no-op for [`EigenSolver::Nalgebra`](super::EigenSolver::Nalgebra)
+    /// and `n > 12`, and for a speed whose batch solve fails (`eval` then solves it, and
+    /// reports errors, as without it).
     /// Replaces the speeds solved ahead by any earlier call.
     pub fn prefetch(&mut self, speeds: &[f64]) {
         self.prefetched.clear();
