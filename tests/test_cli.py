@@ -192,6 +192,37 @@ def test_bad_input_subprocess_exits_2():
     assert proc.stdout == ""
 
 
+# -- the command's exit (issue 19): at once, its output flushed --------------------------
+def test_the_command_exits_with_its_output_whole(capsys):
+    """``python -m bikestab.cli`` (:func:`bikestab.cli.run`) skips the interpreter's teardown:
+    its piped output (1 MB, beyond any buffer) is that of the in-process ``main``, byte for
+    byte, and so is its status."""
+    argv = ["eig", "benchmark", "--speeds", "0:10:0.001"]
+    assert main(argv) == 0
+    expected = capsys.readouterr().out
+    assert len(expected) > 1_000_000
+    proc = subprocess.run([sys.executable, "-m", "bikestab.cli", *argv], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout == expected
+
+
+def test_the_command_waits_for_a_thread_still_running(tmp_path):
+    """A (non-daemon) thread still running at the end: the interpreter exits as usual, after
+    the thread, whose file is written."""
+    done = tmp_path / "done.txt"
+    script = (
+        "import pathlib, threading, time\n"
+        "from bikestab.cli import run\n"
+        f"late = lambda: (time.sleep(0.5), pathlib.Path({str(done)!r}).write_text('written'))\n"
+        "threading.Thread(target=late).start()\n"
+        "run(['eig', 'benchmark', '--speeds', '1:0'])\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2  # main's status: the bad range
+    assert proc.stderr.startswith("bikestab: error: speed range stop")
+    assert done.read_text() == "written"
+
+
 # -- the basics of a command line (issue 14): --version, plain --help, defaults -----------
 REPO = Path(__file__).resolve().parent.parent
 

@@ -1,8 +1,6 @@
 """``python -m bikestab.cli ARGS``: the same as ``bikestab ARGS``."""
 
-import sys
-
-from bikestab.cli.commands import main
+from bikestab.cli.commands import run
 
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    run()

@@ -22,7 +22,7 @@ import os
 import sys
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 import numpy as np
 
@@ -451,5 +451,55 @@ def main(argv: list[str] | None = None) -> int:
         return 1
 
 
+def _nothing_left_running() -> bool:
+    """Whether only the main thread is left and no child process (multiprocessing's) alive:
+    then nothing needs the interpreter's cleanup at exit."""
+    import threading
+
+    if any(t is not threading.main_thread() and not t.daemon and t.is_alive() for t in threading.enumerate()):
+        return False
+    mp = sys.modules.get("multiprocessing")
+    return mp is None or not mp.active_children()
+
+
+def run(argv: list[str] | None = None) -> NoReturn:
+    """The ``bikestab`` command: :func:`main`, then exit with its status.
+
+    The interpreter's teardown at exit frees every object of numpy, pandas, matplotlib and
+    scipy one by one: 0.16 s after ``bikestab study factorial``, the same after any other
+    command. Once the output is flushed and nothing else runs (no thread but the main
+    one, no child process), the process exits at once instead (``os._exit``; mypy's
+    ``hard_exit`` does the same). The files the commands write are closed by then; if a
+    thread or a child process is still alive, the interpreter exits as usual.
+
+    Parameters
+    ----------
+    argv : list of str or None, default None
+        The arguments (None: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    NoReturn
+        It exits with :func:`main`'s status (0 success, 1 internal error, 2 bad input, 130
+        interrupted).
+
+    Examples
+    --------
+    >>> import subprocess, sys
+    >>> subprocess.run([sys.executable, "-c", "from bikestab.cli import run; run(['list'])"],
+    ...                capture_output=True).returncode
+    0
+    """
+    code = main(argv)
+    try:
+        sys.stdout.flush()
+        sys.stderr.flush()
+    except (BrokenPipeError, ValueError):  # the reader went away, or the stream was closed
+        sys.exit(code)
+    if _nothing_left_running():
+        os._exit(code)
+    sys.exit(code)
+
+
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    run()
