@@ -23,12 +23,25 @@ pub struct Track {
 /// (sorted, distinct), stepping at most `base_step` and halving ambiguous steps down to
 /// `base_step * 2^-24`, where eigenvector similarity decides. The forced speeds are
 /// solved together by the batch kernel ([`Solver::eigenvalues_batch`]: each row a function
-/// of the model and its speed alone), the speeds between them one by one.
+/// of the model and its speed alone), and so are the first eight halvings of a refused
+/// first step (near standstill, where the first step's constant prediction fails until
+/// `base_step / 256`); the other speeds one by one.
 pub fn march(solver: &mut Solver<'_>, forced: &[f64], base_step: f64) -> Result<Track> {
+    march_with(solver, forced, base_step, FIRST_CHAIN)
+}
+
+/// [`march`] with `chain` halvings of a refused first step solved ahead (0: none).
+fn march_with(
+    solver: &mut Solver<'_>,
+    forced: &[f64],
+    base_step: f64,
+    chain: u32,
+) -> Result<Track> {
     let first = *forced
         .first()
         .ok_or_else(|| BikestabError::Shape("no speeds to track".into()))?;
     let mut steps = Steps::new(base_step, base_step);
+    steps.chain = chain;
     // Every forced speed becomes a node whatever the march refuses on the way, so all of
     // them are solved up front in one call of the batch kernel (about half the cost of a
     // single solve each); the march takes them from `ahead` when it lands on them.
@@ -79,6 +92,9 @@ struct Steps {
     snap: f64,
     /// Whether the last attempt was refused (the next accepted step keeps its length).
     refused: bool,
+    /// How many halvings of a refused first step to solve ahead in one batch (0: none;
+    /// see [`speculate_halvings`]).
+    chain: u32,
     /// The eigenvalues solved at refused speeds ahead of the last node (the halved steps
     /// land on them again) and at the forced speeds not yet reached, keyed by the
     /// speed's bits.
@@ -94,6 +110,7 @@ impl Steps {
             h_flip: h0 * FLIP_STEP,
             snap: 1e-9 * h0,
             refused: false,
+            chain: 0,
             ahead: vec![],
         }
     }
@@ -138,7 +155,46 @@ fn advance(solver: &mut Solver<'_>, t: &mut Track, target: f64, st: &mut Steps) 
             st.h = 0.5 * (vt - vc);
             st.refused = true;
             st.ahead.push((vt.to_bits(), raw));
+            if k == 0 && st.chain > 0 {
+                speculate_halvings(solver, vc, vt, st);
+            }
         }
+    }
+}
+
+/// Halvings of the skeleton's first step solved ahead in one batch call when that step is
+/// refused (two groups of four lanes of the batch kernel).
+///
+/// From its first node the march predicts every curve constant (there is no earlier node
+/// to extrapolate from), so near standstill, where the tyres' relaxation roots leave 0 at
+/// `-v / sigma`, the first step of the extended model is refused down to
+/// `base_step / 256`: measured on the 2 x 512 factorial (`solves_probe`), eight single
+/// solves per run on the same speeds `base_step 2^-k`, k = 1..8. Solved in one batch they
+/// cost about half (the march's decisions unchanged, the rows at rounding level of the
+/// single solves): 2.11 -> 2.07 ms per run (minimum of 8 alternating runs), 247.7 -> 248.0
+/// solves.
+const FIRST_CHAIN: u32 = 8;
+
+/// The first step of a march, from its first node `vc` to `vt`, was refused: solve the
+/// speeds of the next `st.chain` halvings (those the march tries if it refuses them in
+/// turn: the same arithmetic, so the same bits) in one batch call and keep them in
+/// `st.ahead`, where the march takes them from when it lands on them. Once per march.
+fn speculate_halvings(solver: &mut Solver<'_>, vc: f64, vt: f64, st: &mut Steps) {
+    let mut speeds = Vec::with_capacity(st.chain as usize);
+    let mut x = vt;
+    for _ in 0..st.chain {
+        x = vc + 0.5 * (x - vc);
+        if x - vc <= st.h_min {
+            break;
+        }
+        if !st.ahead.iter().any(|(b, _)| *b == x.to_bits()) {
+            speeds.push(x);
+        }
+    }
+    st.chain = 0;
+    if let Some(rows) = solver.eigenvalues_batch(&speeds) {
+        st.ahead
+            .extend(speeds.iter().map(|v| v.to_bits()).zip(rows));
     }
 }
 
@@ -231,4 +287,49 @@ fn predict(t: &Track, vt: f64) -> Vec<C> {
         .zip(&t.values[k - 1])
         .map(|(c, p)| c + (c - p) * r)
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::extended::Extended;
+    use crate::{Bicycle, Compliance, Tyre};
+
+    /// The speculated halvings are the speeds the march tries: the same nodes, values at
+    /// rounding level of the single solves, and the eight rows used (at most one solve
+    /// more in all than without them; eight more if their bits missed the march's).
+    #[test]
+    fn the_first_steps_halvings_solved_ahead_are_the_marchs_own() {
+        let t = Tyre::nominal();
+        let ss = Extended::new(
+            &Bicycle::benchmark(),
+            &t,
+            &t,
+            Some(&Compliance::nominal()),
+            0.0,
+        )
+        .unwrap()
+        .state_space();
+        let forced: Vec<f64> = (0..=20).map(|k| 1.25 * k as f64).collect();
+        let run = |chain: u32| {
+            let mut solver = Solver::new(&ss);
+            let track = march_with(&mut solver, &forced, 1.25, chain).unwrap();
+            (track, solver.solves)
+        };
+        let (plain, n_plain) = run(0);
+        let (ahead, n_ahead) = run(FIRST_CHAIN);
+        assert_eq!(plain.speeds, ahead.speeds);
+        // the first step is refused down to 1.25 / 256 (the case the chain is for)
+        assert_eq!(plain.speeds[1], 1.25 / 256.0);
+        assert!(n_ahead <= n_plain + 1, "{n_ahead} solves against {n_plain}");
+        let mut worst = 0.0f64;
+        for (p, a) in plain.values.iter().zip(&ahead.values) {
+            let scale = p.iter().fold(1.0f64, |s, z| s.max(z.norm()));
+            for (x, y) in p.iter().zip(a) {
+                worst = worst.max((x - y).norm() / scale);
+                assert_eq!(x.im == 0.0, y.im == 0.0, "{x} vs {y}");
+            }
+        }
+        assert!(worst < 1e-12, "values differ by {worst:e}");
+    }
 }
