@@ -293,7 +293,7 @@ fn predict(t: &Track, vt: f64) -> Vec<C> {
 mod tests {
     use super::*;
     use crate::extended::Extended;
-    use crate::{Bicycle, Compliance, Tyre};
+    use crate::{Bicycle, Tyre};
 
     /// The speculated halvings are the speeds the march tries: the same nodes, values at
     /// rounding level of the single solves, and the eight rows used (at most one solve
@@ -301,33 +301,26 @@ mod tests {
     #[test]
     fn the_first_steps_halvings_solved_ahead_are_the_marchs_own() {
         let t = Tyre::nominal();
-        let ss = Extended::new(
-            &Bicycle::benchmark(),
-            &t,
-            &t,
-            Some(&Compliance::nominal()),
-            0.0,
-        )
-        .unwrap()
-        .state_space();
+        let rigid = Extended::new(&Bicycle::benchmark(), &t, &t, None, 0.0).unwrap();
+        let ss = rigid.state_space();
         let forced: Vec<f64> = (0..=20).map(|k| 1.25 * k as f64).collect();
         let run = |chain: u32| {
             let mut solver = Solver::new(&ss);
             let track = march_with(&mut solver, &forced, 1.25, chain).unwrap();
             (track, solver.solves)
         };
-        let (plain, n_plain) = run(0);
-        let (ahead, n_ahead) = run(FIRST_CHAIN);
+        let ((plain, n_plain), (ahead, n_ahead)) = (run(0), run(FIRST_CHAIN));
         assert_eq!(plain.speeds, ahead.speeds);
         // the first step is refused down to 1.25 / 256 (the case the chain is for)
         assert_eq!(plain.speeds[1], 1.25 / 256.0);
         assert!(n_ahead <= n_plain + 1, "{n_ahead} solves against {n_plain}");
+        // relative to each speed's spectral scale, as the kernels' backward errors are
         let mut worst = 0.0f64;
         for (p, a) in plain.values.iter().zip(&ahead.values) {
-            let scale = p.iter().fold(1.0f64, |s, z| s.max(z.norm()));
+            let scale = p.iter().map(|z| z.norm()).fold(1.0, f64::max);
             for (x, y) in p.iter().zip(a) {
-                worst = worst.max((x - y).norm() / scale);
                 assert_eq!(x.im == 0.0, y.im == 0.0, "{x} vs {y}");
+                worst = worst.max((x - y).norm() / scale);
             }
         }
         assert!(worst < 1e-12, "values differ by {worst:e}");
