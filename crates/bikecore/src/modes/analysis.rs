@@ -36,6 +36,10 @@ pub struct Analysis<'a> {
     /// Sorted eigenvalues solved ahead by [`Analysis::prefetch`], keyed by the speed's
     /// bits; [`Analysis::eval`] takes its solve from here (once) instead of the solver.
     prefetched: Vec<(u64, Vec<C>)>,
+    /// [`Analysis::eval`]'s buffer of the interpolated prediction.
+    pred: Vec<C>,
+    /// [`Analysis::eval`]'s buffer of the prediction's error bounds.
+    err: Vec<f64>,
 }
 
 /// Size of [`Analysis::eval`]'s cache of recent evaluations.
@@ -122,6 +126,8 @@ impl<'a> Analysis<'a> {
             interp_err,
             recent: vec![],
             prefetched: vec![],
+            pred: vec![],
+            err: vec![],
         })
     }
 
@@ -157,31 +163,32 @@ impl<'a> Analysis<'a> {
         }
         let (va, vb) = (s[k], s[k + 1]);
         let r = (v - va) / (vb - va);
-        let (a, b) = (&self.track.values[k], &self.track.values[k + 1]);
-        let pred: Vec<C> = a.iter().zip(b).map(|(x, y)| x + (y - x) * r).collect();
-        let (a, b) = (a.clone(), b.clone());
         let raw = match self.prefetched.iter().position(|(x, _)| *x == v.to_bits()) {
             Some(i) => self.prefetched.swap_remove(i).1,
             None => self.solver.eigenvalues(v)?,
         };
-        let e: Vec<f64> = self.interp_err[k]
-            .iter()
-            .map(|x| x * 4.0 * r * (1.0 - r))
-            .collect();
+        // the interval's end values borrowed, the prediction and its error bounds in
+        // buffers of their own (no allocation per evaluation)
+        let (a, b) = (&self.track.values[k], &self.track.values[k + 1]);
+        self.pred.clear();
+        self.pred
+            .extend(a.iter().zip(b).map(|(x, y)| x + (y - x) * r));
+        self.err.clear();
+        self.err
+            .extend(self.interp_err[k].iter().map(|x| x * 4.0 * r * (1.0 - r)));
         let mut step = assign(
             &mut self.solver.scratch,
-            &a,
-            &pred,
+            a,
+            &self.pred,
             &raw,
             &self.frozen,
-            Some(&e),
+            Some(&self.err),
         );
         // A close pair of roots real at both nodes in one order is put in that order by
         // `keep_real_order` whatever its eigenvectors say: they are not computed.
-        step.close_real
-            .retain(|&(i, o)| !ordered_real(&a, &b, i, o));
-        if let Some(mut values) = resolve_step(&mut self.solver, va, &a, v, step) {
-            keep_real_order(&a, &b, &mut values);
+        step.close_real.retain(|&(i, o)| !ordered_real(a, b, i, o));
+        if let Some(mut values) = resolve_step(&mut self.solver, va, a, v, step) {
+            keep_real_order(a, b, &mut values);
             self.canonical(&mut values);
             if self.recent.len() == RECENT {
                 self.recent.remove(0);
@@ -190,6 +197,10 @@ impl<'a> Analysis<'a> {
             return Ok(values);
         }
         self.recent.clear();
+        let (a, b) = (
+            self.track.values[k].clone(),
+            self.track.values[k + 1].clone(),
+        );
         // Refinement: march from the left node to v and keep every node of that march in
         // the skeleton, so later evaluations nearby are single-solve interpolations
         // instead of a new refinement each.
