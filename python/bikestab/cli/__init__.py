@@ -1,8 +1,8 @@
 """The ``bikestab`` command line.
 
 - :mod:`bikestab.cli.commands`: the parser, ``eig``, ``simulate``, ``list``, ``serve`` and
-  ``docs``, and :func:`main` and
-  :func:`run` (the ``bikestab`` entry point, both re-exported here);
+  ``docs``, :func:`main` and :func:`run` (the ``bikestab`` entry point), both re-exported
+  here;
 - :mod:`bikestab.cli.study`: ``bikestab study factorial|grid|ebike|motorcycle``;
 - :mod:`bikestab.cli.docs`: ``bikestab docs build``, which needs a source checkout
   (``mkdocs.yml``, ``examples/``).

@@ -466,11 +466,11 @@ def run(argv: list[str] | None = None) -> NoReturn:
     """The ``bikestab`` command: :func:`main`, then exit with its status.
 
     The interpreter's teardown at exit frees every object of numpy, pandas, matplotlib and
-    scipy one by one: 0.16 s after ``bikestab study factorial``, the same after any other
-    command. Once the output is flushed and nothing else runs (no thread but the main
-    one, no child process), the process exits at once instead (``os._exit``; mypy's
-    ``hard_exit`` does the same). The files the commands write are closed by then; if a
-    thread or a child process is still alive, the interpreter exits as usual.
+    scipy one by one, a noticeable part of a short command's time (docs/performance.md).
+    Once the output is flushed and nothing else runs (no thread but the main one, no
+    child process), the process exits at once instead (``os._exit``; mypy's ``hard_exit``
+    does the same). The files the commands write are closed by then; if a thread or a
+    child process is still alive, the interpreter exits as usual.
 
     Parameters
     ----------

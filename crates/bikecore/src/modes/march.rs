@@ -168,11 +168,10 @@ fn advance(solver: &mut Solver<'_>, t: &mut Track, target: f64, st: &mut Steps) 
 /// From its first node the march predicts every curve constant (there is no earlier node
 /// to extrapolate from), so near standstill, where the tyres' relaxation roots leave 0 at
 /// `-v / sigma`, the first step of the extended model is refused down to
-/// `base_step / 256`: measured on the 2 x 512 factorial (`solves_probe`), eight single
-/// solves per run on the same speeds `base_step 2^-k`, k = 1..8. Solved in one batch they
-/// cost about half (the march's decisions unchanged, the rows at rounding level of the
-/// single solves): 2.11 -> 2.07 ms per run (minimum of 8 alternating runs), 247.7 -> 248.0
-/// solves.
+/// `base_step / 256` in every run of the 2 x 512 factorial (`solves_probe`): eight single
+/// solves on the same speeds `base_step 2^-k`, k = 1..8. Solved in one batch they cost
+/// about half, the march's decisions unchanged and the rows at rounding level of the
+/// single solves (the figures: `docs/performance.md`, issue 19's step 12).
 const FIRST_CHAIN: u32 = 8;
 
 /// The first step of a march, from its first node `vc` to `vt`, was refused: solve the
