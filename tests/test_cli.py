@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import re
 import subprocess
 import sys
@@ -204,6 +205,21 @@ def test_the_command_exits_with_its_output_whole(capsys):
     proc = subprocess.run([sys.executable, "-m", "bikestab.cli", *argv], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout == expected
+
+
+def test_the_command_flushes_what_a_failing_command_printed():
+    """``main`` flushes stdout only when the command succeeds: output printed before an
+    error is flushed by :func:`bikestab.cli.run` itself before the process exits."""
+    script = (
+        "import sys\n"
+        "import bikestab.cli.commands as c\n"
+        "c.main = lambda argv=None: (sys.stdout.write('a table row\\n'), 2)[1]\n"
+        "c.run([])\n"
+    )
+    buffered = {k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"}  # as a user's shell has it
+    proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120, env=buffered)
+    assert proc.returncode == 2
+    assert proc.stdout == "a table row\n"  # a pipe's stdout is block-buffered: still in the buffer
 
 
 def test_the_command_waits_for_a_thread_still_running(tmp_path):

@@ -329,8 +329,8 @@ fn least_damped(
 /// off the kink leaves a panel with a kink `d` inside its end, an area error of at most
 /// `|jump of slope| d^2 / 2`: 5e-13 1/s m/s even for a jump of 1e6 1/s per m/s, far
 /// inside the tolerance of any area. Against `ROOT_TOL` (2e-12, `modes/events.rs`) it
-/// saves about one Brent step per switch: 248.9 -> 247.7 solves per factorial run (1e-10:
-/// 248.1; 1e-8: 247.4), every area within the same 5.2e-11 of the rtol-1e-12 reference.
+/// saves about one Brent step per switch (the solves measured: `docs/performance.md`,
+/// issue 19's step 11).
 const SWITCH_TOL: f64 = 1e-9;
 
 /// Speeds in `(x0, x1)` where the least-damped mode changes from `m0` (at x0) to `m1`
