@@ -15,6 +15,7 @@ times another version's figures the same way (the study's data are the same).
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import tempfile
 import time
@@ -44,25 +45,46 @@ def main(argv: list[str] | None = None) -> None:
 
     per: dict[str, list[float]] = {}
     mark = [0.0]
+    inside_png = [False]
     save = matplotlib.figure.Figure.savefig
 
-    def timed_save(self, fname, *a, **kw):  # the CPU since the previous figure: its build and savefig
-        out = save(self, fname, *a, **kw)
+    def record(fname) -> None:  # the CPU since the previous figure: its build and its save
         now = time.process_time()
         per.setdefault(Path(fname).name, []).append(now - mark[0])
         mark[0] = now
+
+    def timed_save(self, fname, *a, **kw):  # versions that save with savefig(path)
+        out = save(self, fname, *a, **kw)
+        if isinstance(fname, (str, os.PathLike)) and not inside_png[0]:
+            record(fname)
         return out
+
+    import bikestab._mpl
+
+    png = getattr(bikestab._mpl, "save_png", None)  # versions that save through save_png
+
+    def timed_png(fig, path, dpi):
+        inside_png[0] = True
+        try:
+            png(fig, path, dpi)
+        finally:
+            inside_png[0] = False
+        record(path)
 
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp)
         factorial.write_figures(study, out, bikes, "extended")  # untimed: imports, font cache
         matplotlib.figure.Figure.savefig = timed_save
+        if png is not None:
+            bikestab._mpl.save_png = timed_png
         totals = []
         for _ in range(args.repeat):
             mark[0] = c0 = time.process_time()
             factorial.write_figures(study, out, bikes, "extended")
             totals.append(time.process_time() - c0)
         matplotlib.figure.Figure.savefig = save
+        if png is not None:
+            bikestab._mpl.save_png = png
         calls = None
         if args.calls:
             import cProfile

@@ -1,9 +1,16 @@
 """matplotlib's pyplot on the Agg backend, imported only when a figure is drawn (the numerics
-never need matplotlib); for the figure modules that :mod:`bikestab.plots` re-exports."""
+never need matplotlib); for the figure modules that :mod:`bikestab.plots` re-exports. Also
+:func:`save_png`, how the package's own commands and studies write their PNG figures."""
 
 from __future__ import annotations
 
+import io
+import os
 from typing import Any
+
+#: zlib level of the PNG figures: on RGB it gives files about the size of matplotlib's RGBA
+#: at its default level 6, with 40% less CPU spent compressing (``docs/performance.md``).
+PNG_LEVEL = 3
 
 
 def pyplot() -> Any:
@@ -14,3 +21,54 @@ def pyplot() -> Any:
     import matplotlib.pyplot as plt
 
     return plt
+
+
+def save_png(fig: Any, path: str | os.PathLike[str], dpi: float) -> None:
+    """Save ``fig`` as a PNG file: RGB when every pixel is opaque, else RGBA as ``savefig``.
+
+    The figure is drawn by ``fig.savefig`` (its own facecolor, layout and ``dpi``) into raw
+    RGBA; an opaque image loses nothing without its alpha channel, which is a quarter of
+    the bytes to compress. The file carries matplotlib's ``Software`` text and the ``dpi``,
+    like ``savefig``'s.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    path : str or os.PathLike
+        The PNG file to write (overwritten).
+    dpi : float
+        Resolution [dots per inch]; the image is ``figsize * dpi`` pixels.
+
+    Returns
+    -------
+    None
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import matplotlib.figure
+    >>> from PIL import Image
+    >>> fig = matplotlib.figure.Figure(figsize=(2.0, 1.0))
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     save_png(fig, os.path.join(d, "f.png"), dpi=50)
+    ...     with Image.open(os.path.join(d, "f.png")) as im:
+    ...         print(im.mode, im.size)
+    RGB (100, 50)
+    """
+    import matplotlib
+    from PIL import Image, PngImagePlugin
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format="rgba", dpi=dpi)
+    raw = buf.getbuffer()
+    width = round(fig.get_figwidth() * dpi)
+    if width <= 0 or len(raw) % (4 * width):
+        fig.savefig(path, dpi=dpi, format="png")  # a size this arithmetic does not give
+        return
+    image = Image.frombuffer("RGBA", (width, len(raw) // (4 * width)), raw, "raw", "RGBA", 0, 1)
+    if image.getchannel("A").getextrema() == (255, 255):
+        image = image.convert("RGB")
+    info = PngImagePlugin.PngInfo()
+    info.add_text("Software", f"Matplotlib version{matplotlib.__version__}, https://matplotlib.org/")
+    image.save(path, format="png", compress_level=PNG_LEVEL, pnginfo=info, dpi=(dpi, dpi))

@@ -28,6 +28,7 @@ import numpy as np
 
 import bikestab.cli.checks as checks
 from bikestab import __version__
+from bikestab._mpl import save_png
 from bikestab.bicycle import bundled_names
 from bikestab.cli.vocabulary import LEVELS, strict_option, tyre_options
 from bikestab.extended import Extended
@@ -98,7 +99,10 @@ def save_figure(fig: Any, path: str) -> None:
     try:
         suffix = Path(path).suffix.lower().lstrip(".")
         fmt = suffix if suffix in fig.canvas.get_supported_filetypes() else "png"
-        fig.savefig(path, dpi=150, format=fmt)
+        if fmt == "png":
+            save_png(fig, path, dpi=150)
+        else:
+            fig.savefig(path, dpi=150, format=fmt)
     finally:
         plt.close(fig)
     print(f"wrote {path}", file=sys.stderr)

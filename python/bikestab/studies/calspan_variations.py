@@ -521,8 +521,10 @@ def run(
         out.mkdir(parents=True, exist_ok=True)
         df.to_csv(out / "calspan_variations.csv", index=False, float_format="%.10g")
         fig = plot_variations(df)
-        fig.savefig(out / "calspan_variations.png", dpi=110)
+        from bikestab._mpl import save_png
         from bikestab.plots import _pyplot
+
+        save_png(fig, out / "calspan_variations.png", dpi=110)
 
         _pyplot().close(fig)
     return df

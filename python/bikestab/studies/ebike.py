@@ -599,15 +599,16 @@ def run(bike: Bicycle, out: str | Path, quick: bool = False) -> dict[str, pd.Dat
     }
     for name, df in tables.items():
         df.to_csv(out / f"ebike_{name}.csv", index=False)
+    from bikestab._mpl import save_png
     from bikestab.plots import _pyplot
     from bikestab.studies.figures import plot_battery_map, plot_stable_bands
 
     plt = _pyplot()
     fig = plot_stable_bands(tables, title=f"{bike.name}: self-stable speed range (Whipple)")
-    fig.savefig(out / "ebike_bands.png", dpi=130)
+    save_png(fig, out / "ebike_bands.png", dpi=130)
     plt.close(fig)
     fig = plot_battery_map(tables["battery_map"], bike, battery_mounts(bike), frame_points(bike), m=5.0)
-    fig.savefig(out / "ebike_battery_map.png", dpi=130)
+    save_png(fig, out / "ebike_battery_map.png", dpi=130)
     plt.close(fig)
     return tables
 

@@ -385,6 +385,7 @@ def run(out: str | Path, name: str | Path | Vehicle = "electra_glide", quick: bo
     }
     for key, df in tables.items():
         df.to_csv(out / f"motorcycle_{key}.csv", index=False)
+    from bikestab._mpl import save_png
     from bikestab.plots import _pyplot
     from bikestab.studies.figures import plot_motorcycle
 
@@ -395,7 +396,7 @@ def run(out: str | Path, name: str | Path | Vehicle = "electra_glide", quick: bo
         data=data.dropna(subset=["freq_hz"]).assign(real=data.real.astype(float)),
         title=f"{veh.bike.name}: weave and wobble, extended model",
     )
-    fig.savefig(out / "motorcycle_modes.png", dpi=130)
+    save_png(fig, out / "motorcycle_modes.png", dpi=130)
     plt.close(fig)
     return tables
 

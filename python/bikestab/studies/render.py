@@ -39,11 +39,12 @@ def _warm_up() -> None:
 
 def _render(path: Path, build: Callable[..., Any], args: tuple, kwargs: dict[str, Any]) -> Path:
     """Build one figure, save it as ``path`` and close it."""
+    from bikestab._mpl import save_png
     from bikestab.plots import _pyplot
 
     fig = build(*args, **kwargs)
     try:
-        fig.savefig(path, dpi=DPI)
+        save_png(fig, path, DPI)
     finally:
         _pyplot().close(fig)
     return path

@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from bikestab._mpl import save_png
 from bikestab.plots import _pyplot
 
 LABELS = {"weave_speed": "weave speed", "capsize_speed": "capsize speed", "wobble_speed": "wobble speed",
@@ -40,7 +41,10 @@ def save(fig: Any, path: str | Path) -> Path:
     'f.png'
     """
     p = Path(path)
-    fig.savefig(p, dpi=150)
+    if p.suffix.lower() == ".png":
+        save_png(fig, p, dpi=150)
+    else:
+        fig.savefig(p, dpi=150)
     _pyplot().close(fig)
     return p
 
