@@ -12,6 +12,11 @@ from typing import Any
 #: at its default level 6, with 40% less CPU spent compressing (``docs/performance.md``).
 PNG_LEVEL = 3
 
+#: Glyph hinting of the PNG figures' text (matplotlib's ``text.hinting``): unhinted
+#: outlines, as in matplotlib's PDF and SVG output. matplotlib 3.11 hints every glyph as
+#: it draws it, which costs more than rendering it (``docs/performance.md``).
+TEXT_HINTING = "no_hinting"
+
 
 def pyplot() -> Any:
     """``matplotlib.pyplot``, with the non-interactive Agg backend unless one is chosen."""
@@ -27,7 +32,8 @@ def save_png(fig: Any, path: str | os.PathLike[str], dpi: float) -> None:
     """Save ``fig`` as a PNG file: RGB when every pixel is opaque, else RGBA as ``savefig``.
 
     The figure is drawn by ``fig.savefig`` (its own facecolor, layout and ``dpi``) into raw
-    RGBA; an opaque image loses nothing without its alpha channel, which is a quarter of
+    RGBA, its text unhinted (:data:`TEXT_HINTING`; the caller's ``rcParams`` are restored
+    after); an opaque image loses nothing without its alpha channel, which is a quarter of
     the bytes to compress. The file carries matplotlib's ``Software`` text and the ``dpi``,
     like ``savefig``'s.
 
@@ -60,12 +66,13 @@ def save_png(fig: Any, path: str | os.PathLike[str], dpi: float) -> None:
     from PIL import Image, PngImagePlugin
 
     buf = io.BytesIO()
-    fig.savefig(buf, format="rgba", dpi=dpi)
-    raw = buf.getbuffer()
-    width = round(fig.get_figwidth() * dpi)
-    if width <= 0 or len(raw) % (4 * width):
-        fig.savefig(path, dpi=dpi, format="png")  # a size this arithmetic does not give
-        return
+    with matplotlib.rc_context({"text.hinting": TEXT_HINTING}):
+        fig.savefig(buf, format="rgba", dpi=dpi)
+        raw = buf.getbuffer()
+        width = round(fig.get_figwidth() * dpi)
+        if width <= 0 or len(raw) % (4 * width):
+            fig.savefig(path, dpi=dpi, format="png")  # a size this arithmetic does not give
+            return
     image = Image.frombuffer("RGBA", (width, len(raw) // (4 * width)), raw, "raw", "RGBA", 0, 1)
     if image.getchannel("A").getextrema() == (255, 255):
         image = image.convert("RGB")
