@@ -53,3 +53,20 @@ def test_a_figure_with_transparent_pixels_keeps_its_alpha(tmp_path):
     assert (ref_mode, mode) == ("RGBA", "RGBA")
     assert ref[..., 3].min() < 255
     np.testing.assert_array_equal(new, ref)
+
+
+@pytest.mark.parametrize(("width", "dpi"), [(6.4, 77), (3.33, 33.3), (7.77, 96.5), (2.01, 120)])
+def test_a_size_of_fractional_pixels_is_cut_like_aggs_canvas(tmp_path, width, dpi):
+    # figsize x dpi is not whole: Agg's canvas is the integer part each way, so is the PNG
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(width, 0.61 * width))
+    ax.plot([0, 1], [1, 0])
+    with matplotlib.rc_context({"text.hinting": TEXT_HINTING}):
+        fig.savefig(tmp_path / "ref.png", dpi=dpi)
+    save_png(fig, tmp_path / "new.png", dpi)
+    plt.close(fig)
+    _, ref, _ = _pixels(tmp_path / "ref.png")
+    mode, new, _ = _pixels(tmp_path / "new.png")
+    assert mode == "RGB"  # the raw canvas was read, not savefig's PNG written instead
+    assert new.shape == (int(0.61 * width * dpi), int(width * dpi), 3) == ref.shape[:2] + (3,)
+    np.testing.assert_array_equal(new, ref[..., :3])

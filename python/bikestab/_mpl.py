@@ -69,11 +69,12 @@ def save_png(fig: Any, path: str | os.PathLike[str], dpi: float) -> None:
     with matplotlib.rc_context({"text.hinting": TEXT_HINTING}):
         fig.savefig(buf, format="rgba", dpi=dpi)
         raw = buf.getbuffer()
-        width = round(fig.get_figwidth() * dpi)
-        if width <= 0 or len(raw) % (4 * width):
-            fig.savefig(path, dpi=dpi, format="png")  # a size this arithmetic does not give
+        # Agg's canvas is int(size [in] x dpi) pixels each way (FigureCanvasAgg.get_renderer)
+        width, height = int(fig.get_figwidth() * dpi), int(fig.get_figheight() * dpi)
+        if len(raw) != 4 * width * height:
+            fig.savefig(path, dpi=dpi, format="png")  # a canvas of another size: savefig's own PNG
             return
-    image = Image.frombuffer("RGBA", (width, len(raw) // (4 * width)), raw, "raw", "RGBA", 0, 1)
+    image = Image.frombuffer("RGBA", (width, height), raw, "raw", "RGBA", 0, 1)
     if image.getchannel("A").getextrema() == (255, 255):
         image = image.convert("RGB")
     info = PngImagePlugin.PngInfo()
