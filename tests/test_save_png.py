@@ -55,18 +55,26 @@ def test_a_figure_with_transparent_pixels_keeps_its_alpha(tmp_path):
     np.testing.assert_array_equal(new, ref)
 
 
-@pytest.mark.parametrize(("width", "dpi"), [(6.4, 77), (3.33, 33.3), (7.77, 96.5), (2.01, 120)])
+# the last: the one-factor grid's width, a sum of panel widths a rounding error below 18.5 in
+SIZES = [(6.4, 77), (3.33, 33.3), (7.77, 96.5), (2.01, 120), (18.499999999999996, 120)]
+
+
+@pytest.mark.parametrize(("width", "dpi"), SIZES)
 def test_a_size_of_fractional_pixels_is_cut_like_aggs_canvas(tmp_path, width, dpi):
-    # figsize x dpi is not whole: Agg's canvas is the integer part each way, so is the PNG
+    # figsize x dpi is not whole: Agg's canvas is the integer part each way (or, a rounding
+    # error below a whole pixel, that pixel), and so is the PNG; drawn once
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(width, 0.61 * width))
     ax.plot([0, 1], [1, 0])
     with matplotlib.rc_context({"text.hinting": TEXT_HINTING}):
         fig.savefig(tmp_path / "ref.png", dpi=dpi)
+    draws = []
+    fig.canvas.mpl_connect("draw_event", draws.append)
     save_png(fig, tmp_path / "new.png", dpi)
     plt.close(fig)
     _, ref, _ = _pixels(tmp_path / "ref.png")
     mode, new, _ = _pixels(tmp_path / "new.png")
-    assert mode == "RGB"  # the raw canvas was read, not savefig's PNG written instead
-    assert new.shape == (int(0.61 * width * dpi), int(width * dpi), 3) == ref.shape[:2] + (3,)
+    assert (mode, len(draws)) == ("RGB", 1)  # the raw canvas read, not a second draw into savefig's PNG
+    assert new.shape == ref.shape[:2] + (3,)
+    assert abs(new.shape[1] - width * dpi) < 1 and abs(new.shape[0] - 0.61 * width * dpi) < 1
     np.testing.assert_array_equal(new, ref[..., :3])

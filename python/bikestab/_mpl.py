@@ -5,6 +5,7 @@ never need matplotlib); for the figure modules that :mod:`bikestab.plots` re-exp
 from __future__ import annotations
 
 import io
+import math
 import os
 from typing import Any
 
@@ -26,6 +27,16 @@ def pyplot() -> Any:
     import matplotlib.pyplot as plt
 
     return plt
+
+
+def _canvas_size(width: float, height: float, nbytes: int) -> tuple[int, int] | None:
+    """The pixels ``(width, height)`` of an RGBA canvas of ``nbytes`` bytes whose exact size is
+    ``width x height`` pixels: each side truncated or, within a rounding error, rounded up
+    (matplotlib 3.10 truncates ``figure.bbox.size``, 3.11 adds ``1e-8`` first); None unless
+    exactly one such pair holds ``nbytes``."""
+    pairs = {(w, h) for w in {math.floor(width), math.ceil(width)} for h in {math.floor(height), math.ceil(height)}
+             if 4 * w * h == nbytes}  # fmt: skip
+    return pairs.pop() if len(pairs) == 1 else None
 
 
 def save_png(fig: Any, path: str | os.PathLike[str], dpi: float) -> None:
@@ -69,12 +80,11 @@ def save_png(fig: Any, path: str | os.PathLike[str], dpi: float) -> None:
     with matplotlib.rc_context({"text.hinting": TEXT_HINTING}):
         fig.savefig(buf, format="rgba", dpi=dpi)
         raw = buf.getbuffer()
-        # Agg's canvas is int(size [in] x dpi) pixels each way (FigureCanvasAgg.get_renderer)
-        width, height = int(fig.get_figwidth() * dpi), int(fig.get_figheight() * dpi)
-        if len(raw) != 4 * width * height:
-            fig.savefig(path, dpi=dpi, format="png")  # a canvas of another size: savefig's own PNG
+        size = _canvas_size(fig.get_figwidth() * dpi, fig.get_figheight() * dpi, len(raw))
+        if size is None:
+            fig.savefig(path, dpi=dpi, format="png")  # a canvas of a size not told: savefig's own PNG
             return
-    image = Image.frombuffer("RGBA", (width, height), raw, "raw", "RGBA", 0, 1)
+    image = Image.frombuffer("RGBA", size, raw, "raw", "RGBA", 0, 1)
     if image.getchannel("A").getextrema() == (255, 255):
         image = image.convert("RGB")
     info = PngImagePlugin.PngInfo()
