@@ -10,12 +10,26 @@ whole call, median and minimum over the repeats; ``--calls`` also counts the Pyt
 function calls of one call (``cProfile``), which the machine's load does not change. It
 uses only the public API, so ``PYTHONPATH=OTHER/python python benches/study_figures.py``
 times another version's figures the same way (the study's data are the same).
+
+CPU time on a shared machine spreads by 15-30% from round to round; instructions do not.
+``--study FILE`` keeps the computed study in FILE (pickled; computed once, then read), and
+``--bare K`` only calls ``write_figures`` K times, untimed, for a counter such as
+callgrind: the instructions of one call are those of ``--bare 2`` minus ``--bare 1``::
+
+    python benches/study_figures.py --study /tmp/study.pkl --bare 0   # compute and keep it
+    valgrind --tool=callgrind --callgrind-out-file=/dev/null \
+        python benches/study_figures.py --study /tmp/study.pkl --bare 1   # "Collected : N1"
+    ... --bare 2                                                          # N2; N2 - N1 per call
+
+(``python`` the interpreter itself, not a shell shim such as pyenv's, which valgrind would
+count instead.)
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import pickle
 import statistics
 import tempfile
 import time
@@ -28,6 +42,8 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--repeat", type=int, default=3)
     p.add_argument("--calls", action="store_true", help="count the Python calls of one call (cProfile)")
     p.add_argument("--bikes", default="benchmark,pista_rider")
+    p.add_argument("--study", default=None, help="pickle of the study: read if it exists, else computed and written")
+    p.add_argument("--bare", type=int, default=None, metavar="K", help="only call write_figures K times, untimed")
     args = p.parse_args(argv)
 
     import matplotlib
@@ -40,8 +56,20 @@ def main(argv: list[str] | None = None) -> None:
     from bikestab.vehicle import Vehicle
 
     bikes = [Vehicle.load(b) for b in args.bikes.split(",")]
-    design = FactorialDesign.from_file(str(resources.files("bikestab") / "data" / "factors" / "doria2017.toml"))
-    study = factorial.run_factorial(bikes, design, (0.0, 25.0), model="extended")
+    if args.study is not None and Path(args.study).exists():
+        with open(args.study, "rb") as fh:
+            study = pickle.load(fh)
+    else:
+        design = FactorialDesign.from_file(str(resources.files("bikestab") / "data" / "factors" / "doria2017.toml"))
+        study = factorial.run_factorial(bikes, design, (0.0, 25.0), model="extended")
+        if args.study is not None:
+            with open(args.study, "wb") as fh:
+                pickle.dump(study, fh)
+    if args.bare is not None:
+        with tempfile.TemporaryDirectory() as tmp:
+            for _ in range(args.bare):
+                factorial.write_figures(study, Path(tmp), bikes, "extended")
+        return
 
     per: dict[str, list[float]] = {}
     mark = [0.0]
