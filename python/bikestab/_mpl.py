@@ -14,8 +14,9 @@ from typing import Any
 PNG_LEVEL = 3
 
 #: Glyph hinting of the PNG figures' text (matplotlib's ``text.hinting``): unhinted
-#: outlines, as in matplotlib's PDF and SVG output. matplotlib 3.11 hints every glyph as
-#: it draws it, which costs more than rendering it (``docs/performance.md``).
+#: outlines, as in matplotlib's PDF and SVG output. Hinting runs each font's TrueType
+#: instructions as matplotlib 3.11 draws each glyph, a tenth of a figure's instructions
+#: (``docs/performance.md``).
 TEXT_HINTING = "no_hinting"
 
 
