@@ -78,3 +78,29 @@ def test_a_size_of_fractional_pixels_is_cut_like_aggs_canvas(tmp_path, width, dp
     assert new.shape == ref.shape[:2] + (3,)
     assert abs(new.shape[1] - width * dpi) < 1 and abs(new.shape[0] - 0.61 * width * dpi) < 1
     np.testing.assert_array_equal(new, ref[..., :3])
+
+
+def test_the_canvas_size_is_the_one_pixel_pair_the_buffer_holds():
+    from bikestab._mpl import _canvas_size
+
+    assert _canvas_size(2219.9999999999995, 1284.0, 4 * 2220 * 1284) == (2220, 1284)  # rounded up (3.11)
+    assert _canvas_size(2219.9999999999995, 1284.0, 4 * 2219 * 1284) == (2219, 1284)  # truncated (3.10)
+    assert _canvas_size(492.8, 300.3, 4 * 492 * 300) == (492, 300)
+    assert _canvas_size(492.8, 300.3, 4 * 492 * 301) == (492, 301)
+    assert _canvas_size(492.8, 300.3, 4 * 491 * 300) is None  # more than a pixel off
+    assert _canvas_size(2.5, 2.5, 4 * 6) is None  # (2, 3) and (3, 2): ambiguous, so none
+
+
+def test_a_canvas_size_not_told_falls_back_to_savefigs_own_png(tmp_path, monkeypatch):
+    import bikestab._mpl as mpl_writer
+
+    monkeypatch.setattr(mpl_writer, "_canvas_size", lambda *a: None)
+    fig = plot_correlations(CORR, ["weave_area", "weave_speed"], title="t")
+    with matplotlib.rc_context({"text.hinting": TEXT_HINTING}):
+        fig.savefig(tmp_path / "ref.png", dpi=60)
+    save_png(fig, tmp_path / "new.png", 60)
+    pyplot().close(fig)
+    _, ref, _ = _pixels(tmp_path / "ref.png")
+    mode, new, _ = _pixels(tmp_path / "new.png")
+    assert mode == "RGBA"
+    np.testing.assert_array_equal(new, ref)

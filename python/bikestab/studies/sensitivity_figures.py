@@ -21,12 +21,13 @@ S1_COLOUR, ST_COLOUR = "0.35", "#0072B2"
 
 
 def save(fig: Any, path: str | Path) -> Path:
-    """Save a figure (150 dpi) and close it.
+    """Save a figure as a PNG file (150 dpi, :func:`bikestab._mpl.save_png`) and close it.
 
     Parameters
     ----------
     fig : matplotlib.figure.Figure
     path : str or pathlib.Path
+        The PNG file written (whatever its suffix).
 
     Returns
     -------
@@ -41,10 +42,7 @@ def save(fig: Any, path: str | Path) -> Path:
     'f.png'
     """
     p = Path(path)
-    if p.suffix.lower() == ".png":
-        save_png(fig, p, dpi=150)
-    else:
-        fig.savefig(p, dpi=150)
+    save_png(fig, p, dpi=150)
     _pyplot().close(fig)
     return p
 
