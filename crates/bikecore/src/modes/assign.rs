@@ -239,6 +239,59 @@ fn greedy_assignment(
     true
 }
 
+/// Whether curve `i` and the curve `o` it pairs with pass the ambiguity test as a pair:
+/// two real curves assigned a conjugate pair (a coalescence inside the step), a pair
+/// assigned two real targets (a split), or a pair assigned a pair. The mean of two roots
+/// is analytic through their branch point, where each root's own linear prediction
+/// misses the square-root growth of their gap (the march halved its steps around every
+/// coalescence down to a few `1e-5` m/s before). With `m` the predicted mean
+/// `(p_i + p_o) / 2` and `t` the targets' mean, clear when every other target `z` and the
+/// mean `(p_x + p_q) / 2` of every other pairing (`x` one of `i`, `o`; `q` any other curve)
+/// are farther from `m` and `t` respectively than `|m - t| / 0.3` (folded distances, the
+/// test of [`assign`]). The members of the pair keep the convention of [`assign`] (`+Im`
+/// to the curve predicted higher).
+#[allow(clippy::too_many_arguments)]
+fn pair_step_clear(
+    cur: &[C],
+    pred: &[C],
+    raw: &[C],
+    perm: &[usize],
+    owner: &[usize],
+    jc: Option<usize>,
+    partner: Option<usize>,
+    i: usize,
+) -> bool {
+    let j = perm[i];
+    let (o, k) = match (cur[i].im == 0.0, raw[j].im == 0.0, jc, partner) {
+        // coalescence: i and o real, their targets a conjugate pair
+        (true, false, Some(jc), _) if cur[owner[jc]].im == 0.0 => (owner[jc], jc),
+        // split: i and o a pair, their targets real
+        (false, true, _, Some(o)) if raw[perm[o]].im == 0.0 => (o, perm[o]),
+        // a pair onto a pair (just past a coalescence, where the members' linear
+        // predictions miss the square-root growth of their imaginary parts)
+        (false, false, Some(jc), Some(o)) if owner[jc] == o => (o, jc),
+        _ => return false,
+    };
+    let pm = 0.5 * (pred[i] + pred[o]);
+    let tm = 0.5 * (raw[j] + raw[k]);
+    let miss = fold_sq(pm, tm);
+    for (t, &z) in raw.iter().enumerate() {
+        if t != j && t != k && 0.09 * fold_sq(pm, z) < miss {
+            return false;
+        }
+    }
+    for q in 0..cur.len() {
+        if q != i && q != o {
+            for x in [i, o] {
+                if 0.09 * fold_sq(0.5 * (pred[x] + pred[q]), tm) < miss {
+                    return false;
+                }
+            }
+        }
+    }
+    true
+}
+
 /// Outcome of one tracking step.
 #[derive(Debug, Clone)]
 pub(super) struct Step {
@@ -346,6 +399,9 @@ pub(super) fn assign(
         let jc = sc.raw_conj[j];
         let partner = sc.cur_conj[i];
         let row = &dist_sq[i * n..(i + 1) * n];
+        if pair_step_clear(cur, pred, raw, perm, owner, jc, partner, i) {
+            continue;
+        }
         if cur[i].im != 0.0 || raw[j].im != 0.0 {
             // No real pair with this curve: only a close competitor matters (the loop
             // below with its real-root branch never taken, the cheap test first).
@@ -578,5 +634,31 @@ mod tests {
                 assert_eq!(conj_index(&z, j), want, "{z:?} {j}");
             }
         }
+    }
+
+    /// Two real roots coalescing inside the step (the compliant benchmark's pair at
+    /// 0.0093 m/s: its nodes at 0.0085 and 0.0092 m/s, the target 0.0095 m/s): each
+    /// root's linear prediction misses by a third of the distance to the next root, so
+    /// alone the step is ambiguous; the pair's predicted mean misses by 0.008 1/s and the
+    /// step is clear, `+Im` on the curve predicted higher. With another root beside the
+    /// pair's mean it is not.
+    #[test]
+    fn a_coalescence_is_clear_by_the_pairs_mean() {
+        let r = |x: f64| C::new(x, 0.0);
+        let cur = [r(-4.065), r(-3.455), r(-2.691)];
+        let pred = [r(-3.94), r(-3.53), r(-2.82)];
+        let raw = [C::new(-3.743, 0.144), C::new(-3.743, -0.144), r(-2.777)];
+        let mut sc = Scratch::default();
+        // each root alone: curve 1's competitor -2.777 lies within 1 / 0.3 of its miss
+        let miss = fold_dist(pred[1], raw[0]);
+        assert!(fold_dist(pred[1], raw[2]) < miss / 0.3, "{miss}");
+        let step = assign(&mut sc, &cur, &pred, &raw, &[], None);
+        assert!(step.clear);
+        assert_eq!(step.values, vec![raw[1], raw[0], raw[2]]);
+        // a fourth root next to the pair's mean (-3.735)
+        let cur4 = [r(-4.065), r(-3.455), r(-2.691), r(-3.2)];
+        let pred4 = [r(-3.94), r(-3.53), r(-2.82), r(-3.6)];
+        let raw4 = [r(-3.77), C::new(-3.743, 0.144), C::new(-3.743, -0.144), r(-2.777)];
+        assert!(!assign(&mut sc, &cur4, &pred4, &raw4, &[], None).clear);
     }
 }

@@ -13,7 +13,13 @@
 //! unambiguous: for every curve the assigned eigenvalue is at most 0.3 of the distance
 //! of any competitor (a conjugate partner, or a real root competing with a real root —
 //! real roots of a real one-parameter family coalesce rather than cross — is not a
-//! competitor); otherwise the step is halved. Below a minimum step (a genuine
+//! competitor). Two curves that coalesce into a pair in the step, split from one, or
+//! stay a pair are also accepted when their *mean* is predicted unambiguously (the mean
+//! of two roots is analytic through their branch point, where each root's own linear
+//! prediction misses the square-root growth of the gap): every other eigenvalue is
+//! farther from the predicted mean, and the mean of every other pairing of either curve
+//! farther from the pair's, than `1 / 0.3` times the miss. Otherwise the step is
+//! halved. Below a minimum step (a genuine
 //! degeneracy) the assignment falls back to eigenvector similarity, the modal assurance
 //! criterion `MAC(x, y) = |x^H y|^2 / (|x|^2 |y|^2)`. The skeleton nodes are the label
 //! speeds and a fixed base grid (multiples of 1.25 m/s) from standstill (or the lowest
