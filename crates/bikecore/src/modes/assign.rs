@@ -658,7 +658,12 @@ mod tests {
         // a fourth root next to the pair's mean (-3.735)
         let cur4 = [r(-4.065), r(-3.455), r(-2.691), r(-3.2)];
         let pred4 = [r(-3.94), r(-3.53), r(-2.82), r(-3.6)];
-        let raw4 = [r(-3.77), C::new(-3.743, 0.144), C::new(-3.743, -0.144), r(-2.777)];
+        let raw4 = [
+            r(-3.77),
+            C::new(-3.743, 0.144),
+            C::new(-3.743, -0.144),
+            r(-2.777),
+        ];
         assert!(!assign(&mut sc, &cur4, &pred4, &raw4, &[], None).clear);
     }
 }
