@@ -4,7 +4,7 @@
 mod support;
 
 mod with_extended {
-    use super::support::{factor_levels, factorial_run};
+    use super::support::{factor_levels, factorial_run, reference_bicycle};
     use bikecore::critical::Crossing;
     use bikecore::extended::Extended;
     use bikecore::indexes::{indexes, IndexOptions};
@@ -261,6 +261,29 @@ mod with_extended {
     fn factorial_run_440_areas_match_a_fine_composite_rule() {
         let (got, reference) =
             fine_rule(&factorial_run(&Bicycle::benchmark(), &factor_levels(), 440));
+        for k in 0..4 {
+            assert_area_close(&got, &reference, k);
+        }
+    }
+
+    /// pista_rider's factorial run 254: near 23.1 m/s its capsize root passes the weave
+    /// pair (at 23.0 m/s the root at -13.11 1/s, the pair at -9.72 +- 2.52i; at 23.2 m/s
+    /// the root at -8.70, the pair at -12.44 +- 2.36i), a near-collision of a real root
+    /// with a complex one whose branch point lies about 0.005 m/s off the real axis. The
+    /// quadrature warps about it (a central piece of about 0.04 m/s, `v* +- w sinh 2`),
+    /// and every area agrees with the fine composite rule to 1e-8.
+    #[test]
+    fn a_real_root_passing_a_pair_is_warped() {
+        let ss = factorial_run(&reference_bicycle("pista_rider"), &factor_levels(), 254);
+        let ix = indexes(&ss, &IndexOptions::default()).unwrap();
+        assert!(
+            ix.piece_solves
+                .iter()
+                .any(|p| p.0 > 23.0 && p.1 < 23.2 && p.1 - p.0 < 0.1),
+            "{:?}",
+            ix.piece_solves
+        );
+        let (got, reference) = fine_rule(&ss);
         for k in 0..4 {
             assert_area_close(&got, &reference, k);
         }

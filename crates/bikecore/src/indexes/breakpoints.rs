@@ -128,8 +128,22 @@ pub(super) fn crossing_pieces(
                     .into_iter()
                     .map(|(v, w)| Warp { v, w }),
             );
+            found.extend(
+                complex_crossing(a, *m, p.a, p.b)?
+                    .into_iter()
+                    .map(|(v, w)| Warp { v, w }),
+            );
         }
-        for q in warped_pieces(p, found) {
+        // One warp per crossing (two modes of interest may both see it, or see a soft
+        // and a sharp one there): the sharpest of those that overlap.
+        found.sort_by(|x, y| x.w.total_cmp(&y.w).then(x.v.total_cmp(&y.v)));
+        let mut kept: Vec<Warp> = vec![];
+        for wp in found {
+            if kept.iter().all(|k| (k.v - wp.v).abs() >= k.w + wp.w) {
+                kept.push(wp);
+            }
+        }
+        for q in warped_pieces(p, kept) {
             out.push(q);
             parent.push(kp);
         }
@@ -476,6 +490,135 @@ fn avoided_crossing(a: &mut Analysis<'_>, m: usize, pa: f64, pb: f64) -> Result<
                     if small(dn, cn) {
                         out.push((v, w));
                     }
+                    break;
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Warp about a near-collision with a complex root whose branch point lies within the
+/// piece's width over this of the real axis ([`complex_crossing`]). A real root passing a
+/// pair bends both roots softly: on pista_rider's factorial run 470 the capsize root
+/// passes the weave pair (-7.56 +- 3.31i 1/s) at 19.5 m/s, branch points about 0.7 m/s
+/// off the axis, and the piece `[11.14, 21.75]` m/s took 183 solves, 62 warped. Measured
+/// on the 2 x 512 factorial (`solves_probe`): 64, 16, 8, 4 and 2 gave 232.2, 230.8,
+/// 228.8, 227.1 and 226.8 solves per run, every area within the same 5.9e-11 of the
+/// rtol-1e-12 reference.
+const COMPLEX_NEAR: f64 = 4.0;
+
+/// The squared gap `(lambda_m - lambda_j)^2` of mode `m` (its upper member, or its real
+/// root) and curve `j` (skipped below the real axis, so that a pair counts once) where
+/// one of them is complex: analytic in `v` near a near-collision of the two.
+fn complex_gap2(a: &Analysis<'_>, m: usize, j: usize, vals: &[C]) -> Option<C> {
+    let lm = if a.mode_is_complex(m, vals) {
+        a.modes[m]
+            .curves
+            .iter()
+            .map(|&i| vals[i])
+            .find(|z| z.im > 0.0)?
+    } else {
+        C::new(a.mode_real(m, vals), 0.0)
+    };
+    let lj = vals[j];
+    if lj.im < 0.0 || (lm.im == 0.0 && lj.im == 0.0) {
+        return None;
+    }
+    Some((lm - lj) * (lm - lj))
+}
+
+/// The zero nearest the real axis of the quadratic through three complex samples
+/// `(x_k, d_k)` (Newton form), if any.
+fn complex_zero(p: &[(f64, C); 3]) -> Option<C> {
+    let [(x0, d0), (x1, d1), (x2, d2)] = *p;
+    let f01 = (d1 - d0) / (x1 - x0);
+    let f12 = (d2 - d1) / (x2 - x1);
+    let c = (f12 - f01) / (x2 - x0);
+    // d0 + f01 (x - x0) + c (x - x0)(x - x1) = c y^2 + b y + d0, y = x - x0
+    let b = f01 - c * (x1 - x0);
+    if !(c.norm() > 0.0) || !c.re.is_finite() || !c.im.is_finite() {
+        return None;
+    }
+    let disc = (b * b - 4.0 * c * d0).sqrt();
+    let roots = [(-b + disc) / (2.0 * c), (-b - disc) / (2.0 * c)];
+    roots
+        .into_iter()
+        .map(|y| y + x0)
+        .filter(|z| z.re.is_finite() && z.im.is_finite())
+        .min_by(|u, v| u.im.abs().total_cmp(&v.im.abs()))
+}
+
+/// A near-collision of mode `m` with another curve `j` where one of them is complex (a
+/// real root passing a pair, or two pairs): the squared gap `D(v)` ([`complex_gap2`]) is
+/// analytic there and close to a quadratic, whose zero `v_b` is a branch point of both
+/// roots, and `g_m` is singular at `v_b` and its conjugate. Candidates are the skeleton
+/// nodes where `|D|` has a local minimum and `g_m`'s slope changes across by at least
+/// `0.1 sqrt(|c|)`; `v_b` is the zero of the quadratic through the three nodes, refined
+/// like [`avoided_crossing`]'s vertex (one solve at `Re v_b` each, at most 6, until it
+/// moves less than `|Im v_b| / 10`). Returns `(Re v_b, |Im v_b|)` where
+/// `|Im v_b| < (pb - pa) /` [`COMPLEX_NEAR`].
+fn complex_crossing(a: &mut Analysis<'_>, m: usize, pa: f64, pb: f64) -> Result<Vec<(f64, f64)>> {
+    let mut xs: Vec<f64> = vec![pa];
+    xs.extend(a.track.speeds.iter().copied().filter(|&v| v > pa && v < pb));
+    xs.push(pb);
+    let mut out = vec![];
+    if xs.len() < 3 {
+        return Ok(out);
+    }
+    let mut vals = Vec::with_capacity(xs.len());
+    for &x in &xs {
+        vals.push(a.eval(x)?);
+    }
+    let n = vals[0].len();
+    let others: Vec<usize> = (0..n).filter(|j| !a.modes[m].curves.contains(j)).collect();
+    for j in others {
+        let ds: Vec<Option<C>> = vals.iter().map(|vv| complex_gap2(a, m, j, vv)).collect();
+        for k in 1..xs.len() - 1 {
+            let (Some(d0), Some(d1), Some(d2)) = (ds[k - 1], ds[k], ds[k + 1]) else {
+                continue;
+            };
+            if !(d1.norm() < d0.norm() && d1.norm() <= d2.norm()) {
+                continue;
+            }
+            let mut p = [(xs[k - 1], d0), (xs[k], d1), (xs[k + 1], d2)];
+            let Some(z) = complex_zero(&p) else {
+                continue;
+            };
+            let g = |i: usize| a.mode_real(m, &vals[i]);
+            let sl = (g(k) - g(k - 1)) / (xs[k] - xs[k - 1]);
+            let sr = (g(k + 1) - g(k)) / (xs[k + 1] - xs[k]);
+            let curv = ((ds[k + 1].unwrap() - d1) / (xs[k + 1] - xs[k])
+                - (d1 - ds[k - 1].unwrap()) / (xs[k] - xs[k - 1]))
+                / (xs[k + 1] - xs[k - 1]);
+            let small = |z: C| z.im.abs() < (pb - pa) / COMPLEX_NEAR && z.re > pa && z.re < pb;
+            if !small(z) || (sr - sl).abs() < 0.1 * curv.norm().sqrt() {
+                continue;
+            }
+            let mut v = z.re;
+            for _ in 0..6 {
+                let vv = a.eval(v)?;
+                let Some(dv) = complex_gap2(a, m, j, &vv) else {
+                    break;
+                };
+                let far = (0..3)
+                    .max_by(|&x, &y| (p[x].0 - v).abs().total_cmp(&(p[y].0 - v).abs()))
+                    .expect("three points");
+                p[far] = (v, dv);
+                p.sort_by(|x, y| x.0.total_cmp(&y.0));
+                if p[0].0 == p[1].0 || p[1].0 == p[2].0 {
+                    break;
+                }
+                let Some(zn) = complex_zero(&p) else {
+                    break;
+                };
+                if !small(zn) {
+                    break;
+                }
+                let moved = (zn.re - v).abs();
+                v = zn.re;
+                if moved < 0.1 * zn.im.abs() {
+                    out.push((v, zn.im.abs()));
                     break;
                 }
             }
