@@ -537,7 +537,7 @@ fn complex_zero(p: &[(f64, C); 3]) -> Option<C> {
     let c = (f12 - f01) / (x2 - x0);
     // d0 + f01 (x - x0) + c (x - x0)(x - x1) = c y^2 + b y + d0, y = x - x0
     let b = f01 - c * (x1 - x0);
-    if !(c.norm() > 0.0) || !c.re.is_finite() || !c.im.is_finite() {
+    if c.norm() == 0.0 || !c.re.is_finite() || !c.im.is_finite() {
         return None;
     }
     let disc = (b * b - 4.0 * c * d0).sqrt();
@@ -671,6 +671,22 @@ mod tests {
         assert!((cm - c).abs() < 1e-9 * c, "{cm}");
         // A maximum is no avoided crossing.
         assert!(vertex(&[(0.0, 1.0), (1.0, 2.0), (2.0, 1.0)]).is_none());
+    }
+
+    /// The zero of the quadratic through three complex samples is exact, and the one
+    /// nearest the real axis is returned (the squared gap of a real root and a pair's
+    /// member: complex coefficients, zeros off the axis on either side).
+    #[test]
+    fn zero_of_complex_squared_gap() {
+        let (z1, z2) = (C::new(23.1, 0.005), C::new(22.7, -0.3));
+        let c = C::new(3.0, -40.0);
+        let d = |x: f64| c * (x - z1) * (x - z2);
+        let p = [(22.5, d(22.5)), (23.75, d(23.75)), (25.0, d(25.0))];
+        let z = complex_zero(&p).unwrap();
+        assert!((z - z1).norm() < 1e-12, "{z}");
+        // A constant has no zero.
+        let k = C::new(1.0, 1.0);
+        assert!(complex_zero(&[(0.0, k), (1.0, k), (2.0, k)]).is_none());
     }
 
     /// Warped cuts lie at `t = +- 2, +- 6, ...` (`WARP_STEP` 4, the first panel centred on
