@@ -45,7 +45,10 @@
 //! `v = v* + w sinh t`, which takes the branch points to about `t = +- i pi / 2`: in `t`
 //! the integrand is analytic in a strip of that half-width all along the piece, which is
 //! cut into panels 4 wide in `t`, the first centred on `v*` (geometric panels in speed
-//! away from it). Subdivision
+//! away from it). A root of a mode that nears a complex root (a real root passing a pair,
+//! or two pairs) is warped the same way about the zero `v_b` of their complex squared gap
+//! fitted on three skeleton nodes, `v* = Re v_b`, `w = |Im v_b|`, when `w` is below a
+//! quarter of the piece. Subdivision
 //! stops when every area's summed error estimate is at most `rtol / 2` times its value
 //! (absolute floor `1e-6 rtol (v_max - v_min)` 1/s m/s; the margin of 2 because the
 //! estimates are empirical); the largest relative estimate reached is reported with the
