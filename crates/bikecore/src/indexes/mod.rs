@@ -59,13 +59,15 @@
 //! crossing) against a fine composite rule. Costs and the history of the method:
 //! `docs/performance.md`.
 //!
-//! **Layout**: `breakpoints` (least-damped switches, avoided crossings and their warped
-//! panels: the smooth pieces) and `gk15` (the Gauss-Kronrod and Patterson rules, the
-//! integrands and the globally adaptive subdivision); [`indexes`] runs the phases in
+//! **Layout**: `breakpoints` (the breakpoints, least-damped switches and those the
+//! skeleton missed: the smooth pieces), `crossings` (avoided crossings and near-collisions
+//! of roots, and their warped panels) and `gk15` (the Gauss-Kronrod and Patterson rules,
+//! the integrands and the globally adaptive subdivision); [`indexes`] runs the phases in
 //! order. The critical speeds are [`crate::modes::critical_events`] (re-exported here),
 //! shared with [`crate::modes::sweep`].
 
 mod breakpoints;
+mod crossings;
 mod gk15;
 
 pub use crate::modes::{critical_events, ModeEvent};
@@ -265,7 +267,7 @@ pub fn indexes(ss: &StateSpace, opts: &IndexOptions) -> Result<Indexes> {
     let ends = breakpoints::breakpoints(&critical, &interest, lo, hi);
     let whole = breakpoints::switch_pieces(&mut a, &interest, &ends)?;
     // Graded pieces' solves are counted in the `switches` phase.
-    let (mut pieces, mut parent) = breakpoints::crossing_pieces(&mut a, &interest, &whole)?;
+    let (mut pieces, mut parent) = crossings::crossing_pieces(&mut a, &interest, &whole)?;
     phases.end("switches", &a);
     let mut f = Integrand::new(interest, lo, hi);
     let mut first = Vec::with_capacity(pieces.len());
