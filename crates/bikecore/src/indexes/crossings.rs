@@ -81,6 +81,36 @@ fn warped_pieces(p: &Piece, mut found: Vec<Warp>) -> Vec<Piece> {
     out
 }
 
+/// Speeds and the eigenvalues there.
+type Samples = (Vec<f64>, Vec<Vec<C>>);
+
+/// The speeds of `(pa, pb)`'s skeleton nodes with its ends, and the eigenvalues there
+/// (no solve at a node); None for fewer than three.
+fn skeleton_samples(a: &mut Analysis<'_>, pa: f64, pb: f64) -> Result<Option<Samples>> {
+    let mut xs: Vec<f64> = vec![pa];
+    xs.extend(a.track.speeds.iter().copied().filter(|&v| v > pa && v < pb));
+    xs.push(pb);
+    if xs.len() < 3 {
+        return Ok(None);
+    }
+    let mut vals = Vec::with_capacity(xs.len());
+    for &x in &xs {
+        vals.push(a.eval(x)?);
+    }
+    Ok(Some((xs, vals)))
+}
+
+/// Three samples with the one farthest from `v` replaced by `(v, d)`, sorted by speed;
+/// false when two speeds coincide (no parabola through them).
+fn replace_farthest<T: Copy>(p: &mut [(f64, T); 3], v: f64, d: T) -> bool {
+    let far = (0..3)
+        .max_by(|&x, &y| (p[x].0 - v).abs().total_cmp(&(p[y].0 - v).abs()))
+        .expect("three points");
+    p[far] = (v, d);
+    p.sort_by(|x, y| x.0.total_cmp(&y.0));
+    p[0].0 != p[1].0 && p[1].0 != p[2].0
+}
+
 /// Squared gap `(lambda_m - lambda_j)^2` between the real root of mode `m` (its largest)
 /// and curve `j`; None where either is complex.
 fn real_gap2(a: &Analysis<'_>, m: usize, j: usize, vals: &[C]) -> Option<f64> {
@@ -118,17 +148,10 @@ fn vertex(p: &[(f64, f64); 3]) -> Option<(f64, f64, f64)> {
 /// `(v*, w)` with `w < (pb - pa) / 64`, i.e. a bend sharp on the piece's scale; the
 /// skeleton screen costs no solve.
 fn avoided_crossing(a: &mut Analysis<'_>, m: usize, pa: f64, pb: f64) -> Result<Vec<(f64, f64)>> {
-    let mut xs: Vec<f64> = vec![pa];
-    xs.extend(a.track.speeds.iter().copied().filter(|&v| v > pa && v < pb));
-    xs.push(pb);
     let mut out = vec![];
-    if xs.len() < 3 {
+    let Some((xs, vals)) = skeleton_samples(a, pa, pb)? else {
         return Ok(out);
-    }
-    let mut vals = Vec::with_capacity(xs.len());
-    for &x in &xs {
-        vals.push(a.eval(x)?);
-    }
+    };
     let n = vals[0].len();
     let small = |d: f64, c: f64| (d.max(0.0) / c).sqrt() < (pb - pa) / 64.0;
     let others: Vec<usize> = (0..n).filter(|j| !a.modes[m].curves.contains(j)).collect();
@@ -157,12 +180,7 @@ fn avoided_crossing(a: &mut Analysis<'_>, m: usize, pa: f64, pb: f64) -> Result<
                 let Some(dv) = real_gap2(a, m, j, &vv) else {
                     break;
                 };
-                let far = (0..3)
-                    .max_by(|&x, &y| (p[x].0 - v).abs().total_cmp(&(p[y].0 - v).abs()))
-                    .expect("three points");
-                p[far] = (v, dv);
-                p.sort_by(|x, y| x.0.total_cmp(&y.0));
-                if p[0].0 == p[1].0 || p[1].0 == p[2].0 {
+                if !replace_farthest(&mut p, v, dv) {
                     break;
                 }
                 let Some((vn, dn, cn)) = vertex(&p) else {
@@ -247,17 +265,10 @@ fn complex_zero(p: &[(f64, C); 3]) -> Option<C> {
 /// moves less than `|Im v_b| / 10`). Returns `(Re v_b, |Im v_b|)` where
 /// `|Im v_b| < (pb - pa) /` [`COMPLEX_NEAR`].
 fn complex_crossing(a: &mut Analysis<'_>, m: usize, pa: f64, pb: f64) -> Result<Vec<(f64, f64)>> {
-    let mut xs: Vec<f64> = vec![pa];
-    xs.extend(a.track.speeds.iter().copied().filter(|&v| v > pa && v < pb));
-    xs.push(pb);
     let mut out = vec![];
-    if xs.len() < 3 {
+    let Some((xs, vals)) = skeleton_samples(a, pa, pb)? else {
         return Ok(out);
-    }
-    let mut vals = Vec::with_capacity(xs.len());
-    for &x in &xs {
-        vals.push(a.eval(x)?);
-    }
+    };
     let n = vals[0].len();
     let others: Vec<usize> = (0..n).filter(|j| !a.modes[m].curves.contains(j)).collect();
     for j in others {
@@ -289,12 +300,7 @@ fn complex_crossing(a: &mut Analysis<'_>, m: usize, pa: f64, pb: f64) -> Result<
                 let Some(dv) = complex_gap2(a, m, j, &vv) else {
                     break;
                 };
-                let far = (0..3)
-                    .max_by(|&x, &y| (p[x].0 - v).abs().total_cmp(&(p[y].0 - v).abs()))
-                    .expect("three points");
-                p[far] = (v, dv);
-                p.sort_by(|x, y| x.0.total_cmp(&y.0));
-                if p[0].0 == p[1].0 || p[1].0 == p[2].0 {
+                if !replace_farthest(&mut p, v, dv) {
                     break;
                 }
                 let Some(zn) = complex_zero(&p) else {
