@@ -399,14 +399,15 @@ pub(super) fn assign(
         let jc = sc.raw_conj[j];
         let partner = sc.cur_conj[i];
         let row = &dist_sq[i * n..(i + 1) * n];
-        if pair_step_clear(cur, pred, raw, perm, owner, jc, partner, i) {
-            continue;
-        }
         if cur[i].im != 0.0 || raw[j].im != 0.0 {
             // No real pair with this curve: only a close competitor matters (the loop
-            // below with its real-root branch never taken, the cheap test first).
+            // below with its real-root branch never taken, the cheap test first), unless
+            // the curve and its partner pass as a pair ([`pair_step_clear`]).
             for (k, &dk) in row.iter().enumerate() {
                 if 0.09 * dk < d1 && k != j && Some(k) != jc && Some(owner[k]) != partner {
+                    if pair_step_clear(cur, pred, raw, perm, owner, jc, partner, i) {
+                        break;
+                    }
                     clear = false;
                     break 'outer;
                 }
