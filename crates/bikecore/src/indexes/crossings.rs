@@ -25,17 +25,20 @@ pub(super) fn crossing_pieces(
     let mut parent: Vec<usize> = Vec::with_capacity(pieces.len());
     for (kp, p) in pieces.iter().enumerate() {
         let mut found: Vec<Warp> = vec![];
-        for m in interest.iter().flatten() {
-            found.extend(
-                avoided_crossing(a, *m, p.a, p.b)?
-                    .into_iter()
-                    .map(|(v, w)| Warp { v, w }),
-            );
-            found.extend(
-                complex_crossing(a, *m, p.a, p.b)?
-                    .into_iter()
-                    .map(|(v, w)| Warp { v, w }),
-            );
+        let any = interest.iter().any(Option::is_some);
+        if let Some(samples) = if any {
+            skeleton_samples(a, p.a, p.b)?
+        } else {
+            None
+        } {
+            for m in interest.iter().flatten() {
+                for (v, w) in avoided_crossing(a, *m, &samples)? {
+                    found.push(Warp { v, w });
+                }
+                for (v, w) in complex_crossing(a, *m, &samples)? {
+                    found.push(Warp { v, w });
+                }
+            }
         }
         // One warp per crossing (two modes of interest may both see it, or see a soft
         // and a sharp one there): the sharpest of those that overlap.
@@ -81,7 +84,7 @@ fn warped_pieces(p: &Piece, mut found: Vec<Warp>) -> Vec<Piece> {
     out
 }
 
-/// Speeds and the eigenvalues there.
+/// Speeds (increasing, the piece's ends first and last) and the eigenvalues there.
 type Samples = (Vec<f64>, Vec<Vec<C>>);
 
 /// The speeds of `(pa, pb)`'s skeleton nodes with its ends, and the eigenvalues there
@@ -136,8 +139,8 @@ fn vertex(p: &[(f64, f64); 3]) -> Option<(f64, f64, f64)> {
     Some((v, d, c))
 }
 
-/// An avoided crossing of the real root of mode `m` with another real root inside
-/// `(pa, pb)`: there the squared gap `d(v) = (lambda_m - lambda_j)^2` of a locally
+/// An avoided crossing of the real root of mode `m` with another real root inside the
+/// piece `(pa, pb)` of `samples` ([`skeleton_samples`]): there the squared gap `d(v) = (lambda_m - lambda_j)^2` of a locally
 /// 2 x 2 coupling is analytic and close to `d* + c (v - v*)^2`, so the roots (and
 /// `g_m`) have branch points at `v* +- i w`, `w = sqrt(d* / c)` (the gap over the
 /// slope difference). Candidates are the skeleton nodes where `d` to some other real
@@ -147,11 +150,10 @@ fn vertex(p: &[(f64, f64); 3]) -> Option<(f64, f64, f64)> {
 /// (one solve each, at most 6, until it moves less than `w / 10`). Returns each
 /// `(v*, w)` with `w < (pb - pa) / 64`, i.e. a bend sharp on the piece's scale; the
 /// skeleton screen costs no solve.
-fn avoided_crossing(a: &mut Analysis<'_>, m: usize, pa: f64, pb: f64) -> Result<Vec<(f64, f64)>> {
+fn avoided_crossing(a: &mut Analysis<'_>, m: usize, samples: &Samples) -> Result<Vec<(f64, f64)>> {
+    let (xs, vals) = samples;
+    let (pa, pb) = (xs[0], xs[xs.len() - 1]);
     let mut out = vec![];
-    let Some((xs, vals)) = skeleton_samples(a, pa, pb)? else {
-        return Ok(out);
-    };
     let n = vals[0].len();
     let small = |d: f64, c: f64| (d.max(0.0) / c).sqrt() < (pb - pa) / 64.0;
     let others: Vec<usize> = (0..n).filter(|j| !a.modes[m].curves.contains(j)).collect();
@@ -235,8 +237,8 @@ fn complex_gap2(a: &Analysis<'_>, m: usize, j: usize, vals: &[C]) -> Option<C> {
 }
 
 /// The zero nearest the real axis of the quadratic through three complex samples
-/// `(x_k, d_k)` (Newton form), if any.
-fn complex_zero(p: &[(f64, C); 3]) -> Option<C> {
+/// `(x_k, d_k)` (Newton form), if any, and its second-order coefficient `c`.
+fn complex_zero(p: &[(f64, C); 3]) -> Option<(C, C)> {
     let [(x0, d0), (x1, d1), (x2, d2)] = *p;
     let f01 = (d1 - d0) / (x1 - x0);
     let f12 = (d2 - d1) / (x2 - x1);
@@ -253,10 +255,11 @@ fn complex_zero(p: &[(f64, C); 3]) -> Option<C> {
         .map(|y| y + x0)
         .filter(|z| z.re.is_finite() && z.im.is_finite())
         .min_by(|u, v| u.im.abs().total_cmp(&v.im.abs()))
+        .map(|z| (z, c))
 }
 
 /// A near-collision of mode `m` with another curve `j` where one of them is complex (a
-/// real root passing a pair, or two pairs): the squared gap `D(v)` ([`complex_gap2`]) is
+/// real root passing a pair, or two pairs), inside the piece `(pa, pb)` of `samples`: the squared gap `D(v)` ([`complex_gap2`]) is
 /// analytic there and close to a quadratic, whose zero `v_b` is a branch point of both
 /// roots, and `g_m` is singular at `v_b` and its conjugate. Candidates are the skeleton
 /// nodes where `|D|` has a local minimum and `g_m`'s slope changes across by at least
@@ -264,11 +267,10 @@ fn complex_zero(p: &[(f64, C); 3]) -> Option<C> {
 /// like [`avoided_crossing`]'s vertex (one solve at `Re v_b` each, at most 6, until it
 /// moves less than `|Im v_b| / 10`). Returns `(Re v_b, |Im v_b|)` where
 /// `|Im v_b| < (pb - pa) /` [`COMPLEX_NEAR`].
-fn complex_crossing(a: &mut Analysis<'_>, m: usize, pa: f64, pb: f64) -> Result<Vec<(f64, f64)>> {
+fn complex_crossing(a: &mut Analysis<'_>, m: usize, samples: &Samples) -> Result<Vec<(f64, f64)>> {
+    let (xs, vals) = samples;
+    let (pa, pb) = (xs[0], xs[xs.len() - 1]);
     let mut out = vec![];
-    let Some((xs, vals)) = skeleton_samples(a, pa, pb)? else {
-        return Ok(out);
-    };
     let n = vals[0].len();
     let others: Vec<usize> = (0..n).filter(|j| !a.modes[m].curves.contains(j)).collect();
     for j in others {
@@ -281,17 +283,15 @@ fn complex_crossing(a: &mut Analysis<'_>, m: usize, pa: f64, pb: f64) -> Result<
                 continue;
             }
             let mut p = [(xs[k - 1], d0), (xs[k], d1), (xs[k + 1], d2)];
-            let Some(z) = complex_zero(&p) else {
+            let Some((z, c)) = complex_zero(&p) else {
                 continue;
             };
+            // g_m itself must bend by about the pair's slope difference `sqrt(|c|)`.
             let g = |i: usize| a.mode_real(m, &vals[i]);
             let sl = (g(k) - g(k - 1)) / (xs[k] - xs[k - 1]);
             let sr = (g(k + 1) - g(k)) / (xs[k + 1] - xs[k]);
-            let curv = ((ds[k + 1].unwrap() - d1) / (xs[k + 1] - xs[k])
-                - (d1 - ds[k - 1].unwrap()) / (xs[k] - xs[k - 1]))
-                / (xs[k + 1] - xs[k - 1]);
             let small = |z: C| z.im.abs() < (pb - pa) / COMPLEX_NEAR && z.re > pa && z.re < pb;
-            if !small(z) || (sr - sl).abs() < 0.1 * curv.norm().sqrt() {
+            if !small(z) || (sr - sl).abs() < 0.1 * c.norm().sqrt() {
                 continue;
             }
             let mut v = z.re;
@@ -303,7 +303,7 @@ fn complex_crossing(a: &mut Analysis<'_>, m: usize, pa: f64, pb: f64) -> Result<
                 if !replace_farthest(&mut p, v, dv) {
                     break;
                 }
-                let Some(zn) = complex_zero(&p) else {
+                let Some((zn, _)) = complex_zero(&p) else {
                     break;
                 };
                 if !small(zn) {
@@ -376,8 +376,9 @@ mod tests {
         let c = C::new(3.0, -40.0);
         let d = |x: f64| c * (x - z1) * (x - z2);
         let p = [(22.5, d(22.5)), (23.75, d(23.75)), (25.0, d(25.0))];
-        let z = complex_zero(&p).unwrap();
+        let (z, cz) = complex_zero(&p).unwrap();
         assert!((z - z1).norm() < 1e-12, "{z}");
+        assert!((cz - c).norm() < 1e-9 * c.norm(), "{cz}");
         // A constant has no zero.
         let k = C::new(1.0, 1.0);
         assert!(complex_zero(&[(0.0, k), (1.0, k), (2.0, k)]).is_none());
