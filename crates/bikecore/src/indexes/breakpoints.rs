@@ -5,7 +5,7 @@
 //! documentation](super)); the warped panels are [`super::crossings`].
 
 use super::gk15::{Piece, Segment};
-use crate::brent::brent;
+use crate::brent::brent_from;
 use crate::critical::Crossing;
 use crate::error::Result;
 use crate::modes::{coalescence_event, coalescence_speed, stability_change, Analysis, ModeEvent};
@@ -93,7 +93,14 @@ pub(super) fn switch_pieces(
                 };
                 if let Some((vp, mp)) = prev {
                     if mp != m {
-                        switches(a, interest, vp, mp, probe, m, 8, &mut cuts)?;
+                        // The skeleton nodes on either side (free: no solve).
+                        let near: Vec<f64> = [k.checked_sub(2), Some(k + 1)]
+                            .into_iter()
+                            .flatten()
+                            .filter(|&n| n >= 1 && n + 1 < pts.len())
+                            .map(|n| pts[n])
+                            .collect();
+                        switches(a, interest, (vp, mp), (probe, m), &near, 8, &mut cuts)?;
                     }
                 }
                 prev = Some((probe, m));
@@ -141,13 +148,13 @@ pub(super) fn missed_breakpoints(
         let mut cuts: Vec<(f64, bool)> = vec![];
         if c {
             for (v0, g0, v1, g1, m) in s.sign_changes(p, interest) {
-                let e = stability_change(a, m, (v0, g0), (v1, g1))?;
+                let e = stability_change(a, m, (v0, g0), (v1, g1), &[])?;
                 cuts.push((e.speed, false));
                 events.push(e);
             }
             let mut found = vec![];
             for (v0, m0, v1, m1) in s.lead_changes(p) {
-                switches(a, interest, v0, m0, v1, m1, 8, &mut found)?;
+                switches(a, interest, (v0, m0), (v1, m1), &[], 8, &mut found)?;
             }
             cuts.extend(found.into_iter().map(|x| (x, false)));
             for (v0, v1, m) in s.complex_changes(p, interest) {
@@ -205,7 +212,7 @@ fn coalescence(
     }) else {
         return Ok(None);
     };
-    let x = coalescence_speed(a, (i, j), (v0, v1), (&x0, &x1))?;
+    let x = coalescence_speed(a, (i, j), (v0, v1), (&x0, &x1), &[])?;
     Ok(x.map(|x| (x, curves.contains(&j), to_complex)))
 }
 
@@ -278,16 +285,16 @@ fn least_damped(
 const SWITCH_TOL: f64 = 1e-9;
 
 /// Speeds in `(x0, x1)` where the least-damped mode changes from `m0` (at x0) to `m1`
-/// (at x1): the zero of `g_m0 - g_m1` by Brent to [`SWITCH_TOL`]; if a third mode leads
-/// there, the two halves are searched again (at most `depth` levels).
-#[allow(clippy::too_many_arguments)]
+/// (at x1): the zero of `g_m0 - g_m1` by Brent to [`SWITCH_TOL`], using its values at the
+/// speeds `near` too ([`brent_from`]; speeds already evaluated, such as skeleton nodes);
+/// if a third mode leads there, the two halves are searched again (at most `depth`
+/// levels).
 fn switches(
     a: &mut Analysis<'_>,
     interest: &[Option<usize>; 3],
-    x0: f64,
-    m0: usize,
-    x1: f64,
-    m1: usize,
+    (x0, m0): (f64, usize),
+    (x1, m1): (f64, usize),
+    near: &[f64],
     depth: u32,
     out: &mut Vec<f64>,
 ) -> Result<()> {
@@ -297,15 +304,19 @@ fn switches(
     if fa * fb >= 0.0 {
         return Ok(());
     }
-    let r = brent(
+    let mut known = Vec::with_capacity(near.len());
+    for &x in near {
+        let vv = a.eval(x)?;
+        known.push((x, d(a, &vv)));
+    }
+    let r = brent_from(
         |x| {
             let vv = a.eval(x)?;
             Ok(d(a, &vv))
         },
-        x0,
-        x1,
-        fa,
-        fb,
+        (x0, fa),
+        (x1, fb),
+        &known,
         SWITCH_TOL,
     )?;
     let vr = a.eval(r)?;
@@ -313,8 +324,8 @@ fn switches(
     let gr = a.mode_real(m0, &vr).max(a.mode_real(m1, &vr));
     match mr {
         Some(mr) if depth > 0 && gr < gmax - 1e-12 * (1.0 + gmax.abs()) => {
-            switches(a, interest, x0, m0, r, mr, depth - 1, out)?;
-            switches(a, interest, r, mr, x1, m1, depth - 1, out)
+            switches(a, interest, (x0, m0), (r, mr), &[], depth - 1, out)?;
+            switches(a, interest, (r, mr), (x1, m1), &[], depth - 1, out)
         }
         _ => {
             out.push(r);

@@ -7,7 +7,7 @@
 
 use super::analysis::Analysis;
 use super::Label;
-use crate::brent::brent;
+use crate::brent::{brent, brent_from};
 use crate::critical::Crossing;
 use crate::error::Result;
 use num_complex::Complex64 as C;
@@ -70,22 +70,24 @@ fn pair_curves(a: &Analysis<'_>, m: usize, vals: &[C]) -> Option<(usize, usize)>
 }
 
 /// The change of stability of mode `m` between `(x0, g0)` and `(x1, g1)` (its real part
-/// `g_m` at two speeds, of opposite signs): the zero of `g_m` by Brent to [`ROOT_TOL`].
+/// `g_m` at two speeds, of opposite signs): the zero of `g_m` by Brent to [`ROOT_TOL`],
+/// using its values `known` at other speeds (e.g. the neighbouring skeleton nodes;
+/// [`brent_from`]).
 pub(crate) fn stability_change(
     a: &mut Analysis<'_>,
     m: usize,
     (x0, g0): (f64, f64),
     (x1, g1): (f64, f64),
+    known: &[(f64, f64)],
 ) -> Result<ModeEvent> {
-    let v0 = brent(
+    let v0 = brent_from(
         |x| {
             let vv = a.eval(x)?;
             Ok(a.mode_real(m, &vv))
         },
-        x0,
-        x1,
-        g0,
-        g1,
+        (x0, g0),
+        (x1, g1),
+        known,
         ROOT_TOL,
     )?;
     let at = a.eval(v0)?;
@@ -99,18 +101,28 @@ pub(crate) fn stability_change(
 
 /// The coalescence of curves `i` and `j` in `(v0, v1)`, whose eigenvalues are `x0`
 /// and `x1`: the zero of the local discriminant `Re (lambda_i - lambda_j)^2` (see the
-/// module documentation) by Brent to [`ROOT_TOL`]; None if its end values do not bracket
-/// one (or one is NaN).
+/// module documentation) by Brent to [`ROOT_TOL`], using the discriminant at the speeds
+/// `around` them too (e.g. the neighbouring skeleton nodes, with their eigenvalues;
+/// [`brent_from`]); None if its end values do not bracket one (or one is NaN).
 pub(crate) fn coalescence_speed(
     a: &mut Analysis<'_>,
     (i, j): (usize, usize),
     (v0, v1): (f64, f64),
     (x0, x1): (&[C], &[C]),
+    around: &[(f64, &[C])],
 ) -> Result<Option<f64>> {
     let disc = |vv: &[C]| ((vv[i] - vv[j]) * (vv[i] - vv[j])).re;
     let (fa, fb) = (disc(x0), disc(x1));
     if fa * fb < 0.0 {
-        brent(|v| Ok(disc(&a.eval(v)?)), v0, v1, fa, fb, ROOT_TOL).map(Some)
+        let known: Vec<(f64, f64)> = around.iter().map(|(v, x)| (*v, disc(x))).collect();
+        brent_from(
+            |v| Ok(disc(&a.eval(v)?)),
+            (v0, fa),
+            (v1, fb),
+            &known,
+            ROOT_TOL,
+        )
+        .map(Some)
     } else {
         Ok(None)
     }
@@ -146,7 +158,7 @@ pub fn critical_events(a: &mut Analysis<'_>, lo: f64, hi: f64) -> Result<Vec<Mod
     let mut out = vec![];
     for m in 0..a.modes.len() {
         // Coalescences first: they split the real part into smooth pieces.
-        let mut pts: Vec<(f64, Vec<C>)> = vec![];
+        let mut pts: Vec<(f64, Vec<C>, bool)> = vec![];
         for k in 0..nodes.len() {
             if k > 0 {
                 let (ca, cb) = (
@@ -158,31 +170,48 @@ pub fn critical_events(a: &mut Analysis<'_>, lo: f64, hi: f64) -> Result<Vec<Mod
                     if let Some((i, j)) = pair_curves(a, m, side) {
                         let (va, vb) = (nodes[k - 1], nodes[k]);
                         let ends = (&vals[k - 1][..], &vals[k][..]);
-                        if let Some(v0) = coalescence_speed(a, (i, j), (va, vb), ends)? {
+                        // The neighbouring nodes on the side where the mode keeps its
+                        // structure (the discriminant is analytic across the bracket).
+                        let around: Vec<(f64, &[C])> = [k.checked_sub(2), Some(k + 1)]
+                            .into_iter()
+                            .flatten()
+                            .filter(|&n| n < nodes.len())
+                            .map(|n| (nodes[n], &vals[n][..]))
+                            .collect();
+                        if let Some(v0) = coalescence_speed(a, (i, j), (va, vb), ends, &around)? {
                             let at = a.eval(v0)?;
                             out.push(coalescence_event(a, m, v0, cb, &at));
-                            pts.push((v0, at));
+                            pts.push((v0, at, true));
                         }
                     }
                 }
             }
-            pts.push((nodes[k], vals[k].clone()));
+            pts.push((nodes[k], vals[k].clone(), false));
         }
         pts.sort_by(|x, y| x.0.total_cmp(&y.0));
-        // Zeros of g_m between signed points (a dead band skips numerical zeros).
-        let mut last: Option<(f64, f64)> = None;
-        for (v, vv) in &pts {
+        // Zeros of g_m between signed points (a dead band skips numerical zeros), each
+        // using g_m at the signed neighbours too, up to a coalescence of the mode (where
+        // g_m is not smooth).
+        let mut signed: Vec<(f64, f64, bool)> = vec![];
+        for (v, vv, coalescence) in &pts {
             let g = a.mode_real(m, vv);
             let scale = vv.iter().fold(1.0_f64, |s, z| s.max(z.norm_sqr().sqrt()));
-            if g.abs() <= 1e-11 * scale {
-                continue;
+            if g.abs() > 1e-11 * scale {
+                signed.push((*v, g, *coalescence));
             }
-            if let Some((vl, gl)) = last {
-                if gl * g < 0.0 {
-                    out.push(stability_change(a, m, (vl, gl), (*v, g))?);
+        }
+        for k in 1..signed.len() {
+            let ((vl, gl, cl), (v, g, c)) = (signed[k - 1], signed[k]);
+            if gl * g < 0.0 {
+                let mut known = vec![];
+                if k >= 2 && !cl && !signed[k - 2].2 {
+                    known.push((signed[k - 2].0, signed[k - 2].1));
                 }
+                if k + 1 < signed.len() && !c && !signed[k + 1].2 {
+                    known.push((signed[k + 1].0, signed[k + 1].1));
+                }
+                out.push(stability_change(a, m, (vl, gl), (v, g), &known)?);
             }
-            last = Some((*v, g));
         }
     }
     out.sort_by(|x, y| x.speed.total_cmp(&y.speed).then(x.mode.cmp(&y.mode)));
@@ -276,7 +305,7 @@ pub fn critical_events_seen(
                     }
                     if s0.0 * s1.0 < 0 {
                         let (g0, g1) = (a.mode_real(m, x0), a.mode_real(m, x1));
-                        out.push(stability_change(a, m, (v0, g0), (v1, g1))?);
+                        out.push(stability_change(a, m, (v0, g0), (v1, g1), &[])?);
                     }
                 }
             }
