@@ -50,14 +50,30 @@ pub(super) fn breakpoints(
 
 /// The pieces between consecutive `breakpoints`, each stable one cut again where the
 /// least-damped mode of `interest` changes; a piece between two coalescences is halved
-/// so that each half has its singularity at one end. Costs the probes just inside the
-/// ends of a stable piece, the root finding, and one solve for the stability of a piece
-/// without a skeleton node well inside it.
+/// so that each half has its singularity at one end. The lead at an end of a stable
+/// piece: at a change of stability of one mode (one of the `critical` speeds), that mode
+/// (its `g_m` is 0 there, every other one negative), no solve; at a skeleton node (the
+/// range's ends), its values, no solve; else (a coalescence end, where two modes may tie)
+/// probed just inside. Costs those probes, the root finding, and one solve for the
+/// stability of a piece without a skeleton node well inside it.
 pub(super) fn switch_pieces(
     a: &mut Analysis<'_>,
     interest: &[Option<usize>; 3],
     breakpoints: &[(f64, bool)],
+    critical: &[ModeEvent],
 ) -> Result<Vec<Piece>> {
+    // The one mode of interest changing stability at a (non-singular) breakpoint `v`.
+    let changes_at = |v: f64| {
+        let mut hits = critical.iter().filter(|e| {
+            interest.contains(&Some(e.mode))
+                && matches!(e.crossing, Crossing::Stabilises | Crossing::Destabilises)
+                && (e.speed - v).abs() <= 1e-14 * (1.0 + v.abs())
+        });
+        match (hits.next(), hits.next()) {
+            (Some(e), None) => Some(e.mode),
+            _ => None,
+        }
+    };
     let mut pieces: Vec<Piece> = vec![];
     for w in breakpoints.windows(2) {
         let ((pa, sa), (pb, sb)) = (w[0], w[1]);
@@ -79,16 +95,27 @@ pub(super) fn switch_pieces(
             // Least-damped switches inside a stable piece: zeros of g_a - g_b, probed at
             // the skeleton nodes (the ends just inside: a coalescence end may be a tie).
             let mut prev: Option<(f64, usize)> = None;
+            let last = pts.len() - 1;
             for (k, &v) in pts.iter().enumerate() {
-                let probe = if k == 0 {
+                let end = (k == 0 && !sa) || (k == last && !sb);
+                let known = if end { changes_at(v) } else { None };
+                let probe = if known.is_some() || (end && a.track.speeds.contains(&v)) {
+                    v
+                } else if k == 0 {
                     pa + 1e-6 * (pb - pa)
-                } else if k == pts.len() - 1 {
+                } else if k == last {
                     pb - 1e-6 * (pb - pa)
                 } else {
                     v
                 };
-                let vals = a.eval(probe)?;
-                let Some(m) = least_damped(a, interest, &vals).1 else {
+                let lead = match known {
+                    Some(m) => Some(m),
+                    None => {
+                        let vals = a.eval(probe)?;
+                        least_damped(a, interest, &vals).1
+                    }
+                };
+                let Some(m) = lead else {
                     break;
                 };
                 if let Some((vp, mp)) = prev {

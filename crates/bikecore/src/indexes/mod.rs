@@ -265,7 +265,7 @@ pub fn indexes(ss: &StateSpace, opts: &IndexOptions) -> Result<Indexes> {
         a.mode(Label::Wobble),
     ];
     let ends = breakpoints::breakpoints(&critical, &interest, lo, hi);
-    let whole = breakpoints::switch_pieces(&mut a, &interest, &ends)?;
+    let whole = breakpoints::switch_pieces(&mut a, &interest, &ends, &critical)?;
     // Graded pieces' solves are counted in the `switches` phase.
     let (mut pieces, mut parent) = crossings::crossing_pieces(&mut a, &interest, &whole)?;
     phases.end("switches", &a);
