@@ -1,6 +1,7 @@
 //! Critical speeds of every mode of an [`Analysis`]: the zeros of its real part
 //! `g_m(v) = max_i Re lambda_i(v)` (changes of stability) and the coalescences of two of
-//! its real roots into a pair (or splits), each located by Brent's method to `2e-12` m/s.
+//! its real roots into a pair (or splits), each located by Brent's method to `2e-12` m/s
+//! from the neighbouring skeleton nodes ([`crate::brent::brent_from`]).
 //! At a coalescence the local discriminant `d(v) = Re (lambda_i - lambda_j)^2`
 //! (`(r_1 - r_2)^2 > 0` on the real side, `-(2 Im lambda)^2 < 0` on the complex side) is
 //! analytic with a simple zero, so it is the function bracketed.
@@ -170,8 +171,8 @@ pub fn critical_events(a: &mut Analysis<'_>, lo: f64, hi: f64) -> Result<Vec<Mod
                     if let Some((i, j)) = pair_curves(a, m, side) {
                         let (va, vb) = (nodes[k - 1], nodes[k]);
                         let ends = (&vals[k - 1][..], &vals[k][..]);
-                        // The neighbouring nodes on the side where the mode keeps its
-                        // structure (the discriminant is analytic across the bracket).
+                        // The nodes beside the bracket, one on each side (the
+                        // discriminant is analytic through the coalescence).
                         let around: Vec<(f64, &[C])> = [k.checked_sub(2), Some(k + 1)]
                             .into_iter()
                             .flatten()
