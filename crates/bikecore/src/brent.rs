@@ -2,10 +2,10 @@
 //! interpolation and secant steps, safeguarded by bisection, so it converges whenever
 //! `f(a) f(b) < 0` (R. P. Brent, *Algorithms for Minimization without Derivatives*,
 //! Prentice-Hall 1973, ch. 4; the `zeroin` of Forsythe, Malcolm & Moler 1977). Two
-//! additions spare evaluations of a dear `f` (an eigenvalue solve each): a first iterate
-//! from points already known ([`inverse_guess`], [`brent_from`]), and a stop once an
-//! interpolation step is below the tolerance, instead of a last step of the tolerance
-//! itself only to shrink the bracket.
+//! additions spare evaluations of a dear `f` (an eigenvalue solve each): the first
+//! iterates by inverse interpolation through points already known ([`inverse_guess`],
+//! [`brent_from`]), and a stop once an interpolation step is below the tolerance, instead
+//! of a last step of the tolerance itself only to shrink the bracket.
 
 use crate::error::Result;
 
