@@ -49,6 +49,7 @@ impl Field for C {
 /// lower L below the diagonal, U on and above); pivots smaller than `tiny` are replaced by
 /// `tiny` (so a singular matrix gives a usable inverse-iteration solve).
 pub(super) fn lu_in_place<T: Field>(m: &mut [T], n: usize, piv: &mut [usize], tiny: f64) {
+    let m = &mut m[..n * n];
     for k in 0..n {
         let mut p = k;
         let mut best = m[k * n + k].modulus_sq();
@@ -60,22 +61,24 @@ pub(super) fn lu_in_place<T: Field>(m: &mut [T], n: usize, piv: &mut [usize], ti
             }
         }
         piv[k] = p;
+        // the pivot row and the rows below it as slices, so that the updates need no
+        // bounds checks (the same operations in the same order as indexing)
+        let (top, below) = m.split_at_mut((k + 1) * n);
+        let row_k = &mut top[k * n..];
         if p != k {
-            for j in 0..n {
-                m.swap(k * n + j, p * n + j);
-            }
+            row_k.swap_with_slice(&mut below[(p - k - 1) * n..(p - k) * n]);
         }
-        if m[k * n + k].modulus_sq().sqrt() < tiny {
-            m[k * n + k] = T::real(tiny);
+        if row_k[k].modulus_sq().sqrt() < tiny {
+            row_k[k] = T::real(tiny);
         }
-        let inv = m[k * n + k].recip();
-        for i in k + 1..n {
-            let f = m[i * n + k] * inv;
-            m[i * n + k] = f;
+        let inv = row_k[k].recip();
+        let u = &row_k[k + 1..];
+        for row_i in below.chunks_exact_mut(n) {
+            let f = row_i[k] * inv;
+            row_i[k] = f;
             if f != T::ZERO {
-                for j in k + 1..n {
-                    let u = m[k * n + j];
-                    m[i * n + j] -= f * u;
+                for (x, &u) in row_i[k + 1..].iter_mut().zip(u) {
+                    *x -= f * u;
                 }
             }
         }
@@ -84,22 +87,23 @@ pub(super) fn lu_in_place<T: Field>(m: &mut [T], n: usize, piv: &mut [usize], ti
 
 /// Solve `L U x = P b` in place after [`lu_in_place`].
 pub(super) fn lu_solve<T: Field>(m: &[T], n: usize, piv: &[usize], x: &mut [T]) {
+    let x = &mut x[..n];
     for k in 0..n {
         x.swap(k, piv[k]);
     }
-    for i in 0..n {
+    for (i, row) in m.chunks_exact(n).take(n).enumerate() {
         let mut s = x[i];
-        for j in 0..i {
-            s -= m[i * n + j] * x[j];
+        for (l, &xj) in row[..i].iter().zip(&x[..i]) {
+            s -= *l * xj;
         }
         x[i] = s;
     }
-    for i in (0..n).rev() {
+    for (i, row) in m.chunks_exact(n).take(n).enumerate().rev() {
         let mut s = x[i];
-        for j in i + 1..n {
-            s -= m[i * n + j] * x[j];
+        for (u, &xj) in row[i + 1..].iter().zip(&x[i + 1..]) {
+            s -= *u * xj;
         }
-        x[i] = s / m[i * n + i];
+        x[i] = s / row[i];
     }
 }
 
@@ -162,12 +166,14 @@ fn complex_iteration(a: &[f64], n: usize, lambda: C, tiny: f64) -> Vec<C> {
 fn real_iteration(a: &[f64], n: usize, shift: f64, tiny: f64) -> Vec<C> {
     let (m, piv) = shifted_lu(a.to_vec(), n, shift, tiny);
     let mut x = start_vector(n);
+    let (mut re, mut im) = (vec![0.0; n], vec![0.0; n]);
     for _ in 0..2 {
-        let mut re: Vec<f64> = x.iter().map(|z| z.re).collect();
-        let mut im: Vec<f64> = x.iter().map(|z| z.im).collect();
+        for (z, (r, i)) in x.iter().zip(re.iter_mut().zip(im.iter_mut())) {
+            (*r, *i) = (z.re, z.im);
+        }
         lu_solve(&m, n, &piv, &mut re);
         lu_solve(&m, n, &piv, &mut im);
-        for (z, (r, i)) in x.iter_mut().zip(re.into_iter().zip(im)) {
+        for (z, (&r, &i)) in x.iter_mut().zip(re.iter().zip(&im)) {
             *z = C::new(r, i);
         }
         normalise_max(&mut x);
