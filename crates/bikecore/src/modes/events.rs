@@ -158,8 +158,13 @@ pub fn critical_events(a: &mut Analysis<'_>, lo: f64, hi: f64) -> Result<Vec<Mod
     }
     let mut out = vec![];
     for m in 0..a.modes.len() {
-        // Coalescences first: they split the real part into smooth pieces.
-        let mut pts: Vec<(f64, Vec<C>, bool)> = vec![];
+        // Coalescences first: they split the real part into smooth pieces. Each point is
+        // `(speed, g_m, the spectrum's scale, a coalescence)`.
+        let point = |a: &Analysis<'_>, v: f64, vv: &[C], coalescence: bool| {
+            let scale = vv.iter().fold(1.0_f64, |s, z| s.max(z.norm_sqr().sqrt()));
+            (v, a.mode_real(m, vv), scale, coalescence)
+        };
+        let mut pts: Vec<(f64, f64, f64, bool)> = vec![];
         for k in 0..nodes.len() {
             if k > 0 {
                 let (ca, cb) = (
@@ -182,23 +187,21 @@ pub fn critical_events(a: &mut Analysis<'_>, lo: f64, hi: f64) -> Result<Vec<Mod
                         if let Some(v0) = coalescence_speed(a, (i, j), (va, vb), ends, &around)? {
                             let at = a.eval(v0)?;
                             out.push(coalescence_event(a, m, v0, cb, &at));
-                            pts.push((v0, at, true));
+                            pts.push(point(a, v0, &at, true));
                         }
                     }
                 }
             }
-            pts.push((nodes[k], vals[k].clone(), false));
+            pts.push(point(a, nodes[k], &vals[k], false));
         }
         pts.sort_by(|x, y| x.0.total_cmp(&y.0));
         // Zeros of g_m between signed points (a dead band skips numerical zeros), each
         // using g_m at the signed neighbours too, up to a coalescence of the mode (where
         // g_m is not smooth).
         let mut signed: Vec<(f64, f64, bool)> = vec![];
-        for (v, vv, coalescence) in &pts {
-            let g = a.mode_real(m, vv);
-            let scale = vv.iter().fold(1.0_f64, |s, z| s.max(z.norm_sqr().sqrt()));
+        for &(v, g, scale, coalescence) in &pts {
             if g.abs() > 1e-11 * scale {
-                signed.push((*v, g, *coalescence));
+                signed.push((v, g, coalescence));
             }
         }
         for k in 1..signed.len() {
