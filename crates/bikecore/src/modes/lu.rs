@@ -249,4 +249,40 @@ mod tests {
             complex_iteration(&a, 4, lam, f64::EPSILON * 3.0)
         );
     }
+
+    #[test]
+    fn lu_with_row_swaps_solves_real_and_complex_systems() {
+        // Partial pivoting swaps rows 0 and 3, then 1 and 3, then 2 and 3 (non-adjacent
+        // rows: the slices of `lu_in_place`); the solution of `A x = b` for a known `x` is
+        // recovered to rounding, in real and in complex arithmetic.
+        let a = [
+            0.1, 2.0, -1.0, 0.5, //
+            0.3, 0.2, 4.0, -1.0, //
+            -0.2, 1.0, 0.5, 3.0, //
+            5.0, -1.0, 0.7, 0.2,
+        ];
+        let x = [1.0, -2.0, 0.5, 3.0];
+        let b: Vec<f64> = (0..4)
+            .map(|i| (0..4).map(|j| a[i * 4 + j] * x[j]).sum())
+            .collect();
+        let (mut m, mut piv) = (a.to_vec(), vec![0; 4]);
+        lu_in_place(&mut m, 4, &mut piv, 1e-300);
+        assert_eq!(piv, vec![3, 3, 3, 3]); // LAPACK dgetrf (scipy.linalg.lu_factor) gives the same
+        let mut y = b.clone();
+        lu_solve(&m, 4, &piv, &mut y);
+        for (p, q) in y.iter().zip(&x) {
+            assert!((p - q).abs() < 1e-14, "{y:?}");
+        }
+        // the same system shifted by i: (A - i I) z = b - i x has the solution x
+        let mut mc: Vec<C> = a.iter().map(|&v| C::new(v, 0.0)).collect();
+        for i in 0..4 {
+            mc[i * 4 + i] -= C::new(0.0, 1.0);
+        }
+        let mut zc: Vec<C> = (0..4).map(|i| C::new(b[i], -x[i])).collect();
+        lu_in_place(&mut mc, 4, &mut piv, 1e-300);
+        lu_solve(&mc, 4, &piv, &mut zc);
+        for (p, q) in zc.iter().zip(&x) {
+            assert!((p - C::new(*q, 0.0)).norm() < 1e-14, "{zc:?}");
+        }
+    }
 }
