@@ -58,8 +58,9 @@ pub(super) fn crossing_pieces(
 }
 
 /// Piece `p` cut for the avoided crossings `found` inside it: midway between consecutive
-/// crossings, then each part warped about its crossing and cut at [`warped`]; `p` itself
-/// when there is none.
+/// crossings, then each part warped about its crossing and cut at [`warped`], its
+/// outermost panels warped only near the crossing ([`plain_beyond`]); `p` itself when
+/// there is none.
 fn warped_pieces(p: &Piece, mut found: Vec<Warp>) -> Vec<Piece> {
     if found.is_empty() {
         return vec![*p];
@@ -79,9 +80,57 @@ fn warped_pieces(p: &Piece, mut found: Vec<Warp>) -> Vec<Piece> {
             .into_iter()
             .map(|x| (x, false))
             .collect();
-        out.extend(split(&q, &cuts));
+        for r in split(&q, &cuts) {
+            out.extend(plain_beyond(&wp, &q, r));
+        }
     }
     out
+}
+
+/// Where the outermost warped panel of a side turns plain: at `v* + (b - v*) / PLAIN_BEYOND`
+/// on the right (its mirror on the left). The map `v = v* + w sinh t` is logarithmic far
+/// from `v*`, so it brings every other singularity of the integrand near the real `t`
+/// axis: one at speed `v*` + `r e^(i phi)` lands at `t` of about `ln(2 r / w) + i phi`.
+/// For example, take the capsize root of factorial run 0 of the benchmark bicycle. Its
+/// branch point nearest to `[0.29, 6.85]` m/s is at about `6.8 + 2.6i` m/s, at
+/// `phi = 0.37` beside the end of that warped panel (79 solves). In speed, the
+/// crossing's branch points `v* +- i w` (`w` far below `b - v*`) lie at `X - v*`, half the
+/// plain part's length `b - X`, beyond its end. That puts them on the Bernstein ellipse
+/// `rho = 2 + sqrt 3` of the part. The warped rest, `[t_a, t_X]`, is `ln 3` narrower in
+/// `t`, clear of the singularities near its far end. Measured on the 2 x 512 factorial
+/// (`solves_probe`, every area within 5.3e-11 of the rtol-1e-12 reference; issue 19's
+/// step 18 in `docs/performance.md`): 215.8 -> 208.9 solves per run. Applied only to the
+/// panels beyond `|t| = 6`, the divisors 2, 3, 4, 6 and 8 gave 213.1, 209.4, 209.9, 210.1
+/// and 219.7; with the estimates of step 18, 2.5, 3 and 4 gave 201.0, 200.9 and 200.9.
+const PLAIN_BEYOND: f64 = 3.0;
+
+/// Part `r` of the piece `q` warped about `wp`: itself, or, if it is the outermost panel
+/// of a side beyond the central one (`|t| >= WARP_STEP / 2` at its inner end), warped
+/// up to `X` ([`PLAIN_BEYOND`]) and plain beyond (all plain if `X` lies inside).
+fn plain_beyond(wp: &Warp, q: &Piece, r: Piece) -> Vec<Piece> {
+    let inner = 0.5 * WARP_STEP * (1.0 - 1e-12);
+    let plain = |x: Piece| Piece { warp: None, ..x };
+    if r.b == q.b && wp.t(r.a) >= inner {
+        let x = wp.v + (r.b - wp.v) / PLAIN_BEYOND;
+        if x <= r.a {
+            return vec![plain(r)];
+        }
+        match split(&r, &[(x, false)])[..] {
+            [near, far] => vec![near, plain(far)],
+            _ => vec![r],
+        }
+    } else if r.a == q.a && wp.t(r.b) <= -inner {
+        let x = wp.v - (wp.v - r.a) / PLAIN_BEYOND;
+        if x >= r.b {
+            return vec![plain(r)];
+        }
+        match split(&r, &[(x, false)])[..] {
+            [far, near] => vec![plain(far), near],
+            _ => vec![r],
+        }
+    } else {
+        vec![r]
+    }
 }
 
 /// Speeds (increasing, the piece's ends first and last) and the eigenvalues there.
@@ -455,6 +504,36 @@ mod tests {
         assert_eq!(p.map(1.0).1, 0.0);
     }
 
+    /// The outermost panels of a wide warped piece are warped only up to a third of the
+    /// way from the crossing to the piece's ends, plain beyond; the central panel keeps
+    /// its warp, and a narrow piece (the central panel alone) is unchanged.
+    #[test]
+    fn plain_beyond_the_crossing() {
+        let wp = Warp { v: 0.0, w: 1e-3 };
+        let p = Piece::new(-10.0, 10.0, 0);
+        let out = warped_pieces(&p, vec![wp]);
+        // t in [-9.9, 9.9]: cuts at -6, -2, 2, 6, and the outer panels cut at +- 10 / 3.
+        let ends: Vec<(f64, f64, bool)> =
+            out.iter().map(|q| (q.a, q.b, q.warp.is_some())).collect();
+        assert_eq!(out.len(), 7, "{ends:?}");
+        assert!(out.windows(2).all(|q| q[0].b == q[1].a));
+        assert_eq!((out[0].a, out[6].b), (-10.0, 10.0));
+        assert!((out[0].b + 10.0 / 3.0).abs() < 1e-15 && (out[6].a - 10.0 / 3.0).abs() < 1e-15);
+        assert!(out[0].warp.is_none() && out[6].warp.is_none());
+        assert!(out[1..6].iter().all(|q| q.warp == Some(wp)));
+        assert!((wp.t(out[2].a) + 6.0).abs() < 1e-9 && (wp.t(out[4].b) - 6.0).abs() < 1e-9);
+        // A piece inside the central panel (t in [-1, 1]) stays warped, uncut.
+        let q = Piece::new(-1e-3, 1e-3, 0);
+        let out = warped_pieces(&q, vec![wp]);
+        assert_eq!(out.len(), 1);
+        assert_eq!(out[0].warp, Some(wp));
+        // An outer panel whose X lies inside it is plain as a whole: [4, 10] about
+        // v* = 0 is t in [9.0, 9.9], X = 10 / 3 < 4.
+        let out = warped_pieces(&Piece::new(4.0, 10.0, 0), vec![wp]);
+        assert_eq!(out.len(), 1);
+        assert_eq!(out[0].warp, None);
+    }
+
     /// Two avoided crossings in one piece: cut midway, each part warped about its own
     /// crossing, the piece's singular end kept.
     #[test]
@@ -463,8 +542,29 @@ mod tests {
         let (w1, w2) = (Warp { v: 1.0, w: 0.01 }, Warp { v: 5.0, w: 0.02 });
         let out = warped_pieces(&p, vec![w2, w1]);
         let mid = out.iter().position(|q| q.a == 3.0).expect("a cut at 3");
-        assert!(out[..mid].iter().all(|q| q.warp == Some(w1) && q.sing == 0));
-        assert!(out[mid..].iter().all(|q| q.warp == Some(w2)));
+        // Each side's outermost panel is plain a third of the way from its crossing to
+        // its part's end ([`plain_beyond`]): [0, 1 - 1 / 3], [1 + 2 / 3, 3] and
+        // [5 + 5 / 3, 10] (with the piece's singular end); the others are warped about
+        // their own crossing.
+        let plain: Vec<(f64, f64)> = out
+            .iter()
+            .filter(|q| q.warp.is_none())
+            .map(|q| (q.a, q.b))
+            .collect();
+        let expect = [
+            (0.0, 1.0 - 1.0 / 3.0),
+            (1.0 + 2.0 / 3.0, 3.0),
+            (3.0, 5.0 - 2.0 / 3.0),
+            (5.0 + 5.0 / 3.0, 10.0),
+        ];
+        assert_eq!(plain.len(), 4, "{plain:?}");
+        for ((a, b), (x, y)) in plain.iter().zip(expect) {
+            assert!((a - x).abs() < 1e-15 && (b - y).abs() < 1e-15, "{plain:?}");
+        }
+        assert!(out[..mid]
+            .iter()
+            .all(|q| q.warp.is_none_or(|w| w == w1) && q.sing == 0));
+        assert!(out[mid..].iter().all(|q| q.warp.is_none_or(|w| w == w2)));
         assert_eq!(out.last().unwrap().sing, 2);
         assert!(out.windows(2).all(|q| q[0].b == q[1].a));
         assert_eq!((out[0].a, out.last().unwrap().b), (0.0, 10.0));
