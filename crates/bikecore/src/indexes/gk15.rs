@@ -128,6 +128,12 @@ impl Piece {
         }
     }
 
+    /// Whether the piece is integrated in speed itself: no warp and no square-root
+    /// substitution ([`estimate_exponent`]).
+    pub(super) fn plain(&self) -> bool {
+        self.warp.is_none() && self.sing == 0
+    }
+
     /// `(v(u), dv/du)` for `u` in `[0, 1]`: the square-root substitution `s(u)` (`u^2`
     /// at a singular `a`, its mirror at `b`, else `u`), then `v = a + (b - a) s` or,
     /// warped, `v = v* + w sinh(t_a + (t_b - t_a) s)`.
@@ -252,9 +258,48 @@ impl Integrand {
 /// Per component, the bending of the integrand in the left and the right half of a panel.
 type Bend = [[f64; 2]; NI];
 
+/// Exponent `p` of QUADPACK's transform `asc min(1, (200 |K - G| / asc)^p)` of a GK15
+/// panel of piece `piece`. QUADPACK takes 1.5. For an integrand analytic in the Bernstein
+/// ellipse of parameter `rho` about the panel, the Gauss 7 error is about `rho^-14` and
+/// the Kronrod 15 one `rho^-23`, so `|K15 - I|` goes like `|K15 - G7|^(23/14)`.
+/// - A warped or substituted panel takes that asymptotic rate, 23/14. Those panels converge
+///   slowly by design (the central warped panel only to about `2.06^-23`), so their
+///   estimate keeps the least margin beyond it.
+/// - A plain panel of a smooth piece (breakpoints at its ends, no mapped singularity)
+///   takes 2.
+///
+/// Measured on the 2 x 512 factorial against the rtol-1e-12 reference (`solves_probe
+/// compare`, each run's reported tolerance against its true error; issue 19's step 18 in
+/// `docs/performance.md`): no run's true error exceeds its estimate, the largest is 0.12 of
+/// it. QUADPACK's 1.5 everywhere gave at most 0.026 of it, at 208.9 solves per run against
+/// 200.9. A plain exponent of 2.5 left 0.91 of it, and 3 left five runs above their
+/// estimate (up to 58 times, one area 1.9e-7 off).
+fn estimate_exponent(piece: &Piece) -> f64 {
+    if piece.plain() {
+        2.0
+    } else {
+        23.0 / 14.0
+    }
+}
+
+/// QUADPACK's error estimate of a rule's value (`qk15`): `|K - G|` (`kg`) raised by
+/// the transform `asc min(1, (200 |K - G| / asc)^p)` where `asc` (the integral of `|f -
+/// mean|`) and `kg` are not zero, with the floor `50 eps rabs` (`rabs` the integral of
+/// `|f|`).
+fn quadpack_estimate(kg: f64, asc: f64, rabs: f64, p: f64) -> f64 {
+    let mut e = kg;
+    if asc != 0.0 && e != 0.0 {
+        e = asc * (1.0f64).min((200.0 * e / asc).powf(p));
+    }
+    if rabs > f64::MIN_POSITIVE / (50.0 * f64::EPSILON) {
+        e = e.max(50.0 * f64::EPSILON * rabs);
+    }
+    e
+}
+
 /// Gauss-Kronrod (7, 15) on `[u0, u1]` of piece `p`: the Kronrod values, QUADPACK's
-/// error estimates (`asc min(1, (200 |K - G| / asc)^1.5)`, floor `50 eps` times the
-/// integral of `|f|`) and where the integrands bend ([`curvature`]).
+/// error estimates ([`quadpack_estimate`] with the exponent of [`estimate_exponent`]) and
+/// where the integrands bend ([`curvature`]).
 fn gk15(f: &mut Integrand, a: &mut Analysis<'_>, p: &Piece, u0: f64, u1: f64) -> Result<Segment> {
     let c = 0.5 * (u0 + u1);
     let h = 0.5 * (u1 - u0);
@@ -262,6 +307,7 @@ fn gk15(f: &mut Integrand, a: &mut Analysis<'_>, p: &Piece, u0: f64, u1: f64) ->
     let node = |k: usize| p.map(c + h * kronrod_x(k));
     a.prefetch(&(0..15).map(|k| node(k).0).collect::<Vec<f64>>());
     let mut centre = 0.0;
+    let exponent = estimate_exponent(p);
     let mut nodes = [Node::default(); 15];
     for k in 0..15 {
         let (v, dv) = node(k);
@@ -294,16 +340,9 @@ fn gk15(f: &mut Integrand, a: &mut Analysis<'_>, p: &Piece, u0: f64, u1: f64) ->
             asc += WGK[k] * ((fv[k][i] - mean).abs() + (fv[14 - k][i] - mean).abs());
         }
         let (rk, rabs, asc) = (rk * h, rabs * h.abs(), asc * h.abs());
-        let mut e = ((rk - rg * h).abs()).max(0.0);
-        kg[i] = e;
-        if asc != 0.0 && e != 0.0 {
-            e = asc * (1.0f64).min((200.0 * e / asc).powf(1.5));
-        }
-        if rabs > f64::MIN_POSITIVE / (50.0 * f64::EPSILON) {
-            e = e.max(50.0 * f64::EPSILON * rabs);
-        }
+        kg[i] = ((rk - rg * h).abs()).max(0.0);
         res[i] = rk;
-        err[i] = e;
+        err[i] = quadpack_estimate(kg[i], asc, rabs, exponent);
     }
     Ok(Segment {
         piece: 0,
@@ -327,9 +366,17 @@ fn gk15(f: &mut Integrand, a: &mut Analysis<'_>, p: &Piece, u0: f64, u1: f64) ->
 const CONVERGED: f64 = 1e-2;
 
 /// Refine a Gauss-Kronrod 15 panel `s` of piece `p` in place to Patterson's 31-point rule
-/// (its 15 values reused, 16 new nodes). The error estimate is `|P31 - K15|`, the error of
-/// the Kronrod value the panel held, which is conservative for the 31-point value (degree
-/// 47 against 22); floor `50 eps` times the integral of `|f|`.
+/// (its 15 values reused, 16 new nodes). Where the panel converges (`|P31 - K15|` at most
+/// [`CONVERGED`] times `|K15 - G7|`):
+/// - on a plain piece ([`Piece::plain`]) the estimate is `|P31 - K15|^2 / |K15 - G7|`, the
+///   convergence from G7 to K15 extrapolated geometrically one rule further. Asymptotically
+///   the errors go like `rho^-14`, `rho^-23` and `rho^-48`, so the P31 error is smaller
+///   still;
+/// - elsewhere it is `|P31 - K15|`, the error of the Kronrod value the panel held, raised to
+///   QUADPACK's transform of it (exponent 1.5) where that is larger.
+///
+/// Where the panel does not converge, it keeps its Gauss-Kronrod estimate where that is
+/// larger. The floor is `50 eps` times the integral of `|f|`.
 fn patterson(f: &mut Integrand, a: &mut Analysis<'_>, p: &Piece, s: &mut Segment) -> Result<()> {
     let c = 0.5 * (s.u0 + s.u1);
     let h = 0.5 * (s.u1 - s.u0);
@@ -365,7 +412,9 @@ fn patterson(f: &mut Integrand, a: &mut Analysis<'_>, p: &Piece, s: &mut Segment
         }
         let (r, rabs, asc) = (r * h, rabs * h.abs(), asc * h.abs());
         let mut e = (r - s.val[i]).abs();
-        if e > CONVERGED * s.kg[i] {
+        if p.plain() && e <= CONVERGED * s.kg[i] && s.kg[i] != 0.0 {
+            e = e * e / s.kg[i];
+        } else if e > CONVERGED * s.kg[i] {
             // Not converging at the rate of an analytic integrand (a feature too close for
             // either rule): keep the Gauss-Kronrod estimate, so the panel is split next.
             e = e.max(s.err[i]);
@@ -652,6 +701,63 @@ mod tests {
             out.extend([(XP[k], WPX[k]), (-XP[k], WPX[k])]);
         }
         out
+    }
+
+    /// The estimates of [`quadpack_estimate`] bound the true error of the Kronrod value on
+    /// `[-1, 1]` for integrands analytic in ellipses from barely resolved to wide: poles at
+    /// `+- i c` (`1 / (x^2 + c^2)`, integral `2 atan(1 / c) / c`) and at `x = d` beyond the
+    /// interval (`1 / (d - x)`, integral `ln((d + 1) / (d - 1))`), and a branch point at
+    /// `x = d` (`sqrt(d - x)`, integral `2/3 ((d + 1)^1.5 - (d - 1)^1.5)`), with the plain
+    /// exponent 2 and the mapped one 23/14. Exponent 3 fails it: `sqrt(1.3 - x)` has a true
+    /// error about 4 times its estimate.
+    #[test]
+    fn quadpack_estimate_bounds_the_kronrod_error() {
+        let rule = |f: &dyn Fn(f64) -> f64| {
+            let (mut k, mut g, mut rabs) = (WGK[7] * f(0.0), WG[3] * f(0.0), WGK[7] * f(0.0).abs());
+            for j in 0..7 {
+                let pair = f(XGK[j]) + f(-XGK[j]);
+                k += WGK[j] * pair;
+                rabs += WGK[j] * (f(XGK[j]).abs() + f(-XGK[j]).abs());
+                if j % 2 == 1 {
+                    g += WG[j / 2] * pair;
+                }
+            }
+            let mean = 0.5 * k;
+            let mut asc = WGK[7] * (f(0.0) - mean).abs();
+            for j in 0..7 {
+                asc += WGK[j] * ((f(XGK[j]) - mean).abs() + (f(-XGK[j]) - mean).abs());
+            }
+            (k, (k - g).abs(), asc, rabs)
+        };
+        type Case = (Box<dyn Fn(f64) -> f64>, f64);
+        let mut cases: Vec<Case> = vec![];
+        for c in [0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.7, 1.0, 1.5, 2.0] {
+            cases.push((
+                Box::new(move |x: f64| 1.0 / (x * x + c * c)),
+                2.0 * (1.0 / c).atan() / c,
+            ));
+        }
+        for d in [1.01, 1.05, 1.1, 1.3, 2.0_f64] {
+            let exact = 2.0 / 3.0 * ((d + 1.0).powf(1.5) - (d - 1.0).powf(1.5));
+            cases.push((Box::new(move |x: f64| (d - x).sqrt()), exact));
+        }
+        for d in [1.05, 1.1, 1.3, 1.6, 2.0, 3.0, 5.0] {
+            cases.push((
+                Box::new(move |x: f64| 1.0 / (d - x)),
+                ((d + 1.0) / (d - 1.0)).ln(),
+            ));
+        }
+        for p in [2.0, 23.0 / 14.0] {
+            for (k, (f, exact)) in cases.iter().enumerate() {
+                let (val, kg, asc, rabs) = rule(f.as_ref());
+                let err = quadpack_estimate(kg, asc, rabs, p);
+                let true_err = (val - exact).abs();
+                assert!(
+                    true_err <= err,
+                    "case {k}, exponent {p}: true {true_err:e} estimate {err:e}"
+                );
+            }
+        }
     }
 
     /// Patterson's rule integrates every monomial up to degree 47 on [-1, 1] (the exact

@@ -23,7 +23,8 @@
 //! a change of stability (a critical speed, added to the list) or a coalescence of a
 //! mode's curve with another curve between neighbouring Kronrod nodes is located the same
 //! way, the piece is cut there and its parts get first panels of their own. Each piece is integrated by globally adaptive
-//! Gauss-Kronrod (7, 15) with QUADPACK's error estimate, a panel refined in place to
+//! Gauss-Kronrod (7, 15) with QUADPACK's error estimate (its exponent 1.5 raised to 2 on
+//! plain panels, to the asymptotic 23/14 on warped and substituted ones), a panel refined in place to
 //! Patterson's 31-point extension (its 15 values reused, 16 nodes added); at a
 //! coalescence end the substitution `v = a + (b - a) u^2` (or its mirror) removes the
 //! square-root singularity of the real branch. The worst panel (largest error relative to
@@ -32,10 +33,11 @@
 //! 16 times more than in the other, so that a feature lands in the small child and fewer
 //! panels on the way to it are discarded (the split point never enters the error
 //! estimate); a worst panel that bends evenly is refined to 31 points first (estimate
-//! `|P31 - K15|`, the Kronrod value's error, raised to QUADPACK's transform of it where
-//! that is larger, and kept at the Gauss-Kronrod estimate where `|P31 - K15|` exceeds
-//! `|K15 - G7| / 100`, i.e. where the panel does not converge like an analytic
-//! integrand), and split at the middle only once refined (or at once where the GK15
+//! `|P31 - K15|^2 / |K15 - G7|` on a plain panel, the convergence extrapolated one rule
+//! further; elsewhere `|P31 - K15|`, the Kronrod value's error, raised to QUADPACK's
+//! transform of it where that is larger; both kept at the Gauss-Kronrod estimate where
+//! `|P31 - K15|` exceeds `|K15 - G7| / 100`, i.e. where the panel does not converge like
+//! an analytic integrand), and split at the middle only once refined (or at once where the GK15
 //! estimate exceeds `1e5` times the tolerance: the 15 nodes do not resolve it, and the
 //! refinement would almost never meet it). Before that, a piece where the
 //! real root of a mode passes another real root at an avoided crossing (a sharp bend of
@@ -45,7 +47,10 @@
 //! `v = v* + w sinh t`, which takes the branch points to about `t = +- i pi / 2`: in `t`
 //! the integrand is analytic in a strip of that half-width all along the piece, which is
 //! cut into panels 4 wide in `t`, the first centred on `v*` (geometric panels in speed
-//! away from it). A root of a mode that nears a complex root (a real root passing a pair,
+//! away from it); the outermost panel of each side beyond the central one is warped
+//! only up to a third of the way from `v*` to its end and plain beyond (far from `v*`
+//! the logarithmic map would bring the integrand's other singularities near the real
+//! `t` axis). A root of a mode that nears a complex root (a real root passing a pair,
 //! or two pairs) is warped the same way about the zero `v_b` of their complex squared gap
 //! fitted on three skeleton nodes, `v* = Re v_b`, `w = |Im v_b|`, when `w` is below a
 //! quarter of the piece. Subdivision
