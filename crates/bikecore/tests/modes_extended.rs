@@ -293,8 +293,9 @@ mod with_extended {
     /// weave is unstable: it is a critical speed of the results but no breakpoint, since
     /// every integrand that involves the weave is zero on both sides (the areas against
     /// the fine composite rule: `extended_areas_match_a_fine_composite_rule`). No piece
-    /// ends there; the first piece above the low-speed avoided crossing's warped panels
-    /// runs on to the weave's change of stability.
+    /// ends there: the pieces above the low-speed avoided crossing's central panels run on
+    /// to the weave's change of stability, cut only where the crossing's outer warped
+    /// panel turns plain (a third of the way from the crossing to that speed).
     #[test]
     fn an_unstable_coalescence_is_no_breakpoint() {
         let ix = indexes(
@@ -316,12 +317,17 @@ mod with_extended {
             (split.speed - 0.812).abs() < 1e-3 && split.eigenvalue.re > 0.0,
             "{split:?}"
         );
-        let piece = ix
+        let k = ix
             .piece_solves
             .iter()
-            .find(|p| p.0 < split.speed && p.1 > split.speed)
+            .position(|p| p.0 < split.speed && p.1 > split.speed)
             .unwrap_or_else(|| panic!("a piece ends at the coalescence: {:?}", ix.piece_solves));
-        assert_eq!(piece.1, stable.speed, "{:?}", ix.piece_solves);
+        let pieces = &ix.piece_solves;
+        assert!(
+            (pieces[k].1 - stable.speed).abs() < 1e-12
+                || (pieces[k + 1].1 == stable.speed && pieces[k].1 > split.speed + 1.0),
+            "{pieces:?}"
+        );
     }
 }
 
