@@ -542,10 +542,10 @@ mod tests {
         let (w1, w2) = (Warp { v: 1.0, w: 0.01 }, Warp { v: 5.0, w: 0.02 });
         let out = warped_pieces(&p, vec![w2, w1]);
         let mid = out.iter().position(|q| q.a == 3.0).expect("a cut at 3");
-        // Each side's outermost panel is plain a third of the way from its crossing to
-        // its part's end ([`plain_beyond`]): [0, 1 - 1 / 3], [1 + 2 / 3, 3] and
-        // [5 + 5 / 3, 10] (with the piece's singular end); the others are warped about
-        // their own crossing.
+        // Each side's outermost panel is plain beyond a third of the way from its
+        // crossing to its part's end ([`plain_beyond`]): [0, 1 - 1 / 3], [1 + 2 / 3, 3],
+        // [3, 5 - 2 / 3] and [5 + 5 / 3, 10] (with the piece's singular end); the
+        // others are warped about their own crossing.
         let plain: Vec<(f64, f64)> = out
             .iter()
             .filter(|q| q.warp.is_none())

@@ -270,10 +270,11 @@ type Bend = [[f64; 2]; NI];
 ///
 /// Measured on the 2 x 512 factorial against the rtol-1e-12 reference (`solves_probe
 /// compare`, each run's reported tolerance against its true error; issue 19's step 18 in
-/// `docs/performance.md`): no run's true error exceeds its estimate, the largest is 0.12 of
-/// it. QUADPACK's 1.5 everywhere gave at most 0.026 of it, at 208.9 solves per run against
-/// 200.9. A plain exponent of 2.5 left 0.91 of it, and 3 left five runs above their
-/// estimate (up to 58 times, one area 1.9e-7 off).
+/// `docs/performance.md`): no run's true error exceeds its estimate, the largest is 0.107
+/// of it. QUADPACK's 1.5 everywhere gave at most 0.026 of it, at 208.9 solves per run
+/// against 200.9. Before the plain outer panels of the warped pieces, a plain exponent of
+/// 2.5 left 0.91 of it, and 3 left five runs above their estimate (up to 58 times, one
+/// area 1.9e-7 off).
 fn estimate_exponent(piece: &Piece) -> f64 {
     if piece.plain() {
         2.0

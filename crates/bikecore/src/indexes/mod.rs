@@ -22,9 +22,10 @@
 //! nodes of each piece's first quadrature panel are screened too: a least-damped switch,
 //! a change of stability (a critical speed, added to the list) or a coalescence of a
 //! mode's curve with another curve between neighbouring Kronrod nodes is located the same
-//! way, the piece is cut there and its parts get first panels of their own. Each piece is integrated by globally adaptive
-//! Gauss-Kronrod (7, 15) with QUADPACK's error estimate (its exponent 1.5 raised to 2 on
-//! plain panels, to the asymptotic 23/14 on warped and substituted ones), a panel refined in place to
+//! way, the piece is cut there and its parts get first panels of their own. Each piece
+//! is integrated by globally adaptive Gauss-Kronrod (7, 15) with QUADPACK's error
+//! estimate (its exponent 1.5 raised to 2 on plain panels, to the asymptotic 23/14 on
+//! warped and substituted ones), a panel refined in place to
 //! Patterson's 31-point extension (its 15 values reused, 16 nodes added); at a
 //! coalescence end the substitution `v = a + (b - a) u^2` (or its mirror) removes the
 //! square-root singularity of the real branch. The worst panel (largest error relative to
@@ -37,8 +38,8 @@
 //! further; elsewhere `|P31 - K15|`, the Kronrod value's error, raised to QUADPACK's
 //! transform of it where that is larger; both kept at the Gauss-Kronrod estimate where
 //! `|P31 - K15|` exceeds `|K15 - G7| / 100`, i.e. where the panel does not converge like
-//! an analytic integrand), and split at the middle only once refined (or at once where the GK15
-//! estimate exceeds `1e5` times the tolerance: the 15 nodes do not resolve it, and the
+//! an analytic integrand), and split at the middle only once refined (or at once where
+//! the GK15 estimate exceeds `1e5` times the tolerance: the 15 nodes do not resolve it, and the
 //! refinement would almost never meet it). Before that, a piece where the
 //! real root of a mode passes another real root at an avoided crossing (a sharp bend of
 //! `g_m`: the squared gap `d(v) = (lambda_m - lambda_j)^2` close to
