@@ -419,8 +419,8 @@ fn patterson(f: &mut Integrand, a: &mut Analysis<'_>, p: &Piece, s: &mut Segment
             // Not converging at the rate of an analytic integrand (a feature too close for
             // either rule): keep the Gauss-Kronrod estimate, so the panel is split next.
             e = e.max(s.err[i]);
-        } else if asc != 0.0 && e != 0.0 {
-            e = e.max(asc * (1.0f64).min((200.0 * e / asc).powf(1.5)));
+        } else {
+            e = e.max(quadpack_estimate(e, asc, rabs, 1.5));
         }
         if rabs > f64::MIN_POSITIVE / (50.0 * f64::EPSILON) {
             e = e.max(50.0 * f64::EPSILON * rabs);
