@@ -9,6 +9,9 @@
 //! relative, identical labels and events, critical speeds within 1e-10 m/s).
 //! `PROBE_RTOL=1e-12` runs at that tolerance instead (up to 4,000 segments), for a
 //! reference dump of the areas to compare the default tolerance against.
+//! `PROBE_BIKES=browser_jason` (comma-separated `tests/reference` bicycles) runs the
+//! factorial on those bicycles instead of benchmark and pista_rider: a set the quadrature's
+//! constants were not tuned on.
 use bikecore::extended::Extended;
 use bikecore::indexes::{indexes, IndexOptions, Indexes};
 use bikecore::model::StateSpace;
@@ -146,8 +149,14 @@ fn main() {
         extended(&pista, &tyre, Some(&comp)),
     ));
     runs.push(("pista_rigid".into(), extended(&pista, &tyre, None)));
-    for (bname, b) in [("benchmark", &bench), ("pista_rider", &pista)] {
-        for (r, ss) in factorial512(b).into_iter().enumerate() {
+    let bikes = std::env::var("PROBE_BIKES").unwrap_or("benchmark,pista_rider".into());
+    let bikes: Vec<&str> = bikes.split(',').collect();
+    for &bname in &bikes {
+        let b = match bname {
+            "benchmark" => bench,
+            _ => reference_bicycle(bname),
+        };
+        for (r, ss) in factorial512(&b).into_iter().enumerate() {
             runs.push((format!("fact_{bname}_{r}"), ss));
         }
     }
@@ -195,7 +204,7 @@ fn main() {
         lines.push(line(name, &ix));
     }
     let _ = t_fact;
-    for bname in ["benchmark", "pista_rider"] {
+    for &bname in &bikes {
         let sel: Vec<_> = fact.iter().filter(|f| f.2.contains(bname)).collect();
         if sel.is_empty() {
             continue;
