@@ -259,22 +259,15 @@ impl Integrand {
 type Bend = [[f64; 2]; NI];
 
 /// Exponent `p` of QUADPACK's transform `asc min(1, (200 |K - G| / asc)^p)` of a GK15
-/// panel of piece `piece`. QUADPACK takes 1.5. For an integrand analytic in the Bernstein
-/// ellipse of parameter `rho` about the panel, the Gauss 7 error is about `rho^-14` and
-/// the Kronrod 15 one `rho^-23`, so `|K15 - I|` goes like `|K15 - G7|^(23/14)`.
-/// - A warped or substituted panel takes that asymptotic rate, 23/14. Those panels converge
-///   slowly by design (the central warped panel only to about `2.06^-23`), so their
-///   estimate keeps the least margin beyond it.
-/// - A plain panel of a smooth piece (breakpoints at its ends, no mapped singularity)
-///   takes 2.
-///
-/// Measured on the 2 x 512 factorial against the rtol-1e-12 reference (`solves_probe
-/// compare`, each run's reported tolerance against its true error; issue 19's step 18 in
-/// `docs/performance.md`): no run's true error exceeds its estimate, the largest is 0.107
-/// of it. QUADPACK's 1.5 everywhere gave at most 0.026 of it, at 208.9 solves per run
-/// against 200.9. Before the plain outer panels of the warped pieces, a plain exponent of
-/// 2.5 left 0.91 of it, and 3 left five runs above their estimate (up to 58 times, one
-/// area 1.9e-7 off).
+/// panel of `piece` (QUADPACK: 1.5). Analytic in the Bernstein ellipse `rho` about the
+/// panel, G7 errs by about `rho^-14` and K15 by `rho^-23`: `|K15 - I| ~ |K15 - G7|^(23/14)`.
+/// A warped or substituted panel, slow to converge by design (the central warped one to
+/// about `2.06^-23`), takes that rate; a plain panel of a smooth piece takes 2. On the
+/// 2 x 512 factorial against the rtol-1e-12 reference (`solves_probe compare`, issue 19's
+/// step 18 in `docs/performance.md`) no run's true error exceeds its reported tolerance,
+/// the largest is 0.107 of it (0.026 with 1.5 everywhere, at 208.9 solves per run against
+/// 200.9). Before the plain outer panels, a plain 2.5 left 0.91 of it, and 3 left five
+/// runs above it (up to 58 times, one area 1.9e-7 off).
 fn estimate_exponent(piece: &Piece) -> f64 {
     if piece.plain() {
         2.0
