@@ -6,6 +6,13 @@
 
 use num_complex::Complex64;
 
+/// The scale of a spectrum `z` [1/s]: its largest modulus, at least 1. The dead band of a
+/// numerically zero real part (`|Re lambda| <= 1e-11` of it: `modes::ZERO_BAND`) and the
+/// tracking's distance scales are relative to it.
+pub(crate) fn spectrum_scale(z: &[Complex64]) -> f64 {
+    z.iter().fold(1.0_f64, |s, z| s.max(z.norm_sqr().sqrt()))
+}
+
 /// The order of [`sort_roots`] for finite values: real part ascending, then imaginary
 /// part descending (plain IEEE comparisons, so `-0.0` and `0.0` tie; either order is the
 /// same number).

@@ -8,7 +8,8 @@
 //! the worst panel (see the [module documentation](super)).
 
 use crate::error::Result;
-use crate::modes::Analysis;
+use crate::modes::{Analysis, ZERO_BAND};
+use crate::roots::spectrum_scale;
 
 // Gauss-Kronrod (7, 15) nodes and weights (QUADPACK qk15).
 const XGK: [f64; 8] = [
@@ -244,7 +245,7 @@ impl Integrand {
                 node.complex[k] = a.modes[m].curves.iter().any(|&i| vals[i].im != 0.0);
             }
         }
-        node.scale = vals.iter().fold(1.0_f64, |s, z| s.max(z.norm_sqr().sqrt()));
+        node.scale = spectrum_scale(&vals);
         out[3] = if gmax.is_finite() {
             (-gmax).max(0.0)
         } else {
@@ -550,7 +551,7 @@ impl Segment {
     /// neighbouring nodes of this panel of piece `p`: `(v0, g0, v1, g1, m)`. Inside a
     /// piece that is a pair of critical speeds that the skeleton missed (the mode
     /// destabilises and stabilises again between neighbouring skeleton nodes). Values
-    /// within `1e-11` of the largest eigenvalue modulus of zero are skipped, as by
+    /// within [`ZERO_BAND`] of the spectrum's scale of zero are skipped, as by
     /// [`crate::modes::critical_events`].
     pub(super) fn sign_changes(
         &self,
@@ -563,7 +564,7 @@ impl Segment {
             let mut last: Option<(f64, f64)> = None;
             for k in 0..15 {
                 let n = self.nodes[k];
-                if n.g[slot].abs() <= 1e-11 * n.scale {
+                if n.g[slot].abs() <= ZERO_BAND * n.scale {
                     continue;
                 }
                 let v = self.node_speed(p, k);

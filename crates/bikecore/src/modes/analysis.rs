@@ -10,6 +10,7 @@ use super::{Label, ModeOptions};
 use crate::checks;
 use crate::error::{BikestabError, Result};
 use crate::model::StateSpace;
+use crate::roots::spectrum_scale;
 use num_complex::Complex64 as C;
 
 /// Tracked curves with their modes: the basis of sweeps, critical speeds and indexes.
@@ -103,8 +104,8 @@ impl<'a> Analysis<'a> {
         let scale = track
             .values
             .iter()
-            .flatten()
-            .fold(1.0_f64, |s, z| s.max(z.norm_sqr().sqrt()));
+            .map(|v| spectrum_scale(v))
+            .fold(1.0_f64, f64::max);
         let mut frozen: Vec<bool> = (0..n)
             .map(|i| {
                 let z0 = track.values[0][i];

@@ -5,6 +5,7 @@
 
 use super::lu::mac;
 use super::solver::{Scratch, Solver};
+use crate::roots::spectrum_scale;
 use num_complex::Complex64 as C;
 
 /// Minimum-cost assignment (Hungarian method, O(n^3)) of a row-major `n x n` cost
@@ -492,7 +493,7 @@ pub(super) fn assign_by_vectors(
     let n = raw.len();
     let xc = solver.eigenvectors(vc, cur);
     let xt = solver.eigenvectors(vt, raw);
-    let scale = raw.iter().fold(1.0_f64, |s, z| s.max(z.norm_sqr().sqrt()));
+    let scale = spectrum_scale(raw);
     let mut cost = vec![0.0; n * n];
     for i in 0..n {
         for j in 0..n {

@@ -11,6 +11,7 @@ use super::Label;
 use crate::brent::{brent, brent_from};
 use crate::critical::Crossing;
 use crate::error::Result;
+use crate::roots::spectrum_scale;
 use num_complex::Complex64 as C;
 
 /// A speed where a mode changes stability or root structure.
@@ -146,6 +147,12 @@ pub(crate) fn coalescence_event(
     ModeEvent::of(a, m, v, crossing, C::new(a.mode_value(m, at).re, 0.0))
 }
 
+/// Dead band of a real part relative to the spectrum's scale
+/// ([`crate::roots::spectrum_scale`]): `|g_m| <= ZERO_BAND * scale` is a numerical zero,
+/// skipped by [`critical_events`] and by the quadrature's screen for missed changes of
+/// stability, which must agree with it.
+pub(crate) const ZERO_BAND: f64 = 1e-11;
+
 /// Every critical speed of every mode in `[lo, hi]`, sorted by speed.
 pub fn critical_events(a: &mut Analysis<'_>, lo: f64, hi: f64) -> Result<Vec<ModeEvent>> {
     let mut nodes: Vec<f64> = vec![lo];
@@ -161,8 +168,7 @@ pub fn critical_events(a: &mut Analysis<'_>, lo: f64, hi: f64) -> Result<Vec<Mod
         // Coalescences first: they split the real part into smooth pieces. Each point is
         // `(speed, g_m, the spectrum's scale, a coalescence)`.
         let point = |a: &Analysis<'_>, v: f64, vv: &[C], coalescence: bool| {
-            let scale = vv.iter().fold(1.0_f64, |s, z| s.max(z.norm_sqr().sqrt()));
-            (v, a.mode_real(m, vv), scale, coalescence)
+            (v, a.mode_real(m, vv), spectrum_scale(vv), coalescence)
         };
         let mut pts: Vec<(f64, f64, f64, bool)> = vec![];
         for k in 0..nodes.len() {
@@ -200,7 +206,7 @@ pub fn critical_events(a: &mut Analysis<'_>, lo: f64, hi: f64) -> Result<Vec<Mod
         // g_m is not smooth).
         let mut signed: Vec<(f64, f64, bool)> = vec![];
         for &(v, g, scale, coalescence) in &pts {
-            if g.abs() > 1e-11 * scale {
+            if g.abs() > ZERO_BAND * scale {
                 signed.push((v, g, coalescence));
             }
         }
@@ -269,8 +275,7 @@ pub fn critical_events_seen(
     for m in 0..a.modes.len() {
         let state = |a: &Analysis<'_>, vv: &[C]| {
             let g = a.mode_real(m, vv);
-            let scale = vv.iter().fold(1.0_f64, |s, z| s.max(z.norm_sqr().sqrt()));
-            let sign = if g.abs() <= 1e-11 * scale {
+            let sign = if g.abs() <= ZERO_BAND * spectrum_scale(vv) {
                 0
             } else if g > 0.0 {
                 1

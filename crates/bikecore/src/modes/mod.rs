@@ -103,7 +103,7 @@ mod sweep;
 
 pub use analysis::Analysis;
 pub use assign::hungarian;
-pub(crate) use events::{coalescence_event, coalescence_speed, stability_change};
+pub(crate) use events::{coalescence_event, coalescence_speed, stability_change, ZERO_BAND};
 pub use events::{critical_events, critical_events_seen, ModeEvent};
 pub use label::Mode;
 pub use lu::{eigenvector, mac, normalise_max};
