@@ -6,7 +6,8 @@
 //! `cargo run --release -p bikecore --example solves_probe -- [dump FILE | compare FILE]`
 //! prints the solves by phase; `dump` writes every index of every run to FILE,
 //! `compare` checks the current results against such a file (areas within 1e-8
-//! relative, identical labels and events, critical speeds within 1e-10 m/s).
+//! relative, identical labels and events, critical speeds within 1e-10 m/s) and prints
+//! the largest ratio of a run's area difference to the tolerance the run reports.
 //! `PROBE_RTOL=1e-12` runs at that tolerance instead (up to 4,000 segments), for a
 //! reference dump of the areas to compare the default tolerance against.
 //! `PROBE_BIKES=browser_jason` (comma-separated `tests/reference` bicycles) runs the
@@ -165,6 +166,7 @@ fn main() {
         runs.retain(|(name, _)| only.split(',').any(|w| w == name));
     }
     let mut lines = vec![];
+    let mut tolerances = vec![];
     let mut fact: Vec<Run> = vec![];
     let mut worst_tol = 0.0f64;
     let t_fact = Instant::now();
@@ -202,6 +204,7 @@ fn main() {
             }
         }
         lines.push(line(name, &ix));
+        tolerances.push(ix.tolerance);
     }
     let _ = t_fact;
     for &bname in &bikes {
@@ -259,11 +262,21 @@ fn main() {
             let old = std::fs::read_to_string(&args[2]).unwrap();
             let mut n_bad = 0;
             let mut worst = (0.0f64, "");
-            for (o, n) in old.lines().zip(&lines) {
+            // Each run's difference from the reference against the tolerance it reports
+            // (the largest summed error estimate relative to its area): an estimate that
+            // holds keeps the ratio below 1.
+            let (mut worst_ratio, mut n_above) = ((0.0f64, ""), 0);
+            for ((o, n), &tol) in old.lines().zip(&lines).zip(&tolerances) {
                 let (bad, rel) = compare(o, n);
+                let name = o.split(" | ").next().unwrap();
                 if rel > worst.0 {
-                    worst = (rel, o.split(" | ").next().unwrap());
+                    worst = (rel, name);
                 }
+                let ratio = if rel == 0.0 { 0.0 } else { rel / tol };
+                if ratio > worst_ratio.0 {
+                    worst_ratio = (ratio, name);
+                }
+                n_above += usize::from(ratio > 1.0);
                 if !bad.is_empty() {
                     n_bad += 1;
                     if n_bad <= 2000 {
@@ -279,6 +292,10 @@ fn main() {
             println!(
                 "compare: largest relative difference of an area {:.2e} ({})",
                 worst.0, worst.1
+            );
+            println!(
+                "compare: largest difference relative to the run's reported tolerance {:.3} ({}), {n_above} runs above 1",
+                worst_ratio.0, worst_ratio.1
             );
         }
         _ => {}
