@@ -1,7 +1,8 @@
 //! The march along the skeleton of speeds: linear prediction, one assignment step per
 //! node, step halving where a step is ambiguous or reorders real roots without a
-//! crossing (the refused speed's eigenvalues kept for when the march lands on it again),
-//! and the eigenvector fallback below the minimum step.
+//! crossing (the refused speed's eigenvalues kept for when the march lands on it again,
+//! or for a later step that can end there), and the eigenvector fallback below the minimum
+//! step.
 
 use super::assign::{assign, assign_by_vectors, resolve_step};
 use super::solver::Solver;
@@ -116,6 +117,25 @@ impl Steps {
     }
 }
 
+impl Steps {
+    /// The farthest speed solved ahead (a refused step's end, or a speculated halving of
+    /// the first step: [`speculate_halvings`]) in the second half of the step `(vc, vt]`,
+    /// else `vt`. The doubling steps after a refusal land on the refused speeds only
+    /// until a later refusal shifts them; a step shortened to one of them (by at most
+    /// half, so no shorter than a halving) costs no solve. On the 2 x 512 factorial
+    /// (`solves_probe`, issue 19's step 19 in `docs/performance.md`) the skeleton takes
+    /// 50.6 solves per run instead of 53.1.
+    fn solved_within(&self, vc: f64, vt: f64) -> f64 {
+        let lo = vc + 0.5 * (vt - vc);
+        self.ahead
+            .iter()
+            .map(|(x, _)| f64::from_bits(*x))
+            .filter(|&x| x >= lo && x <= vt)
+            .max_by(f64::total_cmp)
+            .unwrap_or(vt)
+    }
+}
+
 /// The step loop of every march: advance `t` from its last node to `target`.
 fn advance(solver: &mut Solver<'_>, t: &mut Track, target: f64, st: &mut Steps) -> Result<()> {
     loop {
@@ -128,6 +148,7 @@ fn advance(solver: &mut Solver<'_>, t: &mut Track, target: f64, st: &mut Steps) 
         if target - vt < st.snap {
             vt = target;
         }
+        vt = st.solved_within(vc, vt);
         let pred = predict(t, vt);
         let raw = match st.ahead.iter().position(|(x, _)| *x == vt.to_bits()) {
             Some(i) => st.ahead.swap_remove(i).1,
@@ -292,11 +313,12 @@ fn predict(t: &Track, vt: f64) -> Vec<C> {
 mod tests {
     use super::*;
     use crate::extended::Extended;
-    use crate::{Bicycle, Tyre};
+    use crate::{Bicycle, Compliance, Tyre};
 
-    /// The speculated halvings are the speeds the march tries: the same nodes, values at
-    /// rounding level of the single solves, and the eight rows used (at most one solve
-    /// more in all than without them; eight more if their bits missed the march's).
+    /// The speculated halvings are the speeds the march tries: on the nominal rigid
+    /// benchmark the same nodes, values at rounding level of the single solves, and the
+    /// eight rows used (at most one solve more in all than without them; eight more if
+    /// their bits missed the march's).
     #[test]
     fn the_first_steps_halvings_solved_ahead_are_the_marchs_own() {
         let t = Tyre::nominal();
@@ -323,5 +345,75 @@ mod tests {
             }
         }
         assert!(worst < 1e-12, "values differ by {worst:e}");
+    }
+
+    /// Factorial run 0 of the benchmark bicycle (every factor of
+    /// `tests/reference/doria2017_factors.toml` at its low level).
+    fn factorial_run_0() -> crate::StateSpace {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../tests/reference/doria2017_factors.toml");
+        let doc: toml::Table = std::fs::read_to_string(path).unwrap().parse().unwrap();
+        let low = |n: &str| doc["factors"][n]["low"].as_float().unwrap();
+        let t = Tyre {
+            C_alpha: low("C_alpha"),
+            C_gamma: low("C_gamma"),
+            C_Malpha: low("C_Malpha"),
+            C_Mgamma: low("C_Mgamma"),
+            C_Mx: low("C_Mx"),
+            sigma_alpha: low("sigma_alpha"),
+            sigma_gamma: 0.1 * low("sigma_alpha"),
+        };
+        let k = Compliance {
+            k_beta: low("k_beta"),
+            c_beta: low("c_beta"),
+            h_beta: low("h_beta"),
+        };
+        Extended::new(&Bicycle::benchmark(), &t, &t, Some(&k), 0.0)
+            .unwrap()
+            .state_space()
+    }
+
+    /// A refused step's speed (or a speculated halving of the first step) that lies in the
+    /// second half of a later step becomes that step's end ([`Steps::solved_within`]), so
+    /// its solve is not wasted. On factorial run 0 the capsize root's avoided crossing near
+    /// 0.017 m/s shifts the doubling steps after the first step's refusals; 6 of the 8
+    /// halvings `1.25 / 2^k` become nodes all the same (2 did before), at most 2 solves
+    /// are spent on speeds that are not nodes, and the chain changes no node.
+    #[test]
+    fn a_step_shortened_to_a_speed_solved_ahead_costs_no_solve() {
+        let ss = factorial_run_0();
+        let forced: Vec<f64> = (0..=20).map(|k| 1.25 * k as f64).collect();
+        let run = |chain: u32| {
+            let mut solver = Solver::new(&ss);
+            let track = march_with(&mut solver, &forced, 1.25, chain).unwrap();
+            (track, solver.solves)
+        };
+        let ((plain, n_plain), (ahead, n_ahead)) = (run(0), run(FIRST_CHAIN));
+        assert_eq!(plain.speeds, ahead.speeds);
+        assert_eq!(plain.speeds[1], 1.25 / 256.0);
+        let used = (1..=8)
+            .filter(|&k| plain.speeds.contains(&(1.25 * 0.5f64.powi(k))))
+            .count();
+        assert_eq!(used, 6, "{:?}", &plain.speeds[..28]);
+        for (n, track) in [(n_plain, &plain), (n_ahead, &ahead)] {
+            let wasted = n - track.speeds.len();
+            assert!(wasted <= 2, "{n} solves for {} nodes", track.speeds.len());
+        }
+    }
+
+    /// The farthest speed solved ahead in the second half of the step, else the step's
+    /// own end.
+    #[test]
+    fn solved_within_takes_the_farthest_in_the_second_half() {
+        let mut st = Steps::new(1.0, 1.0);
+        assert_eq!(st.solved_within(1.0, 2.0), 2.0);
+        for x in [1.25, 1.5, 1.75, 2.5] {
+            st.ahead.push((f64::to_bits(x), vec![]));
+        }
+        assert_eq!(st.solved_within(1.0, 2.0), 1.75);
+        assert_eq!(st.solved_within(1.0, 1.6), 1.5);
+        assert_eq!(st.solved_within(1.0, 1.4), 1.25);
+        assert_eq!(st.solved_within(1.5, 2.0), 1.75);
+        assert_eq!(st.solved_within(1.8, 2.2), 2.2);
     }
 }
