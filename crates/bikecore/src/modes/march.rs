@@ -315,6 +315,18 @@ mod tests {
     use crate::extended::Extended;
     use crate::{Bicycle, Compliance, Tyre};
 
+    /// The march of `ss` over the base grid `0, 1.25, ..., 25` m/s, without and with the
+    /// speculated halvings of its first step, each with its number of solves.
+    fn without_and_with_chain(ss: &crate::StateSpace) -> ((Track, usize), (Track, usize)) {
+        let forced: Vec<f64> = (0..=20).map(|k| 1.25 * k as f64).collect();
+        let run = |chain: u32| {
+            let mut solver = Solver::new(ss);
+            let track = march_with(&mut solver, &forced, 1.25, chain).unwrap();
+            (track, solver.solves)
+        };
+        (run(0), run(FIRST_CHAIN))
+    }
+
     /// The speculated halvings are the speeds the march tries: on the nominal rigid
     /// benchmark the same nodes, values at rounding level of the single solves, and the
     /// eight rows used (at most one solve more in all than without them; eight more if
@@ -323,14 +335,7 @@ mod tests {
     fn the_first_steps_halvings_solved_ahead_are_the_marchs_own() {
         let t = Tyre::nominal();
         let rigid = Extended::new(&Bicycle::benchmark(), &t, &t, None, 0.0).unwrap();
-        let ss = rigid.state_space();
-        let forced: Vec<f64> = (0..=20).map(|k| 1.25 * k as f64).collect();
-        let run = |chain: u32| {
-            let mut solver = Solver::new(&ss);
-            let track = march_with(&mut solver, &forced, 1.25, chain).unwrap();
-            (track, solver.solves)
-        };
-        let ((plain, n_plain), (ahead, n_ahead)) = (run(0), run(FIRST_CHAIN));
+        let ((plain, n_plain), (ahead, n_ahead)) = without_and_with_chain(&rigid.state_space());
         assert_eq!(plain.speeds, ahead.speeds);
         // the first step is refused down to 1.25 / 256 (the case the chain is for)
         assert_eq!(plain.speeds[1], 1.25 / 256.0);
@@ -381,14 +386,7 @@ mod tests {
     /// are spent on speeds that are not nodes, and the chain changes no node.
     #[test]
     fn a_step_shortened_to_a_speed_solved_ahead_costs_no_solve() {
-        let ss = factorial_run_0();
-        let forced: Vec<f64> = (0..=20).map(|k| 1.25 * k as f64).collect();
-        let run = |chain: u32| {
-            let mut solver = Solver::new(&ss);
-            let track = march_with(&mut solver, &forced, 1.25, chain).unwrap();
-            (track, solver.solves)
-        };
-        let ((plain, n_plain), (ahead, n_ahead)) = (run(0), run(FIRST_CHAIN));
+        let ((plain, n_plain), (ahead, n_ahead)) = without_and_with_chain(&factorial_run_0());
         assert_eq!(plain.speeds, ahead.speeds);
         assert_eq!(plain.speeds[1], 1.25 / 256.0);
         let used = (1..=8)
