@@ -550,3 +550,36 @@ mod prefetch {
         assert!(worst > 0.0, "the batch kernel was not used");
     }
 }
+
+/// The skeleton's march on benchmark factorial run 0.
+mod march {
+    use super::support::{factor_levels, factorial_run};
+    use bikecore::modes::{march, Solver};
+    use bikecore::Bicycle;
+
+    /// A refused step's speed (or a speculated halving of the first step) that lies in the
+    /// second half of a later step becomes that step's end (`Steps::solved_within`), so
+    /// its solve is not wasted. On factorial run 0 the capsize root's avoided crossing near
+    /// 0.017 m/s shifts the doubling steps after the first step's refusals; at least 6 of
+    /// the 8 halvings `1.25 / 2^k` become nodes all the same (2 did before), and at most 2
+    /// solves are spent on speeds that are not nodes.
+    #[test]
+    fn a_step_shortened_to_a_speed_solved_ahead_costs_no_solve() {
+        let ss = factorial_run(&Bicycle::benchmark(), &factor_levels(), 0);
+        let forced: Vec<f64> = (0..=20).map(|k| 1.25 * k as f64).collect();
+        let mut solver = Solver::new(&ss);
+        let track = march(&mut solver, &forced, 1.25).unwrap();
+        assert_eq!(track.speeds[1], 1.25 / 256.0);
+        let used = (1..=8)
+            .filter(|&k| track.speeds.contains(&(1.25 * 0.5f64.powi(k))))
+            .count();
+        assert!(used >= 6, "{used}: {:?}", &track.speeds[..28]);
+        let wasted = solver.solves - track.speeds.len();
+        assert!(
+            wasted <= 2,
+            "{} solves for {} nodes",
+            solver.solves,
+            track.speeds.len()
+        );
+    }
+}

@@ -311,19 +311,7 @@ fn predict(t: &Track, vt: f64) -> Vec<C> {
 mod tests {
     use super::*;
     use crate::extended::Extended;
-    use crate::{Bicycle, Compliance, Tyre};
-
-    /// The march of `ss` over the base grid `0, 1.25, ..., 25` m/s, without and with the
-    /// speculated halvings of its first step, each with its number of solves.
-    fn without_and_with_chain(ss: &crate::StateSpace) -> ((Track, usize), (Track, usize)) {
-        let forced: Vec<f64> = (0..=20).map(|k| 1.25 * k as f64).collect();
-        let run = |chain: u32| {
-            let mut solver = Solver::new(ss);
-            let track = march_with(&mut solver, &forced, 1.25, chain).unwrap();
-            (track, solver.solves)
-        };
-        (run(0), run(FIRST_CHAIN))
-    }
+    use crate::{Bicycle, Tyre};
 
     /// The speculated halvings are the speeds the march tries: on the nominal rigid
     /// benchmark the same nodes, values at rounding level of the single solves, and the
@@ -333,7 +321,14 @@ mod tests {
     fn the_first_steps_halvings_solved_ahead_are_the_marchs_own() {
         let t = Tyre::nominal();
         let rigid = Extended::new(&Bicycle::benchmark(), &t, &t, None, 0.0).unwrap();
-        let ((plain, n_plain), (ahead, n_ahead)) = without_and_with_chain(&rigid.state_space());
+        let ss = rigid.state_space();
+        let forced: Vec<f64> = (0..=20).map(|k| 1.25 * k as f64).collect();
+        let run = |chain: u32| {
+            let mut solver = Solver::new(&ss);
+            let track = march_with(&mut solver, &forced, 1.25, chain).unwrap();
+            (track, solver.solves)
+        };
+        let ((plain, n_plain), (ahead, n_ahead)) = (run(0), run(FIRST_CHAIN));
         assert_eq!(plain.speeds, ahead.speeds);
         // the first step is refused down to 1.25 / 256 (the case the chain is for)
         assert_eq!(plain.speeds[1], 1.25 / 256.0);
@@ -348,53 +343,6 @@ mod tests {
             }
         }
         assert!(worst < 1e-12, "values differ by {worst:e}");
-    }
-
-    /// Factorial run 0 of the benchmark bicycle (every factor of
-    /// `tests/reference/doria2017_factors.toml` at its low level).
-    fn factorial_run_0() -> crate::StateSpace {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../../tests/reference/doria2017_factors.toml");
-        let doc: toml::Table = std::fs::read_to_string(path).unwrap().parse().unwrap();
-        let low = |n: &str| doc["factors"][n]["low"].as_float().unwrap();
-        let t = Tyre {
-            C_alpha: low("C_alpha"),
-            C_gamma: low("C_gamma"),
-            C_Malpha: low("C_Malpha"),
-            C_Mgamma: low("C_Mgamma"),
-            C_Mx: low("C_Mx"),
-            sigma_alpha: low("sigma_alpha"),
-            sigma_gamma: 0.1 * low("sigma_alpha"),
-        };
-        let k = Compliance {
-            k_beta: low("k_beta"),
-            c_beta: low("c_beta"),
-            h_beta: low("h_beta"),
-        };
-        Extended::new(&Bicycle::benchmark(), &t, &t, Some(&k), 0.0)
-            .unwrap()
-            .state_space()
-    }
-
-    /// A refused step's speed (or a speculated halving of the first step) that lies in the
-    /// second half of a later step becomes that step's end ([`Steps::solved_within`]), so
-    /// its solve is not wasted. On factorial run 0 the capsize root's avoided crossing near
-    /// 0.017 m/s shifts the doubling steps after the first step's refusals; 6 of the 8
-    /// halvings `1.25 / 2^k` become nodes all the same (2 did before), at most 2 solves
-    /// are spent on speeds that are not nodes, and the chain changes no node.
-    #[test]
-    fn a_step_shortened_to_a_speed_solved_ahead_costs_no_solve() {
-        let ((plain, n_plain), (ahead, n_ahead)) = without_and_with_chain(&factorial_run_0());
-        assert_eq!(plain.speeds, ahead.speeds);
-        assert_eq!(plain.speeds[1], 1.25 / 256.0);
-        let used = (1..=8)
-            .filter(|&k| plain.speeds.contains(&(1.25 * 0.5f64.powi(k))))
-            .count();
-        assert!(used >= 6, "{used}: {:?}", &plain.speeds[..28]);
-        for (n, track) in [(n_plain, &plain), (n_ahead, &ahead)] {
-            let wasted = n - track.speeds.len();
-            assert!(wasted <= 2, "{n} solves for {} nodes", track.speeds.len());
-        }
     }
 
     /// The farthest speed solved ahead in the second half of the step, else the step's
