@@ -112,18 +112,140 @@ pub(super) fn lu_solve<T: Field>(m: &[T], n: usize, piv: &[usize], x: &mut [T]) 
 /// pivots replaced by `eps ||A||`), from a fixed complex start vector. A real `lambda` is
 /// factorised in real arithmetic, the start vector's real and imaginary parts solved as two
 /// real right-hand sides (the same iteration at a quarter of the complex arithmetic).
-/// Normalised so that its largest component is exactly 1.
+/// Normalised so that its largest component is exactly 1. For `n <= 12` the matrix is a
+/// fixed-size array on the stack (`lu_fixed`, `solve_fixed`): the same operations in
+/// the same order, so the same bits, with constant loop bounds and no allocation but the
+/// result's.
 pub fn eigenvector(a: &[f64], n: usize, lambda: C) -> Vec<C> {
-    let norm = a
-        .iter()
-        .fold(lambda.norm_sqr().sqrt(), |s, x| s.max(x.abs()))
-        .max(1e-300);
-    let tiny = f64::EPSILON * norm;
+    let tiny = pivot_floor(a, lambda);
+    macro_rules! fixed {
+        ($($k:literal)*) => {
+            match n {
+                $($k if lambda.im == 0.0 => return real_fixed::<$k>(a, lambda.re, tiny),)*
+                $($k => return complex_fixed::<$k>(a, lambda, tiny),)*
+                _ => {}
+            }
+        };
+    }
+    fixed!(1 2 3 4 5 6 7 8 9 10 11 12);
     if lambda.im == 0.0 {
         real_iteration(a, n, lambda.re, tiny)
     } else {
         complex_iteration(a, n, lambda, tiny)
     }
+}
+
+/// The pivots of [`eigenvector`]'s LU below `eps max(|lambda|, max |a_ij|)` are replaced by it.
+fn pivot_floor(a: &[f64], lambda: C) -> f64 {
+    let norm = a
+        .iter()
+        .fold(lambda.norm_sqr().sqrt(), |s, x| s.max(x.abs()))
+        .max(1e-300);
+    f64::EPSILON * norm
+}
+
+/// [`lu_in_place`] on a fixed-size matrix: the same operations in the same order (so the
+/// same bits), with the loop bounds known at compile time and the matrix on the stack.
+fn lu_fixed<T: Field, const N: usize>(m: &mut [[T; N]; N], piv: &mut [usize; N], tiny: f64) {
+    for k in 0..N {
+        let mut p = k;
+        let mut best = m[k][k].modulus_sq();
+        for i in k + 1..N {
+            let x = m[i][k].modulus_sq();
+            if x > best {
+                best = x;
+                p = i;
+            }
+        }
+        piv[k] = p;
+        m.swap(k, p);
+        if m[k][k].modulus_sq().sqrt() < tiny {
+            m[k][k] = T::real(tiny);
+        }
+        let inv = m[k][k].recip();
+        let u = m[k];
+        for row in &mut m[k + 1..] {
+            let f = row[k] * inv;
+            row[k] = f;
+            if f != T::ZERO {
+                for j in k + 1..N {
+                    row[j] -= f * u[j];
+                }
+            }
+        }
+    }
+}
+
+/// [`lu_solve`] after [`lu_fixed`] for `R` right-hand sides at once, each with the
+/// operations (and so the bits) of its own [`lu_solve`].
+fn solve_fixed<T: Field, const N: usize, const R: usize>(
+    m: &[[T; N]; N],
+    piv: &[usize; N],
+    x: &mut [[T; N]; R],
+) {
+    for xr in x.iter_mut() {
+        for k in 0..N {
+            xr.swap(k, piv[k]);
+        }
+    }
+    for i in 0..N {
+        for xr in x.iter_mut() {
+            let mut s = xr[i];
+            for j in 0..i {
+                s -= m[i][j] * xr[j];
+            }
+            xr[i] = s;
+        }
+    }
+    for i in (0..N).rev() {
+        for xr in x.iter_mut() {
+            let mut s = xr[i];
+            for j in i + 1..N {
+                s -= m[i][j] * xr[j];
+            }
+            xr[i] = s / m[i][i];
+        }
+    }
+}
+
+/// [`complex_iteration`] for `n = N` on the stack: the same bits.
+fn complex_fixed<const N: usize>(a: &[f64], lambda: C, tiny: f64) -> Vec<C> {
+    let mut m: [[C; N]; N] =
+        std::array::from_fn(|i| std::array::from_fn(|j| C::new(a[i * N + j], 0.0)));
+    for (i, row) in m.iter_mut().enumerate() {
+        row[i] -= lambda;
+    }
+    let mut piv = [0; N];
+    lu_fixed(&mut m, &mut piv, tiny);
+    let start = start_vector(N);
+    let mut x = [std::array::from_fn(|i| start[i])];
+    for _ in 0..2 {
+        solve_fixed(&m, &piv, &mut x);
+        normalise_max(&mut x[0]);
+    }
+    x[0].to_vec()
+}
+
+/// [`real_iteration`] for `n = N` on the stack, the two right-hand sides in one pass: the
+/// same bits.
+fn real_fixed<const N: usize>(a: &[f64], shift: f64, tiny: f64) -> Vec<C> {
+    let mut m: [[f64; N]; N] = std::array::from_fn(|i| std::array::from_fn(|j| a[i * N + j]));
+    for (i, row) in m.iter_mut().enumerate() {
+        row[i] -= shift;
+    }
+    let mut piv = [0; N];
+    lu_fixed(&mut m, &mut piv, tiny);
+    let mut x: [C; N] = {
+        let start = start_vector(N);
+        std::array::from_fn(|i| start[i])
+    };
+    for _ in 0..2 {
+        let mut ri = [x.map(|z| z.re), x.map(|z| z.im)];
+        solve_fixed(&m, &piv, &mut ri);
+        x = std::array::from_fn(|i| C::new(ri[0][i], ri[1][i]));
+        normalise_max(&mut x);
+    }
+    x.to_vec()
 }
 
 /// The fixed start vector of [`eigenvector`]'s inverse iteration.
@@ -247,6 +369,57 @@ mod tests {
         assert_eq!(
             eigenvector(&a, 4, lam),
             complex_iteration(&a, 4, lam, f64::EPSILON * 3.0)
+        );
+    }
+
+    #[test]
+    fn the_stack_path_gives_the_bits_of_the_slice_path() {
+        // `eigenvector` takes `real_fixed` / `complex_fixed` for n <= 12: on the extended
+        // model (12 states, and 10 with a rigid front) at speeds from creep to fast, for
+        // every eigenvalue, and on a dense 5x5 with a zero pivot column, the vector is
+        // bit for bit the one of `real_iteration` / `complex_iteration`.
+        let (bike, tyre) = (crate::Bicycle::benchmark(), crate::Tyre::nominal());
+        let comp = crate::Compliance::nominal();
+        let mut cases: Vec<(Vec<f64>, usize)> = vec![];
+        for compliance in [Some(&comp), None] {
+            let ss = crate::extended::Extended::new(&bike, &tyre, &tyre, compliance, 0.0)
+                .unwrap()
+                .state_space();
+            for v in [0.05, 0.8, 4.3, 12.0, 25.0] {
+                cases.push((ss.state_matrix(v), ss.n));
+            }
+        }
+        let dense: Vec<f64> = (0..25)
+            .map(|k| {
+                if k % 5 == 0 {
+                    0.0
+                } else {
+                    ((k * 37 % 23) as f64 - 11.0) / 7.0
+                }
+            })
+            .collect();
+        cases.push((dense, 5));
+        let (mut real, mut complex) = (0, 0);
+        for (a, n) in &cases {
+            for lam in crate::modes::eigenvalues_of(a, *n).unwrap() {
+                let tiny = pivot_floor(a, lam);
+                let want = if lam.im == 0.0 {
+                    real += 1;
+                    real_iteration(a, *n, lam.re, tiny)
+                } else {
+                    complex += 1;
+                    complex_iteration(a, *n, lam, tiny)
+                };
+                let got = eigenvector(a, *n, lam);
+                let same = got.iter().zip(&want).all(|(p, q)| {
+                    p.re.to_bits() == q.re.to_bits() && p.im.to_bits() == q.im.to_bits()
+                });
+                assert!(same, "n = {n}, lambda = {lam}: {got:?} vs {want:?}");
+            }
+        }
+        assert!(
+            real >= 20 && complex >= 20,
+            "{real} real, {complex} complex"
         );
     }
 
