@@ -2,7 +2,8 @@
 //! of (model, speed) alone. The model is balanced once (an exact power-of-2 similarity of
 //! `A0, A1, A2`), and the speeds are solved in lockstep groups: four lanes ([`F<4>`](F))
 //! in one AVX2 register where the CPU has it (detected at run time; the one `unsafe` of
-//! the kernel is that call), else pairs in SSE2 registers, the odd last speed alone.
+//! the kernel is that call), else pairs in SSE2 registers, the odd last speed alone (three
+//! left over go in one more group of four, the last speed in two lanes).
 //! Matrices outside `[2^-100, 2^100]` take the full single-matrix path.
 
 use super::balance::scale_window;
@@ -32,7 +33,9 @@ pub const BALANCE_SPEED: f64 = 10.0;
 ///    and each speed's assembled matrix goes straight to the Hessenberg reduction;
 /// 2. speeds solved in lockstep groups: four at a time in the lanes of one 256-bit AVX2
 ///    register where the CPU has AVX2 (detected at run time), else pairs in SSE2
-///    registers, the odd last speed alone. `A(v)` is assembled with the group's speeds
+///    registers, the odd last speed alone (three left over take one more group of four,
+///    the last speed in two of its lanes: a pair and a single matrix cost about 1.5 times
+///    a group of four). `A(v)` is assembled with the group's speeds
 ///    in the lanes, and one packed instruction does each operation of the Hessenberg
 ///    reduction and of the QR iteration (the bulge chase, and also the deflation scan,
 ///    the shifts and the start-row search) for all of them, while they need the same
@@ -131,6 +134,17 @@ pub(super) fn batch_fixed<const N: usize>(
         if let Some(r) = batch_quads_detected(&a, &speeds[..quads], &mut out[..quads * N]) {
             r?;
             (speeds, out) = (&speeds[quads..], &mut out[quads * N..]);
+        }
+    }
+    if let &[v0, v1, v2] = speeds {
+        // Three left: one quad with the last speed twice costs less than a pair and a
+        // single matrix (a GK15 panel is 15 speeds); the lanes are independent, so the
+        // three rows are the bits they get in any other group.
+        let mut four = [Complex64::new(0.0, 0.0); 48];
+        if let Some(r) = batch_quads_detected(&a, &[v0, v1, v2, v2], &mut four[..4 * N]) {
+            r?;
+            out.copy_from_slice(&four[..3 * N]);
+            return Ok(());
         }
     }
     let pairs = speeds.len() / 2 * 2;

@@ -713,8 +713,9 @@ fn batch_matches_single_solves_and_nalgebra() {
             eigenvalues_batch(ss, &vs[k..=k], &mut single).unwrap();
             assert_eq!(out[n * k..n * (k + 1)], single[..]);
         }
-        // Calls of 2, 3, 5 and 7 speeds (pairs and singles only, one quad and the
-        // rest), and a shuffled order (other quads, pairs, splits): the same bits.
+        // Calls of 2, 3, 5 and 7 speeds (a pair; three in one quad, the last speed in two
+        // lanes; a quad and a single; a quad and three in a quad), and a shuffled order
+        // (other quads, pairs, splits): the same bits.
         for size in [2, 3, 5, 7] {
             let mut part = vec![Complex64::new(0.0, 0.0); n * vs.len()];
             for (c, o) in vs.chunks(size).zip(part.chunks_mut(n * size)) {
