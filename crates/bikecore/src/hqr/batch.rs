@@ -140,7 +140,7 @@ pub(super) fn batch_fixed<const N: usize>(
         // Three left: one quad with the last speed twice costs less than a pair and a
         // single matrix (a GK15 panel is 15 speeds); the lanes are independent, so the
         // three rows are the bits they get in any other group.
-        let mut four = [Complex64::new(0.0, 0.0); 48];
+        let mut four = [Complex64::new(0.0, 0.0); 4 * super::MAX_N];
         if let Some(r) = batch_quads_detected(&a, &[v0, v1, v2, v2], &mut four[..4 * N]) {
             r?;
             out.copy_from_slice(&four[..3 * N]);

@@ -376,8 +376,9 @@ mod tests {
     fn the_stack_path_gives_the_bits_of_the_slice_path() {
         // `eigenvector` takes `real_fixed` / `complex_fixed` for n <= 12: on the extended
         // model (12 states, and 10 with a rigid front) at speeds from creep to fast, for
-        // every eigenvalue, and on a dense 5x5 with a zero pivot column, the vector is
-        // bit for bit the one of `real_iteration` / `complex_iteration`.
+        // every eigenvalue, and on a dense 5x5 whose first column is zero (an exact zero
+        // eigenvalue: a zero pivot, replaced by the floor), the vector is bit for bit the
+        // one of `real_iteration` / `complex_iteration`.
         let (bike, tyre) = (crate::Bicycle::benchmark(), crate::Tyre::nominal());
         let comp = crate::Compliance::nominal();
         let mut cases: Vec<(Vec<f64>, usize)> = vec![];
