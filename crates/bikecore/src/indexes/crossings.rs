@@ -323,17 +323,17 @@ fn complex_crossing(a: &mut Analysis<'_>, m: usize, samples: &Samples) -> Result
     let n = vals[0].len();
     let others: Vec<usize> = (0..n).filter(|j| !a.modes[m].curves.contains(j)).collect();
     for j in others {
-        let ds: Vec<Option<C>> = vals.iter().map(|vv| complex_gap2(a, m, j, vv)).collect();
-        // each sample's |d| once (a hypot), not once per comparison
-        let ns: Vec<f64> = ds
+        // each sample's gap with its modulus (one hypot per sample, not per comparison)
+        let ds: Vec<Option<(C, f64)>> = vals
             .iter()
-            .map(|d| d.map_or(f64::NAN, |d| d.norm()))
+            .map(|vv| complex_gap2(a, m, j, vv).map(|d| (d, d.norm())))
             .collect();
         for k in 1..xs.len() - 1 {
-            let (Some(d0), Some(d1), Some(d2)) = (ds[k - 1], ds[k], ds[k + 1]) else {
+            let (Some((d0, n0)), Some((d1, n1)), Some((d2, n2))) = (ds[k - 1], ds[k], ds[k + 1])
+            else {
                 continue;
             };
-            if !(ns[k] < ns[k - 1] && ns[k] <= ns[k + 1]) {
+            if !(n1 < n0 && n1 <= n2) {
                 continue;
             }
             let mut p = [(xs[k - 1], d0), (xs[k], d1), (xs[k + 1], d2)];
