@@ -208,15 +208,26 @@ fn solve_fixed<T: Field, const N: usize, const R: usize>(
     }
 }
 
-/// [`complex_iteration`] for `n = N` on the stack: the same bits.
-fn complex_fixed<const N: usize>(a: &[f64], lambda: C, tiny: f64) -> Vec<C> {
-    let mut m: [[C; N]; N] =
-        std::array::from_fn(|i| std::array::from_fn(|j| C::new(a[i * N + j], 0.0)));
+/// [`shifted_lu`] for `n = N` on the stack: the LU ([`lu_fixed`]) of `a - shift I` (`a`
+/// row-major `N x N`) and its pivots.
+fn shifted_lu_fixed<T: Field, const N: usize>(
+    a: &[f64],
+    shift: T,
+    tiny: f64,
+) -> ([[T; N]; N], [usize; N]) {
+    let mut m: [[T; N]; N] =
+        std::array::from_fn(|i| std::array::from_fn(|j| T::real(a[i * N + j])));
     for (i, row) in m.iter_mut().enumerate() {
-        row[i] -= lambda;
+        row[i] -= shift;
     }
     let mut piv = [0; N];
     lu_fixed(&mut m, &mut piv, tiny);
+    (m, piv)
+}
+
+/// [`complex_iteration`] for `n = N` on the stack: the same bits.
+fn complex_fixed<const N: usize>(a: &[f64], lambda: C, tiny: f64) -> Vec<C> {
+    let (m, piv) = shifted_lu_fixed::<C, N>(a, lambda, tiny);
     let start = start_vector(N);
     let mut x = [std::array::from_fn(|i| start[i])];
     for _ in 0..2 {
@@ -229,12 +240,7 @@ fn complex_fixed<const N: usize>(a: &[f64], lambda: C, tiny: f64) -> Vec<C> {
 /// [`real_iteration`] for `n = N` on the stack, the two right-hand sides in one pass: the
 /// same bits.
 fn real_fixed<const N: usize>(a: &[f64], shift: f64, tiny: f64) -> Vec<C> {
-    let mut m: [[f64; N]; N] = std::array::from_fn(|i| std::array::from_fn(|j| a[i * N + j]));
-    for (i, row) in m.iter_mut().enumerate() {
-        row[i] -= shift;
-    }
-    let mut piv = [0; N];
-    lu_fixed(&mut m, &mut piv, tiny);
+    let (m, piv) = shifted_lu_fixed::<f64, N>(a, shift, tiny);
     let mut x: [C; N] = {
         let start = start_vector(N);
         std::array::from_fn(|i| start[i])
