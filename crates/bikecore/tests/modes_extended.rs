@@ -573,7 +573,11 @@ mod march {
         let used = (1..=8)
             .filter(|&k| track.speeds.contains(&(1.25 * 0.5f64.powi(k))))
             .count();
-        assert!(used >= 6, "{used}: {:?}", &track.speeds[..28]);
+        assert!(
+            used >= 6,
+            "{used}: {:?}",
+            &track.speeds[..track.speeds.len().min(28)]
+        );
         let wasted = solver.solves - track.speeds.len();
         assert!(
             wasted <= 2,
