@@ -104,3 +104,31 @@ def test_a_canvas_size_not_told_falls_back_to_savefigs_own_png(tmp_path, monkeyp
     mode, new, _ = _pixels(tmp_path / "new.png")
     assert mode == "RGBA"
     np.testing.assert_array_equal(new, ref)
+
+
+def test_a_figure_laid_out_once_is_drawn_once_and_keeps_its_layout(tmp_path):
+    # tight_layout leaves a placeholder engine, for which savefig draws the whole figure once
+    # more (without rendering) before the real draw; save_png draws it once, the same pixels
+    from matplotlib.layout_engine import PlaceHolderLayoutEngine
+
+    plt = pyplot()
+    fig, (a, b) = plt.subplots(2, 1, figsize=(4.0, 3.0))
+    a.plot([0, 1], [0, 1], label="a line")
+    a.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    b.set_xlabel("speed v [m/s]")
+    fig.tight_layout()
+    engine = fig.get_layout_engine()
+    assert isinstance(engine, PlaceHolderLayoutEngine)
+    draws = []
+    fig.canvas.mpl_connect("draw_event", draws.append)
+    with matplotlib.rc_context({"text.hinting": TEXT_HINTING}):
+        fig.savefig(tmp_path / "ref.png", dpi=60)
+    assert len(draws) == 2  # savefig's own: the layout pass, then the drawing
+    save_png(fig, tmp_path / "new.png", 60)
+    assert len(draws) == 3
+    assert fig.get_layout_engine() is engine
+    plt.close(fig)
+    _, ref, _ = _pixels(tmp_path / "ref.png")
+    mode, new, _ = _pixels(tmp_path / "new.png")
+    assert mode == "RGB"
+    np.testing.assert_array_equal(new, ref[..., :3])

@@ -47,7 +47,9 @@ def save_png(fig: Any, path: str | os.PathLike[str], dpi: float) -> None:
     RGBA, its text unhinted (:data:`TEXT_HINTING`; the caller's ``rcParams`` are restored
     after); an opaque image loses nothing without its alpha channel, which is a quarter of
     the bytes to compress. The file carries matplotlib's ``Software`` text and the ``dpi``,
-    like ``savefig``'s.
+    like ``savefig``'s. A figure laid out once (``tight_layout``, which leaves a placeholder
+    layout engine) is drawn once, not twice: ``savefig`` would first run a layout pass that
+    the placeholder does not use (the same pixels; the engine is put back after).
 
     Parameters
     ----------
@@ -75,16 +77,30 @@ def save_png(fig: Any, path: str | os.PathLike[str], dpi: float) -> None:
     RGB (100, 50)
     """
     import matplotlib
+    from matplotlib.layout_engine import PlaceHolderLayoutEngine
     from PIL import Image, PngImagePlugin
 
     buf = io.BytesIO()
-    with matplotlib.rc_context({"text.hinting": TEXT_HINTING}):
-        fig.savefig(buf, format="rgba", dpi=dpi)
-        raw = buf.getbuffer()
-        size = _canvas_size(fig.get_figwidth() * dpi, fig.get_figheight() * dpi, len(raw))
-        if size is None:
-            fig.savefig(path, dpi=dpi, format="png")  # a canvas of a size not told: savefig's own PNG
-            return
+    # A layout done once (``tight_layout``) leaves a placeholder engine, whose ``execute``
+    # does nothing; ``savefig`` would still draw the whole figure for it, without rendering,
+    # before the real draw. The figure is saved without it, and gets it back after.
+    frozen = fig.get_layout_engine()
+    if not isinstance(frozen, PlaceHolderLayoutEngine):
+        frozen = None
+    try:
+        if frozen is not None:
+            with matplotlib.rc_context({"figure.autolayout": False, "figure.constrained_layout.use": False}):
+                fig.set_layout_engine(None)  # None, not a default engine from rcParams
+        with matplotlib.rc_context({"text.hinting": TEXT_HINTING}):
+            fig.savefig(buf, format="rgba", dpi=dpi)
+            raw = buf.getbuffer()
+            size = _canvas_size(fig.get_figwidth() * dpi, fig.get_figheight() * dpi, len(raw))
+            if size is None:
+                fig.savefig(path, dpi=dpi, format="png")  # a canvas of a size not told: savefig's own PNG
+                return
+    finally:
+        if frozen is not None:
+            fig.set_layout_engine(frozen)
     image = Image.frombuffer("RGBA", size, raw, "raw", "RGBA", 0, 1)
     if image.getchannel("A").getextrema() == (255, 255):
         image = image.convert("RGB")
