@@ -171,6 +171,10 @@ def test_half_normal_points_are_sorted_effects_against_half_normal_quantiles():
         m = len(e)
         want_x = [NormalDist().inv_cdf(0.5 + 0.5 * (i - 0.5) / m) for i in range(1, m + 1)]
         np.testing.assert_allclose(line.get_xdata(), want_x, rtol=1e-12)
+        # a second method: scipy's ndtri (cephes), which the figure used before
+        from scipy.special import ndtri
+
+        np.testing.assert_allclose(line.get_xdata(), ndtri(0.5 + 0.5 * (np.arange(1, m + 1) - 0.5) / m), rtol=2e-15)
         np.testing.assert_array_equal(line.get_ydata(), np.sort(np.abs(e.to_numpy())))
         assert line.get_ydata()[-1] == 21.625 and want_x[0] == pytest.approx(0.041789, abs=1e-6)
         _assert_legends_outside(fig)

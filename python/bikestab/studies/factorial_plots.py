@@ -6,6 +6,7 @@ indexes in :data:`bikestab.style.SELF_STABLE`); legends sit outside the data."""
 
 from __future__ import annotations
 
+from statistics import NormalDist
 from typing import Any
 
 import numpy as np
@@ -221,12 +222,13 @@ def plot_half_normal(
     ([0.09, 0.272], 10.0)
     >>> import matplotlib.pyplot as plt; plt.close(fig)
     """
-    from scipy.special import ndtri  # scipy.stats.norm.ppf's function, without importing scipy.stats
-
     plt = _pyplot()
     a = effects.abs().sort_values()
     m = len(a)
-    q = ndtri(0.5 + 0.5 * (np.arange(1, m + 1) - 0.5) / m)
+    # the standard normal quantiles (Wichura's AS 241, to about 1e-16 of scipy's ndtri): no
+    # scipy in the figure workers, which import nothing once forked
+    normal = NormalDist()
+    q = np.array([normal.inv_cdf(p) for p in (0.5 + 0.5 * (np.arange(1, m + 1) - 0.5) / m).tolist()])
     own = ax is None
     if own:
         fig, ax = plt.subplots(figsize=(7.5, 4.5), layout="constrained")

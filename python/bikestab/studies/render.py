@@ -28,9 +28,7 @@ DPI = 120
 
 
 def _warm_up() -> None:
-    """Import pyplot (Agg), scipy.special (the half-normal quantiles) and the figure modules."""
-    import scipy.special  # noqa: F401
-
+    """Import pyplot (Agg) and the figure modules."""
     import bikestab.plots
     import bikestab.studies.factorial_plots  # noqa: F401
 
