@@ -23,7 +23,7 @@ from bikestab import _core
 from bikestab.bicycle import Bicycle
 from bikestab.kinds import TYRE_KINDS, check_kind
 from bikestab.studies.batch import evaluate_points, parameter_arrays
-from bikestab.studies.doe import FactorialAnalysis, FactorialDesign, analyse
+from bikestab.studies.doe import FactorialAnalysis, FactorialDesign, analyse, lenth
 from bikestab.tyres import COMPLIANCE_NAMES, TYRE_NAMES, Compliance, Tyre
 from bikestab.vehicle import Vehicle
 
@@ -447,9 +447,11 @@ def write_figures(study: FactorialStudy, out: Path, bikes: Sequence[Bicycle | Ve
             "title": f"{name}: {model} model, the factors at their nominal levels"})  # fmt: skip
         jobs[f"ofat_{name}.png"] = (plot_ofat, (study.ofat[study.ofat["bike"] == name], study.design), {
             "title": f"{name}: one factor at a time, the others nominal"})  # fmt: skip
+        # Lenth's margins here, where scipy is imported: the workers draw without it
+        margins = {i: lenth(a.effects[i].dropna().to_numpy()) for i in indexes}
         jobs[f"halfnormal_{name}.png"] = (plot_half_normal_grid, (a.effects, indexes), {
             "title": f"{name}: half-normal plots of the {len(a.effects)} effects of each index with Lenth's "
-                     "margins (filled: main effects)"})  # fmt: skip
+                     "margins (filled: main effects)", "margins": margins})  # fmt: skip
     # the most expensive first, so that two workers finish together
     cost = {"ofat": 0, "halfnormal": 1, "correlations": 2, "nominal": 3}
     for file in sorted(jobs, key=lambda f: cost[f.split("_", 1)[0]]):

@@ -14,7 +14,7 @@ import pandas as pd
 
 from bikestab.plots import _pyplot
 from bikestab.quantities import unit
-from bikestab.studies.doe import FactorialDesign, Lenth
+from bikestab.studies.doe import FactorialDesign, Lenth, lenth
 from bikestab.style import SELF_STABLE, mode_style
 
 __all__ = ["INDEX_STYLES", "OFAT_GAP", "plot_correlations", "plot_half_normal", "plot_half_normal_grid", "plot_ofat"]
@@ -264,7 +264,8 @@ def plot_half_normal(
     return fig
 
 
-def plot_half_normal_grid(effects: pd.DataFrame, indexes: list[str], title: str = "") -> Any:
+def plot_half_normal_grid(effects: pd.DataFrame, indexes: list[str], title: str = "",
+                          margins: dict[str, Lenth] | None = None) -> Any:  # fmt: skip
     """Half-normal plots of the effects of several indexes, one panel each (3 per row).
 
     Each panel is :func:`plot_half_normal` of one index's effects with Lenth's margins
@@ -281,6 +282,10 @@ def plot_half_normal_grid(effects: pd.DataFrame, indexes: list[str], title: str 
         The indexes to show, in panel order.
     title : str, default ""
         Figure title.
+    margins : dict of str to Lenth, optional
+        Lenth's margins of each index's effects, as computed already (the study's figure
+        workers get them, so that they need no scipy); None: computed here by
+        :func:`bikestab.studies.doe.lenth` from the effects without NaN.
 
     Returns
     -------
@@ -295,8 +300,6 @@ def plot_half_normal_grid(effects: pd.DataFrame, indexes: list[str], title: str 
     ('weave_speed', '|effect| [m/s]')
     >>> import matplotlib.pyplot as plt; plt.close(fig)
     """
-    from bikestab.studies.doe import lenth
-
     plt = _pyplot()
     cols = min(3, len(indexes))
     rows = int(np.ceil(len(indexes) / cols))
@@ -307,7 +310,8 @@ def plot_half_normal_grid(effects: pd.DataFrame, indexes: list[str], title: str 
     main = set(effects.index[effects["order"] == 1])
     for ax, index in zip(axes.ravel(), indexes, strict=False):
         e = effects[index].dropna()
-        plot_half_normal(e, lenth(e.to_numpy()), title=index, ax=ax, main_terms=main, unit=unit(index))
+        margin = margins[index] if margins is not None else lenth(e.to_numpy())
+        plot_half_normal(e, margin, title=index, ax=ax, main_terms=main, unit=unit(index))
         _ticks_in_view(ax)
     for ax in axes.ravel()[len(indexes):]:
         ax.set_visible(False)
