@@ -696,19 +696,3 @@ def test_a_parameter_file_warning_is_one_line(tmp_path):
     first = r.stderr.splitlines()[0]
     assert first.startswith("bikestab: warning: benchmark: rear frame (IBxx, IByy, IBzz, IBxz)")
     assert "not a rigid body's inertia" in first and "from_dict" not in r.stderr
-
-
-def test_a_module_imported_beside_the_compute_is_loaded_and_a_missing_one_is_quiet():
-    # `study factorial` imports scipy.special in a thread while the core computes; the import
-    # lands in sys.modules, and a module that cannot be imported is left to the code that needs it
-    code = (
-        "import sys, threading\n"
-        "from bikestab.cli.study import _import_beside\n"
-        "assert 'colorsys' not in sys.modules\n"
-        "_import_beside('colorsys'); _import_beside('bikestab_no_such_module')\n"
-        "for t in threading.enumerate():\n"
-        "    if t.name.startswith('import '): t.join()\n"
-        "print('colorsys' in sys.modules, 'bikestab_no_such_module' in sys.modules)\n"
-    )
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
-    assert (proc.returncode, proc.stdout, proc.stderr) == (0, "True False\n", "")

@@ -81,23 +81,6 @@ def _motorcycle(args: argparse.Namespace) -> int:
     return 0
 
 
-def _import_beside(module: str) -> None:
-    """Import ``module`` in a thread, beside the core's computation (which leaves the GIL), so
-    that its import is done when the code after the computation needs it; an import error is
-    left to that code's own import. Call it after the figure workers are forked: a child
-    forked during an import could inherit the import's lock."""
-    import importlib
-    import threading
-
-    def load() -> None:
-        try:
-            importlib.import_module(module)
-        except ImportError:
-            pass
-
-    threading.Thread(target=load, name=f"import {module}", daemon=True).start()
-
-
 def _factorial(args: argparse.Namespace) -> int:
     import os
     import time
@@ -122,7 +105,6 @@ def _factorial(args: argparse.Namespace) -> int:
     # draw while this process writes the tables and the report
     t_start = time.perf_counter()
     with FigureRenderer(workers=min(2, args.jobs or os.cpu_count() or 1)) as renderer:
-        _import_beside("scipy.special")  # Lenth's t quantiles, for the first bicycle's analysis
         t0 = time.perf_counter()
         study = factorial.run_factorial(bikes, design, (v_min, v_max),
                                         model=args.model, threads=args.jobs)  # fmt: skip
