@@ -211,15 +211,15 @@ def test_the_half_normal_grid_draws_the_margins_it_is_given():
     from bikestab.studies.factorial_plots import plot_half_normal_grid
 
     e = pd.DataFrame({"order": [1, 1, 2, 1], "weave_speed": [0.4, -0.1, 0.02, 0.05]}, index=["A", "B", "A:B", "C"])
-    texts = []
+    drawn = []  # per call: the margins' text in the panel's corner, the SME line's heights
     for margins in (None, {"weave_speed": lenth(e["weave_speed"].to_numpy())},
                     {"weave_speed": Lenth(pse=0.125, me=0.25, sme=0.5, dof=1.0, m=4)}):  # fmt: skip
         fig = plot_half_normal_grid(e, ["weave_speed"], margins=margins)
         try:
-            texts.append([t.get_text() for t in fig.axes[0].texts if t.get_text().startswith("PSE")][0])
-            sme = [ln for ln in fig.axes[0].get_lines() if ln.get_linestyle() == ":"][0]
-            if margins is not None and margins["weave_speed"].sme == 0.5:
-                assert list(sme.get_ydata()) == [0.5, 0.5]
+            ax = fig.axes[0]
+            text = [t.get_text() for t in ax.texts if t.get_text().startswith("PSE")][0]
+            sme = [list(ln.get_ydata()) for ln in ax.get_lines() if ln.get_linestyle() == ":"][0]
+            drawn.append((text, sme))
         finally:
             plt.close(fig)
-    assert texts[0] == texts[1] != texts[2] == "PSE 0.125\nME 0.25\nSME 0.5"
+    assert drawn[0] == drawn[1] != drawn[2] == ("PSE 0.125\nME 0.25\nSME 0.5", [0.5, 0.5])

@@ -447,15 +447,18 @@ def write_figures(study: FactorialStudy, out: Path, bikes: Sequence[Bicycle | Ve
             "title": f"{name}: {model} model, the factors at their nominal levels"})  # fmt: skip
         jobs[f"ofat_{name}.png"] = (plot_ofat, (study.ofat[study.ofat["bike"] == name], study.design), {
             "title": f"{name}: one factor at a time, the others nominal"})  # fmt: skip
-        # Lenth's margins here, where scipy is imported: the workers draw without it
-        margins = {i: lenth(a.effects[i].dropna().to_numpy()) for i in indexes}
         jobs[f"halfnormal_{name}.png"] = (plot_half_normal_grid, (a.effects, indexes), {
             "title": f"{name}: half-normal plots of the {len(a.effects)} effects of each index with Lenth's "
-                     "margins (filled: main effects)", "margins": margins})  # fmt: skip
-    # the most expensive first, so that two workers finish together
-    cost = {"ofat": 0, "halfnormal": 1, "correlations": 2, "nominal": 3}
+                     "margins (filled: main effects)"})  # fmt: skip
+    # Each bicycle's four figures cost the same as the other's, so two workers finish
+    # together in any order of the kinds. The half-normal grids go last: their Lenth margins
+    # are computed here, so that a worker needs no scipy, and the first one imports
+    # scipy.special (0.15 s) while the workers draw the other figures.
+    cost = {"ofat": 0, "correlations": 1, "nominal": 2, "halfnormal": 3}
     for file in sorted(jobs, key=lambda f: cost[f.split("_", 1)[0]]):
         build, args, kwargs = jobs[file]
+        if build is plot_half_normal_grid:
+            kwargs = {**kwargs, "margins": {i: lenth(args[0][i].dropna().to_numpy()) for i in indexes}}
         renderer.submit(out / file, build, *args, **kwargs)
     if own:
         renderer.wait()
