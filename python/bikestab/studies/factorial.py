@@ -458,7 +458,8 @@ def write_figures(study: FactorialStudy, out: Path, bikes: Sequence[Bicycle | Ve
     for file in sorted(jobs, key=lambda f: cost[f.split("_", 1)[0]]):
         build, args, kwargs = jobs[file]
         if build is plot_half_normal_grid:
-            kwargs = {**kwargs, "margins": {i: lenth(args[0][i].dropna().to_numpy()) for i in indexes}}
+            effects = args[0]
+            kwargs = {**kwargs, "margins": {i: lenth(effects[i].dropna().to_numpy()) for i in indexes}}
         renderer.submit(out / file, build, *args, **kwargs)
     if own:
         renderer.wait()
