@@ -449,3 +449,29 @@ def lenth(effects: Sequence[float] | np.ndarray, alpha: float = 0.05) -> Lenth:
     d = m / 3.0
     gamma = 0.5 * (1.0 + (1.0 - alpha) ** (1.0 / m))
     return Lenth(pse, float(stdtrit(d, 1.0 - alpha / 2.0)) * pse, float(stdtrit(d, gamma)) * pse, d, m)
+
+
+def lenth_margins(effects: pd.DataFrame, indexes: Sequence[str]) -> dict[str, Lenth]:
+    """:func:`lenth` of each index's effects (one column each, NaNs dropped).
+
+    Parameters
+    ----------
+    effects : pandas.DataFrame
+        ``FactorialAnalysis.effects``: one row per term, one column per index [the
+        index's unit].
+    indexes : sequence of str
+        The columns to screen.
+
+    Returns
+    -------
+    dict of str to Lenth
+        Per index, its PSE, ME and SME [the index's unit].
+
+    Examples
+    --------
+    >>> e = pd.DataFrame({"y": [21.625, 3.125, 0.125, 9.875, -18.125, 2.375, 1.875, 14.625,
+    ...                         16.625, -0.375, 4.125, -1.125, -1.625, -2.625, 1.375]})
+    >>> round(lenth_margins(e, ["y"])["y"].me, 2)
+    6.75
+    """
+    return {i: lenth(effects[i].dropna().to_numpy()) for i in indexes}

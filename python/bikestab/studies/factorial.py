@@ -23,7 +23,7 @@ from bikestab import _core
 from bikestab.bicycle import Bicycle
 from bikestab.kinds import TYRE_KINDS, check_kind
 from bikestab.studies.batch import evaluate_points, parameter_arrays
-from bikestab.studies.doe import FactorialAnalysis, FactorialDesign, analyse, lenth
+from bikestab.studies.doe import FactorialAnalysis, FactorialDesign, analyse, lenth_margins
 from bikestab.tyres import COMPLIANCE_NAMES, TYRE_NAMES, Compliance, Tyre
 from bikestab.vehicle import Vehicle
 
@@ -458,8 +458,7 @@ def write_figures(study: FactorialStudy, out: Path, bikes: Sequence[Bicycle | Ve
     for file in sorted(jobs, key=lambda f: cost[f.split("_", 1)[0]]):
         build, args, kwargs = jobs[file]
         if build is plot_half_normal_grid:
-            effects = args[0]
-            kwargs = {**kwargs, "margins": {i: lenth(effects[i].dropna().to_numpy()) for i in indexes}}
+            kwargs = {**kwargs, "margins": lenth_margins(args[0], indexes)}  # args[0]: the effects
         renderer.submit(out / file, build, *args, **kwargs)
     if own:
         renderer.wait()

@@ -14,7 +14,7 @@ import pandas as pd
 
 from bikestab.plots import _pyplot
 from bikestab.quantities import unit
-from bikestab.studies.doe import FactorialDesign, Lenth, lenth
+from bikestab.studies.doe import FactorialDesign, Lenth, lenth_margins
 from bikestab.style import SELF_STABLE, mode_style
 
 __all__ = ["INDEX_STYLES", "OFAT_GAP", "plot_correlations", "plot_half_normal", "plot_half_normal_grid", "plot_ofat"]
@@ -285,7 +285,7 @@ def plot_half_normal_grid(effects: pd.DataFrame, indexes: list[str], title: str 
     margins : dict of str to Lenth, optional
         Lenth's margins of each index's effects, as computed already (the study's figure
         workers get them, so that they need no scipy); None: computed here by
-        :func:`bikestab.studies.doe.lenth` from the effects without NaN.
+        :func:`bikestab.studies.doe.lenth_margins`.
 
     Returns
     -------
@@ -308,10 +308,10 @@ def plot_half_normal_grid(effects: pd.DataFrame, indexes: list[str], title: str 
     fig.subplots_adjust(left=0.045, right=0.99, bottom=0.6 / (3.75 * rows), top=top, wspace=0.2,
                         hspace=0.35)  # fmt: skip
     main = set(effects.index[effects["order"] == 1])
+    margins = margins if margins is not None else lenth_margins(effects, indexes)
     for ax, index in zip(axes.ravel(), indexes, strict=False):
         e = effects[index].dropna()
-        margin = margins[index] if margins is not None else lenth(e.to_numpy())
-        plot_half_normal(e, margin, title=index, ax=ax, main_terms=main, unit=unit(index))
+        plot_half_normal(e, margins[index], title=index, ax=ax, main_terms=main, unit=unit(index))
         _ticks_in_view(ax)
     for ax in axes.ravel()[len(indexes):]:
         ax.set_visible(False)
